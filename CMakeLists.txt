@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(clogmap VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default: the engine is useless at -O0.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+option(CLOGMAP_NATIVE "Tune for the build machine (-march=native); binaries may not run elsewhere" OFF)
+option(CLOGMAP_TESTS "Build the doctest suite" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# sqrt may be vectorised only without errno; nothing here reads errno.
+add_compile_options(-fno-math-errno)
+if(CLOGMAP_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(CLI11 CONFIG REQUIRED)
+
+# engine: one simulation, single-threaded, no I/O, no JSON.
+file(GLOB ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/*.cpp)
+add_library(clogmap_engine STATIC ${ENGINE_SOURCES})
+target_include_directories(clogmap_engine PUBLIC ${CMAKE_SOURCE_DIR})
+
+# config: run config and result as JSON.
+file(GLOB CONFIG_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/config/*.cpp)
+add_library(clogmap_config STATIC ${CONFIG_SOURCES})
+target_link_libraries(clogmap_config PUBLIC clogmap_engine nlohmann_json::nlohmann_json)
+target_compile_definitions(clogmap_config PUBLIC CLOGMAP_VERSION="${PROJECT_VERSION}")
+
+# sweep: tasks, scheduling, journal, aggregation, outputs (HDF5 lives in one file).
+file(GLOB SWEEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sweep/*.cpp)
+add_library(clogmap_core STATIC ${SWEEP_SOURCES})
+target_link_libraries(clogmap_core PUBLIC clogmap_config hdf5::hdf5 OpenMP::OpenMP_CXX)
+
+file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.cpp)
+add_executable(clogmap ${CLI_SOURCES})
+target_link_libraries(clogmap PRIVATE clogmap_core CLI11::CLI11)
+
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
+foreach(src ${BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(bench_${name} ${src})
+  target_link_libraries(bench_${name} PRIVATE clogmap_core)
+endforeach()
+
+if(CLOGMAP_TESTS)
+  find_package(doctest REQUIRED)
+  enable_testing()
+  include(doctest)
+  file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+  add_executable(clogmap_tests ${TEST_SOURCES})
+  target_link_libraries(clogmap_tests PRIVATE clogmap_core doctest::doctest)
+  target_compile_definitions(clogmap_tests PRIVATE
+    CLOGMAP_BINARY="$<TARGET_FILE:clogmap>"
+    CLOGMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(clogmap_tests clogmap)
+  doctest_discover_tests(clogmap_tests)
+endif()

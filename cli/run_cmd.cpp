@@ -1,0 +1,95 @@
+// `clogmap run`: one simulation from the built-in defaults, a config file and --set overrides.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "cli/output_files.hpp"
+#include "config/run_config_json.hpp"
+#include "engine/hopper.hpp"
+#include "engine/run.hpp"
+
+namespace clogmap::cli {
+namespace {
+
+struct RunArgs {
+  std::string config_path;
+  std::vector<std::string> sets;
+  std::optional<std::uint64_t> seed;
+  std::string out_path;
+  std::string snapshot_dir;
+};
+
+// Prints a progress line on stderr at most every 2 s of wall time, from the first 2 s on.
+class ProgressPrinter {
+ public:
+  void operator()(const engine::RunProgress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::seconds(2)) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    std::fprintf(stderr, "[%6.0f s] %-9s t = %.4f s%s  particles %d  discharged %d  %.2e particle-steps/s\n",
+                 elapsed, p.phase, p.sim_time_s,
+                 p.phase_time_limit_s > 0 ? (" / " + std::to_string(p.phase_time_limit_s).substr(0, 6)).c_str() : "",
+                 p.present, p.discharged, static_cast<double>(p.particle_steps) / elapsed);
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_ = start_;
+};
+
+int run_command(const RunArgs& args) {
+  const config::json user = args.config_path.empty() ? config::json::object() : config::read_json_file(args.config_path);
+  std::vector<std::string> sets = args.sets;
+  if (args.seed) sets.push_back("seed=" + std::to_string(*args.seed));
+  const config::json resolved = config::resolve_run_json(user, sets);
+  const engine::RunConfig run_config = config::to_run_config(resolved);
+  if (!args.snapshot_dir.empty() && std::filesystem::exists(args.snapshot_dir) &&
+      !std::filesystem::is_directory(args.snapshot_dir))
+    throw config::InputError("--snapshot-dir", args.snapshot_dir + " exists and is not a directory");
+
+  ProgressPrinter progress;
+  engine::RunHooks hooks;
+  hooks.on_progress = std::ref(progress);
+  hooks.capture_snapshots = !args.snapshot_dir.empty();
+  const engine::RunResult result = engine::run(run_config, hooks);
+
+  if (!args.snapshot_dir.empty()) {
+    std::filesystem::create_directories(args.snapshot_dir);
+    const engine::Hopper hopper = engine::make_hopper(run_config.hopper);
+    const double half = 0.5 * run_config.hopper.top_width_m;
+    for (const auto& snapshot : result.snapshots)
+      write_file_atomic(args.snapshot_dir + "/" + snapshot.label + ".lammpstrj",
+                        lammps_dump(snapshot, -half, half, hopper.y_removal_m, hopper.y_top_m));
+  }
+  const std::string text = config::result_to_json(result, resolved).dump(1) + "\n";
+  if (args.out_path.empty()) {
+    std::cout << text;
+  } else {
+    write_file_atomic(args.out_path, text);
+  }
+  std::fprintf(stderr, "clogmap run: %s, %d of %d discharged, %.3g s simulated + %.3g s fill, %.1f s wall, %.3g particle-steps/s\n",
+               engine::to_string(result.status), result.discharged, result.n_particles, result.sim_time_s,
+               result.fill_time_s, result.wall_time_s, result.particle_steps_per_s);
+  return 0;
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, int& exit_status) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand("run", "Run one hopper simulation and write its result JSON");
+  cmd->add_option("config", args->config_path, "Run config JSON (default: the built-in defaults)");
+  cmd->add_option("--set", args->sets, "Override a key by dotted path, e.g. material.cohesion_N_per_m=0.01")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("--seed", args->seed, "Random seed (same as --set seed=N)");
+  cmd->add_option("--out", args->out_path, "Write the result JSON here (default: stdout)");
+  cmd->add_option("--snapshot-dir", args->snapshot_dir,
+                  "Write LAMMPS text dumps at plug removal and at the end into this directory");
+  cmd->callback([args, &exit_status] { exit_status = guarded("run", [&] { return run_command(*args); }); });
+}
+
+}  // namespace clogmap::cli

@@ -1,0 +1,374 @@
+#include "config/run_config_json.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "engine/material.hpp"
+
+namespace clogmap::config {
+namespace {
+
+std::string join(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+const char* type_name(const json& v) {
+  if (v.is_null()) return "null";
+  if (v.is_boolean()) return "a boolean";
+  if (v.is_number()) return "a number";
+  if (v.is_string()) return "a string";
+  if (v.is_array()) return "an array";
+  return "an object";
+}
+
+// Typed readers over the resolved tree; each error names the key's full path.
+class Reader {
+ public:
+  explicit Reader(const json& root) : root_(root) {}
+
+  const json& at(const std::string& path) const {
+    const json* node = &root_;
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t dot = path.find('.', start);
+      const std::string key = path.substr(start, dot == std::string::npos ? dot : dot - start);
+      if (!node->is_object() || !node->contains(key)) throw InputError(path, "missing");
+      node = &(*node)[key];
+      if (dot == std::string::npos) return *node;
+      start = dot + 1;
+    }
+  }
+
+  double number(const std::string& path) const {
+    const json& v = at(path);
+    if (!v.is_number()) throw InputError(path, std::string("expected a number, got ") + type_name(v));
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) throw InputError(path, "must be finite");
+    return x;
+  }
+  double positive(const std::string& path) const {
+    const double x = number(path);
+    if (!(x > 0)) throw InputError(path, "must be > 0, got " + format(x));
+    return x;
+  }
+  double non_negative(const std::string& path) const {
+    const double x = number(path);
+    if (x < 0) throw InputError(path, "must be >= 0, got " + format(x));
+    return x;
+  }
+  double in_range(const std::string& path, double lo, double hi) const {
+    const double x = number(path);
+    if (x < lo || x > hi)
+      throw InputError(path, "must be in [" + format(lo) + ", " + format(hi) + "], got " + format(x));
+    return x;
+  }
+  // A number, or the string "auto" (returned as 0).
+  double positive_or_auto(const std::string& path) const {
+    const json& v = at(path);
+    if (v.is_string() && v.get<std::string>() == "auto") return 0.0;
+    if (!v.is_number()) throw InputError(path, std::string("expected a number or \"auto\", got ") + type_name(v));
+    return positive(path);
+  }
+  long long integer(const std::string& path, long long lo, long long hi) const {
+    const json& v = at(path);
+    if (!v.is_number_integer() && !(v.is_number_float() && std::floor(v.get<double>()) == v.get<double>()))
+      throw InputError(path, std::string("expected an integer, got ") + type_name(v));
+    if (v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(hi))
+      throw InputError(path, "must be <= " + std::to_string(hi));
+    const long long x = v.get<long long>();
+    if (x < lo || x > hi)
+      throw InputError(path, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(x));
+    return x;
+  }
+  bool boolean(const std::string& path) const {
+    const json& v = at(path);
+    if (!v.is_boolean()) throw InputError(path, std::string("expected true or false, got ") + type_name(v));
+    return v.get<bool>();
+  }
+  template <typename Enum>
+  Enum choice(const std::string& path, std::initializer_list<std::pair<const char*, Enum>> options) const {
+    const json& v = at(path);
+    std::string allowed;
+    for (const auto& [name, value] : options) allowed += std::string(allowed.empty() ? "" : "|") + name;
+    if (!v.is_string()) throw InputError(path, "expected one of " + allowed + ", got " + type_name(v));
+    const std::string s = v.get<std::string>();
+    for (const auto& [name, value] : options)
+      if (s == name) return value;
+    throw InputError(path, "expected one of " + allowed + ", got \"" + s + "\"");
+  }
+
+  static std::string format(double x) {
+    std::ostringstream out;
+    out.precision(std::numeric_limits<double>::max_digits10 - 2);
+    out << x;
+    return out.str();
+  }
+
+ private:
+  const json& root_;
+};
+
+json preset_overrides(const std::string& preset, const std::string& path) {
+  if (preset == "fast") return json::object();
+  if (preset == "paper")
+    return {{"particles", {{"diameter", {{"min_m", 0.005e-3}, {"max_m", 0.5e-3}, {"median_m", 0.1e-3}}}}}};
+  throw InputError(path, "unknown preset \"" + preset + "\" (expected paper|fast)");
+}
+
+json parse_value_text(const std::string& text) {
+  json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (value.is_discarded()) return json(text);  // a bare word is a string
+  return value;
+}
+
+}  // namespace
+
+json default_run_json() {
+  return {
+      {"preset", "fast"},
+      {"particles",
+       {{"count", 1500},
+        {"diameter",
+         {{"distribution", "uniform_diameter"},
+          {"min_m", 0.1e-3},
+          {"max_m", 0.3e-3},
+          {"median_m", 0.2e-3},
+          {"sigma", 0.3},
+          {"table", json::array()}}},
+        {"density_kg_m3", 400.0}}},
+      {"material",
+       {{"youngs_modulus_Pa", 60e6},
+        {"poisson_ratio", 2.0 / 7.0},
+        {"friction", 0.5},
+        {"restitution", 0.5},
+        {"cohesion_N_per_m", 0.0},
+        {"wall_cohesion_N_per_m", nullptr},
+        {"cohesion_input", "work_of_adhesion"},
+        {"tangential_stiffness", "lammps"},
+        {"friction_cap", "elastic_plus_cohesive"}}},
+      {"damping",
+       {{"mode", "restitution"},
+        {"gamma_n_from", "auto"},
+        {"gamma_n_per_m_s", nullptr},
+        {"reference_radius_m", 0.05e-3},
+        {"reference_speed_m_per_s", 0.1}}},
+      {"hopper",
+       {{"included_angle_deg", 75.0},
+        {"top_width_m", 20e-3},
+        {"height_m", 40e-3},
+        {"orifice_m", 1.75e-3},
+        {"throat_length_m", 10e-3}}},
+      {"fill", {{"batch_fraction", 0.1}, {"settle_speed_factor", 1e-3}, {"max_time_s", "auto"}}},
+      {"gravity_G", 1.0},
+      {"dt_s", "auto"},
+      {"force_dt", false},
+      {"max_time_s", "auto"},
+      {"seed", 1},
+  };
+}
+
+void merge_checked(json& base, const json& overrides, const std::string& path_prefix) {
+  if (!overrides.is_object())
+    throw InputError(path_prefix, std::string("expected an object, got ") + type_name(overrides));
+  for (const auto& [key, value] : overrides.items()) {
+    const std::string path = join(path_prefix, key);
+    if (!base.contains(key)) throw InputError(path, "unknown key");
+    json& target = base[key];
+    if (target.is_object()) {
+      merge_checked(target, value, path);
+    } else {
+      if (value.is_object()) throw InputError(path, "expected a value, got an object");
+      target = value;
+    }
+  }
+}
+
+void apply_set(json& tree, const std::string& assignment) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set", "expected path=value, got \"" + assignment + "\"");
+  const std::string path = assignment.substr(0, eq);
+  json* node = &tree;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = path.find('.', start);
+    const std::string key = path.substr(start, dot == std::string::npos ? dot : dot - start);
+    if (!node->is_object() || !node->contains(key)) throw InputError(path, "unknown key");
+    node = &(*node)[key];
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  json value = parse_value_text(assignment.substr(eq + 1));
+  if (node->is_object()) {
+    merge_checked(*node, value, path);
+  } else {
+    if (value.is_object()) throw InputError(path, "expected a value, got an object");
+    *node = std::move(value);
+  }
+}
+
+json resolve_run_json(const json& user, const std::vector<std::string>& sets) {
+  if (!user.is_object()) throw InputError("", std::string("expected an object, got ") + type_name(user));
+  std::string preset = "fast";
+  std::string preset_path = "preset";
+  if (user.contains("preset")) {
+    if (!user["preset"].is_string()) throw InputError("preset", "expected a string (paper|fast)");
+    preset = user["preset"].get<std::string>();
+  }
+  for (const std::string& s : sets) {
+    if (s.rfind("preset=", 0) == 0) {
+      const json v = parse_value_text(s.substr(7));
+      if (!v.is_string()) throw InputError("preset", "expected a string (paper|fast)");
+      preset = v.get<std::string>();
+    }
+  }
+  json tree = default_run_json();
+  merge_checked(tree, preset_overrides(preset, preset_path));
+  merge_checked(tree, user);
+  tree["preset"] = preset;
+  for (const std::string& s : sets) apply_set(tree, s);
+  tree["preset"] = preset;
+  to_run_config(tree);  // validate now so every caller gets the error at resolution time
+  return tree;
+}
+
+engine::RunConfig to_run_config(const json& resolved) {
+  using namespace engine;
+  if (!resolved.is_object()) throw InputError("", "expected an object");
+  // Structure first: unknown keys anywhere are errors.
+  json shape = default_run_json();
+  merge_checked(shape, resolved);
+
+  const Reader r(resolved);
+  RunConfig c;
+  c.preset = r.at("preset").get<std::string>();
+  preset_overrides(c.preset, "preset");
+
+  c.particles.count = static_cast<int>(r.integer("particles.count", 1, 10'000'000));
+  SizeParams& d = c.particles.diameter;
+  d.distribution = r.choice<SizeDistribution>(
+      "particles.diameter.distribution",
+      {{"uniform_diameter", SizeDistribution::uniform_diameter},
+       {"uniform_radius", SizeDistribution::uniform_radius},
+       {"lognormal", SizeDistribution::lognormal},
+       {"monodisperse", SizeDistribution::monodisperse},
+       {"table", SizeDistribution::table}});
+  d.min_m = r.positive("particles.diameter.min_m");
+  d.max_m = r.positive("particles.diameter.max_m");
+  if (d.max_m < d.min_m)
+    throw InputError("particles.diameter.max_m", "must be >= particles.diameter.min_m");
+  d.median_m = r.positive("particles.diameter.median_m");
+  d.sigma = r.in_range("particles.diameter.sigma", 0.0, 3.0);
+  const json& table = r.at("particles.diameter.table");
+  if (!table.is_array()) throw InputError("particles.diameter.table", "expected an array of [diameter_m, fraction]");
+  double total_fraction = 0.0;
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    const std::string p = "particles.diameter.table[" + std::to_string(i) + "]";
+    const json& row = table[i];
+    if (!row.is_array() || row.size() != 2 || !row[0].is_number() || !row[1].is_number())
+      throw InputError(p, "expected [diameter_m, fraction]");
+    const double dm = row[0].get<double>(), f = row[1].get<double>();
+    if (!(dm > 0)) throw InputError(p, "diameter must be > 0");
+    if (!(f >= 0)) throw InputError(p, "fraction must be >= 0");
+    total_fraction += f;
+    d.table.emplace_back(dm, f);
+  }
+  if (d.distribution == SizeDistribution::table && !(total_fraction > 0))
+    throw InputError("particles.diameter.table", "needs at least one row with fraction > 0");
+  c.particles.density_kg_m3 = r.positive("particles.density_kg_m3");
+
+  MaterialParams& m = c.material;
+  m.youngs_modulus_Pa = r.positive("material.youngs_modulus_Pa");
+  m.poisson_ratio = r.in_range("material.poisson_ratio", -0.99, 0.49);
+  m.friction = r.in_range("material.friction", 0.0, 10.0);
+  m.restitution = r.in_range("material.restitution", 0.01, 1.0);
+  const bool lammps_gamma = r.choice<bool>(
+      "material.cohesion_input", {{"work_of_adhesion", false}, {"lammps_surface_energy", true}});
+  const double cohesion_scale = lammps_gamma ? 2.0 : 1.0;  // phi = 2 gamma (physics.md §2)
+  m.cohesion_N_per_m = cohesion_scale * r.non_negative("material.cohesion_N_per_m");
+  m.wall_cohesion_N_per_m = r.at("material.wall_cohesion_N_per_m").is_null()
+                                ? m.cohesion_N_per_m
+                                : cohesion_scale * r.non_negative("material.wall_cohesion_N_per_m");
+  m.tangential_stiffness = r.choice<TangentialStiffness>(
+      "material.tangential_stiffness", {{"lammps", TangentialStiffness::lammps}, {"paper", TangentialStiffness::paper}});
+  m.friction_cap = r.choice<FrictionCap>(
+      "material.friction_cap",
+      {{"elastic_plus_cohesive", FrictionCap::elastic_plus_cohesive}, {"total_normal", FrictionCap::total_normal}});
+
+  DampingParams& dp = c.damping;
+  dp.mode = r.choice<DampingMode>(
+      "damping.mode",
+      {{"restitution", DampingMode::restitution}, {"lammps_hertz_history", DampingMode::lammps_hertz_history}});
+  const bool gamma_given = !r.at("damping.gamma_n_per_m_s").is_null();
+  enum class From { automatic, value, restitution, paper_formula };
+  const From from = r.choice<From>("damping.gamma_n_from", {{"auto", From::automatic},
+                                                            {"value", From::value},
+                                                            {"restitution", From::restitution},
+                                                            {"paper_formula", From::paper_formula}});
+  if (from == From::value && !gamma_given)
+    throw InputError("damping.gamma_n_per_m_s", "required when damping.gamma_n_from is \"value\"");
+  if (gamma_given && (from == From::restitution || from == From::paper_formula))
+    throw InputError("damping.gamma_n_per_m_s", "given, but damping.gamma_n_from derives it; drop one");
+  if (gamma_given && dp.mode != DampingMode::lammps_hertz_history)
+    throw InputError("damping.gamma_n_per_m_s", "only used with damping.mode \"lammps_hertz_history\"");
+  dp.gamma_n_from = gamma_given                    ? GammaSource::value
+                    : from == From::paper_formula ? GammaSource::paper_formula
+                                                  : GammaSource::restitution;
+  if (gamma_given) dp.gamma_n_per_m_s = r.non_negative("damping.gamma_n_per_m_s");
+  dp.reference_radius_m = r.positive("damping.reference_radius_m");
+  dp.reference_speed_m_per_s = r.positive("damping.reference_speed_m_per_s");
+
+  HopperParams& h = c.hopper;
+  h.included_angle_deg = r.in_range("hopper.included_angle_deg", 1.0, 179.0);
+  h.top_width_m = r.positive("hopper.top_width_m");
+  h.height_m = r.positive("hopper.height_m");
+  h.orifice_m = r.positive("hopper.orifice_m");
+  h.throat_length_m = r.positive("hopper.throat_length_m");
+  if (h.orifice_m >= h.top_width_m)
+    throw InputError("hopper.orifice_m", "orifice (" + Reader::format(h.orifice_m) +
+                                             " m) must be narrower than hopper.top_width_m (" +
+                                             Reader::format(h.top_width_m) + " m)");
+  const double cone_height = 0.5 * (h.top_width_m - h.orifice_m) /
+                             std::tan(0.5 * h.included_angle_deg * 3.14159265358979323846 / 180.0);
+  if (h.height_m <= cone_height)
+    throw InputError("hopper.height_m", "must exceed the converging section's height " +
+                                            Reader::format(cone_height) + " m");
+
+  c.fill.batch_fraction = r.in_range("fill.batch_fraction", 1e-4, 1.0);
+  c.fill.settle_speed_factor = r.positive("fill.settle_speed_factor");
+  c.fill.max_time_s = r.positive_or_auto("fill.max_time_s");
+
+  c.gravity_G = r.positive("gravity_G");
+  if (c.gravity_G > 100) throw InputError("gravity_G", "must be <= 100 G");
+  c.dt_s = r.positive_or_auto("dt_s");
+  c.force_dt = r.boolean("force_dt");
+  c.max_time_s = r.positive_or_auto("max_time_s");
+  c.seed = static_cast<std::uint64_t>(r.integer("seed", 0, std::numeric_limits<long long>::max()));
+
+  if (c.dt_s > 0 && !c.force_dt) {
+    const double bound = engine::stable_time_step(c);
+    if (c.dt_s > bound)
+      throw InputError("dt_s", Reader::format(c.dt_s) + " s exceeds the stable bound " + Reader::format(bound) +
+                                   " s (physics.md §3); set force_dt=true to run anyway");
+  }
+  return c;
+}
+
+std::string canonical_dump(const json& value) { return value.dump(); }
+
+json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot open file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  try {
+    return json::parse(buffer.str());
+  } catch (const json::parse_error& e) {
+    const std::string what = e.what();
+    throw InputError(path, "invalid JSON (" + what.substr(what.find(']') + 2) + ")");
+  }
+}
+
+}  // namespace clogmap::config

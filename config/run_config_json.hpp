@@ -1,0 +1,57 @@
+// Run config as JSON: built-in defaults, presets, --set overrides, validation into the typed
+// engine::RunConfig, and the result JSON. Every error names the dotted path of its key.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/config.hpp"
+#include "engine/result.hpp"
+
+namespace clogmap::config {
+
+using nlohmann::json;
+
+// Bad input: what() is "<dotted.path>: <reason>", one line. CLIs map it to exit status 2.
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::string path, const std::string& reason)
+      : std::runtime_error((path.empty() ? std::string("(root)") : path) + ": " + reason),
+        path_(std::move(path)) {}
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+// The full config tree with every key at its built-in default (the `fast` preset).
+json default_run_json();
+
+// Resolution order (issue 2): built-in defaults, then the preset (taken from `user` or from a
+// `--set preset=...`), then the keys of `user`, then each `sets` entry ("a.b.c=value") in
+// order. Unknown keys and wrong types throw InputError. The result is complete and canonical.
+json resolve_run_json(const json& user, const std::vector<std::string>& sets = {});
+
+// Overlay `overrides` onto `base` key by key (objects merge, everything else replaces);
+// unknown keys or wrong types throw InputError with `path_prefix` + the key's path.
+void merge_checked(json& base, const json& overrides, const std::string& path_prefix = "");
+
+// Apply one "a.b.c=value" override; value is parsed as JSON, else taken as a string.
+void apply_set(json& tree, const std::string& assignment);
+
+// Validate ranges and build the typed config. Throws InputError naming the key.
+engine::RunConfig to_run_config(const json& resolved);
+
+// Canonical text of a JSON value: sorted keys, shortest round-trip doubles, no spaces.
+std::string canonical_dump(const json& value);
+
+// The result JSON of `clogmap run` (keys of issue 2), with the resolved config embedded.
+json result_to_json(const engine::RunResult& result, const json& resolved_config);
+
+// Read a JSON file; a missing file or a syntax error throws InputError naming the file.
+json read_json_file(const std::string& path);
+
+}  // namespace clogmap::config

@@ -1,0 +1,301 @@
+#include "engine/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace clogmap::engine {
+
+void Particles::reserve(std::size_t n) {
+  for (auto* v : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &radius, &mass, &inv_mass, &inv_inertia}) v->reserve(n);
+  id.reserve(n);
+}
+
+Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), wall_active_(setup_.walls.size(), true) {
+  const std::size_t n = setup_.capacity;
+  p_.reserve(n);
+  removed_.reserve(n);
+  // ~3 neighbours per disk in a dense 2D packing, plus the skin's: reserve generously.
+  for (auto* v : {&pair_i_, &pair_j_, &old_i_, &old_j_}) v->reserve(8 * n);
+  pair_const_.reserve(8 * n);
+  pair_history_.reserve(8 * n);
+  old_history_.reserve(8 * n);
+  found_.reserve(8 * n);
+  for (auto* v : {&wall_i_, &wall_w_}) v->reserve(n);
+  wall_const_.reserve(n);
+  wall_history_.reserve(n);
+  remap_.reserve(n);
+}
+
+void Simulation::add_particle(double x, double y, double radius, double vx, double vy, double omega) {
+  const double mass = sphere_mass(radius, setup_.material.density_kg_m3);
+  p_.x.push_back(x);
+  p_.y.push_back(y);
+  p_.vx.push_back(vx);
+  p_.vy.push_back(vy);
+  p_.omega.push_back(omega);
+  p_.fx.push_back(0);
+  p_.fy.push_back(0);
+  p_.torque.push_back(0);
+  p_.radius.push_back(radius);
+  p_.mass.push_back(mass);
+  p_.inv_mass.push_back(1.0 / mass);
+  p_.inv_inertia.push_back(1.0 / (0.4 * mass * radius * radius));  // sphere: I = 2/5 m R^2
+  p_.id.push_back(next_id_++);
+  removed_.push_back(0);
+  needs_rebuild_ = true;
+  forces_valid_ = false;
+}
+
+void Simulation::remove_particle(std::size_t index) {
+  removed_[index] = 1;
+  needs_rebuild_ = true;
+}
+
+void Simulation::set_wall_active(std::size_t wall, bool active) {
+  wall_active_[wall] = active;
+  needs_rebuild_ = true;
+  forces_valid_ = false;
+}
+
+void Simulation::flag_instability(const char* what, std::size_t particle, double value) {
+  if (!instability_.empty()) return;
+  std::ostringstream out;
+  out << what << " at step " << steps_ << " (t = " << time_ << " s), particle id "
+      << (particle < p_.id.size() ? p_.id[particle] : 0) << ", value " << value;
+  instability_ = out.str();
+}
+
+void Simulation::rebuild() {
+  ++rebuilds_;
+  const std::size_t n_old = p_.size();
+  for (std::size_t i = 0; i < n_old; ++i)
+    if (!std::isfinite(p_.x[i]) || !std::isfinite(p_.y[i]) || !std::isfinite(p_.vx[i]) || !std::isfinite(p_.vy[i])) {
+      flag_instability("non-finite state", i, p_.x[i]);
+      return;
+    }
+
+  // Compact away removed disks; remap_ takes old indices to new ones (-1: gone). Monotone, so
+  // sorted pair lists stay sorted after remapping.
+  const bool any_removed = std::find(removed_.begin(), removed_.end(), 1) != removed_.end();
+  if (any_removed) {
+    remap_.assign(n_old, -1);
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < n_old; ++i) {
+      if (removed_[i]) continue;
+      remap_[i] = static_cast<std::int64_t>(n);
+      if (n != i) {
+        for (auto* v : {&p_.x, &p_.y, &p_.vx, &p_.vy, &p_.omega, &p_.fx, &p_.fy, &p_.torque, &p_.radius, &p_.mass,
+                        &p_.inv_mass, &p_.inv_inertia})
+          (*v)[n] = (*v)[i];
+        p_.id[n] = p_.id[i];
+      }
+      ++n;
+    }
+    for (auto* v : {&p_.x, &p_.y, &p_.vx, &p_.vy, &p_.omega, &p_.fx, &p_.fy, &p_.torque, &p_.radius, &p_.mass,
+                    &p_.inv_mass, &p_.inv_inertia})
+      v->resize(n);
+    p_.id.resize(n);
+    removed_.assign(n, 0);
+  }
+  auto remap = [&](std::uint32_t i) -> std::int64_t { return any_removed ? remap_[i] : static_cast<std::int64_t>(i); };
+  const std::size_t n = p_.size();
+  const DerivedMaterial& mat = setup_.material;
+
+  // --- particle pairs ---
+  old_i_.clear();
+  old_j_.clear();
+  old_history_.clear();
+  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+    if (pair_history_[k] == 0.0) continue;  // nothing to carry
+    const std::int64_t i = remap(pair_i_[k]), j = remap(pair_j_[k]);
+    if (i < 0 || j < 0) continue;
+    old_i_.push_back(static_cast<std::uint32_t>(i));
+    old_j_.push_back(static_cast<std::uint32_t>(j));
+    old_history_.push_back(pair_history_[k]);
+  }
+  finder_.find_pairs(p_.x.data(), p_.y.data(), p_.radius.data(), n, setup_.skin_m, setup_.cell_size_m, found_);
+  pair_i_.clear();
+  pair_j_.clear();
+  pair_const_.clear();
+  pair_history_.clear();
+  std::size_t cursor = 0;
+  for (const PairIndex& pair : found_) {
+    while (cursor < old_i_.size() && (old_i_[cursor] < pair.i || (old_i_[cursor] == pair.i && old_j_[cursor] < pair.j)))
+      ++cursor;
+    const bool carried = cursor < old_i_.size() && old_i_[cursor] == pair.i && old_j_[cursor] == pair.j;
+    const double ri = p_.radius[pair.i], rj = p_.radius[pair.j];
+    const double r_eff = ri * rj / (ri + rj);
+    const double m_eff = p_.mass[pair.i] * p_.mass[pair.j] / (p_.mass[pair.i] + p_.mass[pair.j]);
+    pair_i_.push_back(pair.i);
+    pair_j_.push_back(pair.j);
+    pair_const_.push_back({r_eff, 2.0 * std::numbers::pi * mat.cohesion_N_per_m * r_eff, damping_coefficient(mat, m_eff)});
+    pair_history_.push_back(carried ? old_history_[cursor] : 0.0);
+  }
+
+  // --- particle-wall contacts ---
+  old_i_.clear();
+  old_j_.clear();
+  old_history_.clear();
+  for (std::size_t k = 0; k < wall_i_.size(); ++k) {
+    if (wall_history_[k] == 0.0) continue;
+    const std::int64_t i = remap(wall_i_[k]);
+    if (i < 0) continue;
+    old_i_.push_back(static_cast<std::uint32_t>(i));
+    old_j_.push_back(wall_w_[k]);
+    old_history_.push_back(wall_history_[k]);
+  }
+  wall_i_.clear();
+  wall_w_.clear();
+  wall_const_.clear();
+  wall_history_.clear();
+  cursor = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t w = 0; w < setup_.walls.size(); ++w) {
+      if (!wall_active_[w]) continue;
+      const WallProximity prox = wall_proximity(setup_.walls[w], p_.x[i], p_.y[i]);
+      if (prox.distance_m >= p_.radius[i] + setup_.skin_m) continue;
+      while (cursor < old_i_.size() && (old_i_[cursor] < i || (old_i_[cursor] == i && old_j_[cursor] < w))) ++cursor;
+      const bool carried = cursor < old_i_.size() && old_i_[cursor] == i && old_j_[cursor] == w;
+      const double r = p_.radius[i];
+      wall_i_.push_back(i);
+      wall_w_.push_back(w);
+      wall_const_.push_back({r, 2.0 * std::numbers::pi * mat.wall_cohesion_N_per_m * r, damping_coefficient(mat, p_.mass[i])});
+      wall_history_.push_back(carried ? old_history_[cursor] : 0.0);
+    }
+  }
+  drift_since_rebuild_m_ = 0;
+  needs_rebuild_ = false;
+}
+
+void Simulation::pair_forces() {
+  const ContactLaw law = setup_.material.law;
+  const double dt = setup_.dt_s;
+  const double* __restrict x = p_.x.data();
+  const double* __restrict y = p_.y.data();
+  const double* __restrict vx = p_.vx.data();
+  const double* __restrict vy = p_.vy.data();
+  const double* __restrict w = p_.omega.data();
+  const double* __restrict r = p_.radius.data();
+  double* __restrict fx = p_.fx.data();
+  double* __restrict fy = p_.fy.data();
+  double* __restrict tq = p_.torque.data();
+  double worst_ratio = 0;
+  std::size_t worst = 0;
+  const std::size_t count = pair_i_.size();
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t i = pair_i_[k], j = pair_j_[k];
+    const double dx = x[i] - x[j], dy = y[i] - y[j];
+    const double dist_sq = dx * dx + dy * dy;
+    const double radius_sum = r[i] + r[j];
+    if (dist_sq >= radius_sum * radius_sum) {
+      pair_history_[k] = 0.0;  // contact open: the spring is forgotten
+      continue;
+    }
+    const double dist = std::sqrt(dist_sq);
+    const double overlap = radius_sum - dist;
+    const double inv = 1.0 / dist;
+    const double nx = dx * inv, ny = dy * inv;  // from j to i
+    const double tx = -ny, ty = nx;
+    const double arm_i = r[i] - 0.5 * overlap, arm_j = r[j] - 0.5 * overlap;
+    const double rvx = vx[i] - vx[j], rvy = vy[i] - vy[j];
+    const ContactInput in{overlap, rvx * nx + rvy * ny, rvx * tx + rvy * ty - (w[i] * arm_i + w[j] * arm_j)};
+    const ContactForce f = contact_force(law, pair_const_[k], in, pair_history_[k], dt);
+    const double ffx = f.normal_N * nx + f.tangential_N * tx;
+    const double ffy = f.normal_N * ny + f.tangential_N * ty;
+    fx[i] += ffx;
+    fy[i] += ffy;
+    fx[j] -= ffx;
+    fy[j] -= ffy;
+    tq[i] -= arm_i * f.tangential_N;
+    tq[j] -= arm_j * f.tangential_N;
+    const double ratio = overlap / pair_const_[k].effective_radius_m;
+    if (ratio > worst_ratio) {
+      worst_ratio = ratio;
+      worst = i;
+    }
+  }
+  if (worst_ratio > 0.05) flag_instability("overlap above 5% of R_eff", worst, worst_ratio);
+}
+
+void Simulation::wall_forces() {
+  const ContactLaw law = setup_.material.law;
+  const double dt = setup_.dt_s;
+  for (std::size_t k = 0; k < wall_i_.size(); ++k) {
+    const std::uint32_t i = wall_i_[k];
+    const WallProximity prox = wall_proximity(setup_.walls[wall_w_[k]], p_.x[i], p_.y[i]);
+    const double ri = p_.radius[i];
+    if (!prox.valid || prox.distance_m >= ri) {
+      wall_history_[k] = 0.0;
+      continue;
+    }
+    const double overlap = ri - prox.distance_m;
+    const double tx = -prox.ny, ty = prox.nx;
+    const double arm = ri - 0.5 * overlap;
+    const ContactInput in{overlap, p_.vx[i] * prox.nx + p_.vy[i] * prox.ny,
+                          p_.vx[i] * tx + p_.vy[i] * ty - p_.omega[i] * arm};
+    const ContactForce f = contact_force(law, wall_const_[k], in, wall_history_[k], dt);
+    p_.fx[i] += f.normal_N * prox.nx + f.tangential_N * tx;
+    p_.fy[i] += f.normal_N * prox.ny + f.tangential_N * ty;
+    p_.torque[i] -= arm * f.tangential_N;
+    if (overlap > 0.05 * ri) flag_instability("wall overlap above 5% of R", i, overlap / ri);
+  }
+}
+
+void Simulation::compute_forces() {
+  if (needs_rebuild_) rebuild();
+  std::fill(p_.fx.begin(), p_.fx.end(), 0.0);
+  std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
+  std::fill(p_.torque.begin(), p_.torque.end(), 0.0);
+  pair_forces();
+  wall_forces();
+  forces_valid_ = true;
+}
+
+void Simulation::step() {
+  if (!forces_valid_) compute_forces();
+  const std::size_t n = p_.size();
+  const double dt = setup_.dt_s, half = 0.5 * dt, g = setup_.gravity_m_per_s2;
+  double* __restrict x = p_.x.data();
+  double* __restrict y = p_.y.data();
+  double* __restrict vx = p_.vx.data();
+  double* __restrict vy = p_.vy.data();
+  double* __restrict w = p_.omega.data();
+  const double* __restrict fx = p_.fx.data();
+  const double* __restrict fy = p_.fy.data();
+  const double* __restrict tq = p_.torque.data();
+  const double* __restrict im = p_.inv_mass.data();
+  const double* __restrict ii = p_.inv_inertia.data();
+  double vmax_sq = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    vx[i] += half * fx[i] * im[i];
+    vy[i] += half * (fy[i] * im[i] - g);
+    w[i] += half * tq[i] * ii[i];
+    x[i] += dt * vx[i];
+    y[i] += dt * vy[i];
+    vmax_sq = std::max(vmax_sq, vx[i] * vx[i] + vy[i] * vy[i]);
+  }
+  time_ += dt;
+  drift_since_rebuild_m_ += std::sqrt(vmax_sq) * dt;
+  if (!(2.0 * drift_since_rebuild_m_ < setup_.skin_m)) needs_rebuild_ = true;  // also catches NaN
+  compute_forces();
+  const std::size_t m = p_.size();  // a rebuild may have removed disks
+  vx = p_.vx.data();
+  vy = p_.vy.data();
+  w = p_.omega.data();
+  fx = p_.fx.data();
+  fy = p_.fy.data();
+  tq = p_.torque.data();
+  im = p_.inv_mass.data();
+  ii = p_.inv_inertia.data();
+  for (std::size_t i = 0; i < m; ++i) {
+    vx[i] += half * fx[i] * im[i];
+    vy[i] += half * (fy[i] * im[i] - g);
+    w[i] += half * tq[i] * ii[i];
+  }
+  ++steps_;
+  particle_steps_ += m;
+}
+
+}  // namespace clogmap::engine

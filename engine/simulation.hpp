@@ -1,0 +1,111 @@
+// The state of one simulation and its time step: disks in structure-of-arrays form, a Verlet
+// pair list with tangential history, particle-wall contacts, velocity Verlet with rotation
+// (as LAMMPS fix nve/sphere, 2D). Knows no hopper protocol: fill and run drive it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/contact.hpp"
+#include "engine/material.hpp"
+#include "engine/neighbors.hpp"
+#include "engine/walls.hpp"
+
+namespace clogmap::engine {
+
+struct Particles {
+  std::vector<double> x, y, vx, vy, omega;   // [m], [m/s], [rad/s]
+  std::vector<double> fx, fy, torque;        // [N], [N m]
+  std::vector<double> radius, mass, inv_mass, inv_inertia;
+  std::vector<std::uint32_t> id;             // insertion order, stable across removals
+  std::size_t size() const { return x.size(); }
+  void reserve(std::size_t n);
+};
+
+struct SimulationSetup {
+  DerivedMaterial material;
+  double dt_s;
+  double gravity_m_per_s2;  // along -y
+  std::vector<Segment> walls;
+  double skin_m;       // Verlet skin
+  double cell_size_m;  // broad-phase cell, ~ mean diameter + skin
+  std::size_t capacity = 0;  // particles expected, to reserve every buffer up front
+};
+
+class Simulation {
+ public:
+  explicit Simulation(SimulationSetup setup);
+
+  void add_particle(double x, double y, double radius, double vx = 0, double vy = 0, double omega = 0);
+  // Marks a particle to leave at the next list rebuild (forced before the next step).
+  void remove_particle(std::size_t index);
+  void set_wall_active(std::size_t wall, bool active);
+
+  void step();
+
+  const Particles& particles() const { return p_; }
+  Particles& particles_mutable() { return p_; }
+  const std::vector<Segment>& walls() const { return setup_.walls; }
+  double dt() const { return setup_.dt_s; }
+  double time() const { return time_; }
+  std::int64_t steps() const { return steps_; }
+  std::uint64_t particle_steps() const { return particle_steps_; }
+  int rebuilds() const { return rebuilds_; }
+  // First instability seen (NaN or overlap > 5% R_eff), empty if none.
+  const std::string& instability() const { return instability_; }
+  bool unstable() const { return !instability_.empty(); }
+
+  // Pair contacts currently touching: (i, j, effective radius), for observers.
+  template <typename F>
+  void for_each_touching_pair(F&& f) const {
+    for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+      const std::uint32_t i = pair_i_[k], j = pair_j_[k];
+      const double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j], rs = p_.radius[i] + p_.radius[j];
+      if (dx * dx + dy * dy < rs * rs) f(i, j, pair_const_[k].effective_radius_m);
+    }
+  }
+  std::size_t pair_count() const { return pair_i_.size(); }
+  std::size_t wall_contact_count() const { return wall_i_.size(); }
+
+  // Forces for the current state without moving anything (first step, tests).
+  void compute_forces();
+
+ private:
+  void rebuild();
+  void pair_forces();
+  void wall_forces();
+  void flag_instability(const char* what, std::size_t particle, double value);
+
+  SimulationSetup setup_;
+  std::vector<bool> wall_active_;
+  Particles p_;
+  std::vector<std::uint8_t> removed_;
+  std::uint32_t next_id_ = 0;
+  bool needs_rebuild_ = true;
+  bool forces_valid_ = false;
+  double drift_since_rebuild_m_ = 0;  // bound on any particle's displacement since the rebuild
+
+  NeighborFinder finder_;
+  std::vector<PairIndex> found_;
+  // Pair list (sorted by i, j) with per-pair constants and tangential springs.
+  std::vector<std::uint32_t> pair_i_, pair_j_;
+  std::vector<PairConstants> pair_const_;
+  std::vector<double> pair_history_;
+  // Particle-wall contacts (sorted by particle, wall).
+  std::vector<std::uint32_t> wall_i_, wall_w_;
+  std::vector<PairConstants> wall_const_;
+  std::vector<double> wall_history_;
+  // Scratch of the previous lists for carrying history across a rebuild.
+  std::vector<std::uint32_t> old_i_, old_j_;
+  std::vector<double> old_history_;
+  std::vector<std::int64_t> remap_;
+
+  double time_ = 0;
+  std::int64_t steps_ = 0;
+  std::uint64_t particle_steps_ = 0;
+  int rebuilds_ = 0;
+  std::string instability_;
+};
+
+}  // namespace clogmap::engine
