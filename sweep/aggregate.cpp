@@ -1,0 +1,212 @@
+#include "sweep/aggregate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace clogmap::sweep {
+namespace {
+
+std::optional<double> number_at(const json& object, const char* key) {
+  if (!object.is_object()) return std::nullopt;
+  const auto it = object.find(key);
+  if (it == object.end() || !it->is_number()) return std::nullopt;
+  return it->get<double>();
+}
+
+std::uint64_t count_at(const json& object, const char* key) {
+  if (!object.is_object()) return 0;
+  const auto it = object.find(key);
+  return it != object.end() && it->is_number_unsigned() ? it->get<std::uint64_t>() : 0;
+}
+
+// Adds one run's Bond-number distribution ({"samples", "histogram": {"counts": [...],
+// "zero", "below", "above"}}).
+void pool(PooledHistogram& into, const json& bond) {
+  if (!bond.is_object() || !bond.contains("histogram") || !bond["histogram"].is_object()) return;
+  const json& histogram = bond["histogram"];
+  const auto counts = histogram.find("counts");
+  if (counts != histogram.end() && counts->is_array())
+    for (std::size_t b = 0; b < into.counts.size() && b < counts->size(); ++b)
+      if ((*counts)[b].is_number_unsigned()) into.counts[b] += (*counts)[b].get<std::uint64_t>();
+  into.zero += count_at(histogram, "zero");
+  into.below += count_at(histogram, "below");
+  into.above += count_at(histogram, "above");
+  into.samples += count_at(bond, "samples");
+}
+
+const json& bond_of(const json& result, const char* when) {
+  static const json kNull;
+  if (!result.contains("bond_number") || !result["bond_number"].contains(when)) return kNull;
+  return result["bond_number"][when];
+}
+
+}  // namespace
+
+Interval wilson_interval(std::size_t k, std::size_t n, double z) {
+  const double nn = static_cast<double>(n);
+  const double p = static_cast<double>(k) / nn;
+  const double z2 = z * z;
+  const double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
+  const double half = z * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn)) / (1 + z2 / nn);
+  // Clamp the rounding at the ends: k = 0 gives lo = 0 exactly, k = n gives hi = 1.
+  return {k == 0 ? 0.0 : std::max(0.0, centre - half), k == n ? 1.0 : std::min(1.0, centre + half)};
+}
+
+Stat summarize(const std::vector<double>& values) {
+  Stat s;
+  s.n = values.size();
+  if (values.empty()) return s;
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  const double mean = sum / static_cast<double>(values.size());
+  s.mean = mean;
+  if (values.size() >= 2) {
+    double squares = 0.0;
+    for (double v : values) squares += (v - mean) * (v - mean);
+    s.std = std::sqrt(squares / static_cast<double>(values.size() - 1));
+  }
+  return s;
+}
+
+BoundaryFit fit_boundary(const std::vector<double>& g_values, const std::vector<double>& phi_values,
+                         const std::vector<std::vector<std::optional<double>>>& p) {
+  BoundaryFit fit;
+  for (std::size_t gi = 0; gi < g_values.size(); ++gi) {
+    std::optional<std::size_t> previous;  // last phi > 0 with a defined probability
+    for (std::size_t fi = 0; fi < phi_values.size(); ++fi) {
+      if (!(phi_values[fi] > 0) || !p[gi][fi]) continue;
+      if (previous && *p[gi][*previous] < 0.5 && *p[gi][fi] >= 0.5) {
+        const double l1 = std::log10(phi_values[*previous]), l2 = std::log10(phi_values[fi]);
+        const double p1 = *p[gi][*previous], p2 = *p[gi][fi];
+        fit.g.push_back(g_values[gi]);
+        fit.phi_c.push_back(std::pow(10.0, l1 + (0.5 - p1) * (l2 - l1) / (p2 - p1)));
+        break;
+      }
+      previous = fi;
+    }
+  }
+  const std::size_t n = fit.g.size();
+  if (n < 2) return fit;
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mx += std::log10(fit.g[i]);
+    my += std::log10(fit.phi_c[i]);
+  }
+  mx /= static_cast<double>(n);
+  my /= static_cast<double>(n);
+  double sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = std::log10(fit.g[i]) - mx;
+    sxx += dx * dx;
+    sxy += dx * (std::log10(fit.phi_c[i]) - my);
+  }
+  if (!(sxx > 0)) return fit;  // all crossings at one gravity: no slope
+  const double slope = sxy / sxx;
+  fit.slope = slope;
+  fit.intercept = my - slope * mx;
+  if (n >= 3) {
+    double residuals = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = std::log10(fit.phi_c[i]) - (*fit.intercept + slope * std::log10(fit.g[i]));
+      residuals += r * r;
+    }
+    fit.slope_stderr = std::sqrt(residuals / static_cast<double>(n - 2) / sxx);
+  }
+  return fit;
+}
+
+Aggregate aggregate(const SweepSpec& spec, const TaskSet& tasks, const std::vector<json>& records) {
+  Aggregate out;
+  out.points.resize(tasks.points.size());
+  std::vector<std::array<std::vector<double>, kObservables.size()>> values(tasks.points.size());
+  std::vector<std::array<std::vector<double>, engine::ThroatProfile::kBins>> profile(tasks.points.size());
+  bool have_x = false;
+
+  for (const Task& task : tasks.tasks) {  // task order: the same sums whatever the history
+    const json& record = records[task.index];
+    if (record.is_null()) continue;
+    PointSummary& point = out.points[task.point];
+    ++point.recorded;
+    const std::string status = record.value("status", std::string("failed"));
+    if (status == "drained") ++point.drained;
+    else if (status == "clogged") ++point.clogged;
+    else if (status == "timeout") ++point.timeout;
+    else if (status == "unstable") ++point.unstable;
+    else ++point.failed;
+    if (status != "drained" && status != "clogged" && status != "timeout") continue;
+    const json& result = record["result"];
+    for (std::size_t o = 0; o < kObservables.size(); ++o)
+      if (const auto v = number_at(result, kObservables[o].key)) values[task.point][o].push_back(*v);
+    if (result.contains("throat_profile")) {
+      const json& tp = result["throat_profile"];
+      for (std::size_t b = 0; b < engine::ThroatProfile::kBins; ++b) {
+        if (tp.contains("v_m_per_s") && b < tp["v_m_per_s"].size() && tp["v_m_per_s"][b].is_number())
+          profile[task.point][b].push_back(tp["v_m_per_s"][b].get<double>());
+        if (!have_x && tp.contains("x_m") && b < tp["x_m"].size() && tp["x_m"][b].is_number())
+          out.throat_x_m[b] = tp["x_m"][b].get<double>();
+      }
+      have_x = have_x || tp.contains("x_m");
+    }
+    pool(point.bond_at_plug_removal, bond_of(result, "at_plug_removal"));
+    pool(point.bond_during_flow, bond_of(result, "during_flow"));
+  }
+
+  for (std::size_t p = 0; p < out.points.size(); ++p) {
+    PointSummary& point = out.points[p];
+    const std::size_t n = point.drained + point.clogged + point.timeout;
+    if (n > 0) {
+      point.clog_probability = static_cast<double>(point.clogged) / static_cast<double>(n);
+      const Interval ci = wilson_interval(point.clogged, n);
+      point.clog_probability_lo = ci.lo;
+      point.clog_probability_hi = ci.hi;
+    }
+    for (std::size_t o = 0; o < kObservables.size(); ++o) point.observables[o] = summarize(values[p][o]);
+    for (std::size_t b = 0; b < engine::ThroatProfile::kBins; ++b) point.throat_v[b] = summarize(profile[p][b]);
+  }
+
+  for (std::size_t a = 0; a < spec.grid.size(); ++a) {
+    if (spec.grid[a].path == kGravityAxis) out.gravity_axis = a;
+    if (spec.grid[a].path == kCohesionAxis) out.cohesion_axis = a;
+  }
+  if (!out.gravity_axis || !out.cohesion_axis) return out;
+  const std::size_t ga = *out.gravity_axis, fa = *out.cohesion_axis;
+  const Axis& g_axis = spec.grid[ga];
+  const Axis& phi_axis = spec.grid[fa];
+  // Cohesion in ascending order for the crossing search (the spec may list it any way).
+  std::vector<std::size_t> phi_order(phi_axis.values.size());
+  for (std::size_t i = 0; i < phi_order.size(); ++i) phi_order[i] = i;
+  std::stable_sort(phi_order.begin(), phi_order.end(), [&](std::size_t x, std::size_t y) {
+    return phi_axis.values[x].get<double>() < phi_axis.values[y].get<double>();
+  });
+  std::vector<double> g_values, phi_values;
+  for (const json& v : g_axis.values) g_values.push_back(v.get<double>());
+  for (std::size_t i : phi_order) phi_values.push_back(phi_axis.values[i].get<double>());
+
+  std::map<std::vector<std::size_t>, std::size_t> slice_of;  // other-axis indices -> slice
+  for (std::size_t p = 0; p < tasks.points.size(); ++p) {
+    std::vector<std::size_t> key;
+    std::string label;
+    for (std::size_t a = 0; a < spec.grid.size(); ++a) {
+      if (a == ga || a == fa) continue;
+      key.push_back(tasks.points[p].axis_index[a]);
+      label += (label.empty() ? "" : ", ") + spec.grid[a].path + "=" +
+               value_text(spec.grid[a].values[tasks.points[p].axis_index[a]]);
+    }
+    const auto [it, fresh] = slice_of.emplace(key, out.slices.size());
+    if (fresh) out.slices.push_back({{}, label, {}});
+    out.slices[it->second].points.push_back(p);
+  }
+  for (Slice& slice : out.slices) {
+    std::vector<std::vector<std::optional<double>>> p(g_values.size(), std::vector<std::optional<double>>(phi_values.size()));
+    for (std::size_t point : slice.points) {
+      const auto& idx = tasks.points[point].axis_index;
+      const std::size_t rank = static_cast<std::size_t>(std::find(phi_order.begin(), phi_order.end(), idx[fa]) - phi_order.begin());
+      p[idx[ga]][rank] = out.points[point].clog_probability;
+    }
+    slice.fit = fit_boundary(g_values, phi_values, p);
+  }
+  return out;
+}
+
+}  // namespace clogmap::sweep

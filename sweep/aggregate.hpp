@@ -1,0 +1,95 @@
+// Repetition statistics per grid point, computed only from journal records in task order (so
+// thread count and resume history cannot change a bit), and the fitted flow/clog boundary.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/result.hpp"
+#include "sweep/spec.hpp"
+#include "sweep/tasks.hpp"
+
+namespace clogmap::sweep {
+
+inline constexpr double kWilsonZ95 = 1.959963984540054;  // two-sided 95% normal quantile
+
+struct Interval {
+  double lo = 0.0, hi = 0.0;
+};
+// Wilson score interval for k successes in n > 0 trials.
+Interval wilson_interval(std::size_t k, std::size_t n, double z = kWilsonZ95);
+
+struct Stat {
+  std::size_t n = 0;            // runs with a value
+  std::optional<double> mean;
+  std::optional<double> std;    // sample standard deviation (n - 1), needs n >= 2
+};
+Stat summarize(const std::vector<double>& values);
+
+// Per-run scalar observables averaged over repetitions: result JSON key and unit.
+struct Observable {
+  const char* key;
+  const char* units;
+};
+inline constexpr std::array<Observable, 8> kObservables{{
+    {"discharged_fraction", "1"},
+    {"flow_rate_per_s", "1/s"},
+    {"flow_rate_kg_per_s", "kg/s"},
+    {"clog_time_s", "s"},
+    {"avalanche_size", "1"},
+    {"restarts", "1"},
+    {"mean_speed_m_per_s", "m/s"},
+    {"packing_fraction", "1"},
+}};
+
+struct PooledHistogram {
+  std::array<std::uint64_t, engine::BondHistogram::kBins> counts{};
+  std::uint64_t zero = 0, below = 0, above = 0, samples = 0;
+};
+
+struct PointSummary {
+  std::size_t recorded = 0;  // repetitions in the journal
+  std::size_t drained = 0, clogged = 0, timeout = 0, unstable = 0, failed = 0;
+  // clogged / (drained + clogged + timeout): unstable and failed runs say nothing about clogging.
+  std::optional<double> clog_probability, clog_probability_lo, clog_probability_hi;
+  std::array<Stat, kObservables.size()> observables;  // over drained, clogged and timeout runs
+  std::array<Stat, engine::ThroatProfile::kBins> throat_v;  // per-bin mean -v_y [m/s]
+  PooledHistogram bond_at_plug_removal, bond_during_flow;
+};
+
+// log10 phi_c = intercept + slope log10 g, through the P_clog = 0.5 crossings.
+struct BoundaryFit {
+  std::vector<double> g;        // gravity of each crossing [G]
+  std::vector<double> phi_c;    // interpolated critical cohesion [N/m]
+  std::optional<double> intercept, slope, slope_stderr;  // stderr needs >= 3 crossings
+};
+
+// p[gi][fi]: clog probability at gravity g_values[gi] and cohesion phi_values[fi] (ascending
+// phi). For each g the first rise through 0.5 with increasing phi is interpolated linearly in
+// log10 phi; phi <= 0 cannot sit on a log axis and is skipped. Fewer than 2 crossings: no fit.
+BoundaryFit fit_boundary(const std::vector<double>& g_values, const std::vector<double>& phi_values,
+                         const std::vector<std::vector<std::optional<double>>>& p);
+
+struct Slice {                        // one boundary per combination of the other axes
+  std::vector<std::size_t> points;    // grid points in the slice
+  std::string label;                  // "material.friction=0.5" or "" when there are no others
+  BoundaryFit fit;
+};
+
+struct Aggregate {
+  std::vector<PointSummary> points;
+  std::array<double, engine::ThroatProfile::kBins> throat_x_m{};  // bin centres, first run's
+  std::optional<std::size_t> gravity_axis, cohesion_axis;  // index into spec.grid
+  std::vector<Slice> slices;          // empty unless both axes exist
+};
+
+inline constexpr const char* kGravityAxis = "gravity_G";
+inline constexpr const char* kCohesionAxis = "material.cohesion_N_per_m";
+
+// records[i] is task i's journal record, or null if it has none yet.
+Aggregate aggregate(const SweepSpec& spec, const TaskSet& tasks, const std::vector<json>& records);
+
+}  // namespace clogmap::sweep

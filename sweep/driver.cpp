@@ -1,0 +1,150 @@
+#include "sweep/driver.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <unordered_map>
+
+#include "config/run_config_json.hpp"
+#include "sweep/aggregate.hpp"
+#include "sweep/hash.hpp"
+#include "sweep/output.hpp"
+
+namespace clogmap::sweep {
+namespace {
+
+namespace fs = std::filesystem;
+using config::InputError;
+
+// Everything a sweep writes into DIR; --restart removes exactly these, nothing else.
+const char* const kOwnedFiles[] = {kSpecFile, kJournalFile, "results.h5", "phase_diagram.csv", "phase_diagram.svg"};
+
+std::string spec_file_text(const SweepSpec& spec) {
+  json saved = spec.canonical;
+  saved["spec_hash"] = spec.hash;
+  return saved.dump(2) + "\n";
+}
+
+bool is_failure(const json& record) {
+  const std::string status = record.value("status", std::string("failed"));
+  return status == "failed" || status == "unstable";
+}
+
+}  // namespace
+
+void check_directory(const SweepSpec& spec, const fs::path& dir, bool restart, bool resume) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) {
+    if (resume) throw InputError("--out", "no sweep to resume in " + dir.string());
+    return;
+  }
+  if (!fs::is_directory(dir, ec)) throw InputError("--out", dir.string() + " exists and is not a directory");
+  if (restart) return;
+  const fs::path spec_path = dir / kSpecFile;
+  if (!fs::exists(spec_path, ec)) {
+    if (fs::exists(dir / kJournalFile, ec))
+      throw InputError("--out", dir.string() + " has a journal but no spec.json; use --restart to discard it");
+    if (resume) throw InputError("--out", "no sweep to resume in " + dir.string());
+    return;
+  }
+  SweepSpec existing;
+  try {
+    existing = load_spec(spec_path.string());
+  } catch (const InputError& e) {
+    throw InputError("--out", spec_path.string() + " is not a valid spec (" + e.what() + "); use --restart to discard it");
+  }
+  if (existing.hash != spec.hash)
+    throw InputError("--out", dir.string() + " holds a different sweep (spec hash " + existing.hash + ", this spec " +
+                                  spec.hash + "); use --restart to discard its results, or another --out");
+}
+
+std::vector<json> records_by_task(const TaskSet& tasks, const std::vector<json>& journal_records) {
+  std::unordered_map<std::uint64_t, std::size_t> index_of;
+  for (const Task& t : tasks.tasks) index_of.emplace(t.id, t.index);
+  std::vector<json> by_task(tasks.tasks.size());
+  for (const json& record : journal_records) {
+    std::uint64_t id = 0;
+    if (!record.contains("id") || !record["id"].is_string() || !parse_hex64(record["id"].get<std::string>(), id)) continue;
+    const auto it = index_of.find(id);
+    if (it != index_of.end() && by_task[it->second].is_null()) by_task[it->second] = record;
+  }
+  return by_task;
+}
+
+std::vector<fs::path> write_sweep_outputs(const SweepSpec& spec, const TaskSet& tasks, const fs::path& dir) {
+  // Re-read the journal so an uninterrupted run and a resumed one aggregate the same bytes.
+  const std::vector<json> records = records_by_task(tasks, read_journal(dir / kJournalFile).records);
+  const Aggregate agg = aggregate(spec, tasks, records);
+  return write_outputs(dir, SweepData{spec, tasks, records, agg});
+}
+
+SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepOptions& options) {
+  check_directory(spec, options.dir, options.restart, options.resume);
+  std::error_code ec;
+  if (options.restart)
+    for (const char* name : kOwnedFiles) fs::remove(options.dir / name, ec);
+  fs::create_directories(options.dir);
+  if (!fs::exists(options.dir / kSpecFile)) write_file_atomic(options.dir / kSpecFile, spec_file_text(spec));
+
+  SweepOutcome outcome;
+  outcome.total = tasks.tasks.size();
+  Journal journal(options.dir / kJournalFile, spec.hash);
+  outcome.discarded = journal.discarded();
+  const std::vector<json> done = records_by_task(tasks, journal.records());
+  std::vector<const Task*> pending;
+  std::size_t failed_before = 0;
+  for (const Task& t : tasks.tasks) {
+    if (done[t.index].is_null()) pending.push_back(&t);
+    else failed_before += is_failure(done[t.index]) ? 1 : 0;  // recorded failures are results: not retried
+  }
+  outcome.done_before = outcome.total - pending.size();
+
+  SchedulerOptions so;
+  so.threads = options.threads;
+  so.cancel = options.cancel;
+  so.show_progress = options.show_progress;
+  so.total_tasks = outcome.total;
+  so.done_before = outcome.done_before;
+  so.failed_before = failed_before;
+  if (!pending.empty()) outcome.run = run_tasks(pending, journal, so);
+  outcome.failed_total = failed_before + outcome.run.failed;
+  outcome.complete = outcome.done_before + outcome.run.finished == outcome.total;
+  if (!outcome.complete) return outcome;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  outcome.outputs = write_sweep_outputs(spec, tasks, options.dir);
+  outcome.output_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return outcome;
+}
+
+std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const JournalScan& journal) {
+  const std::vector<json> records = records_by_task(tasks, journal.records);
+  std::vector<std::size_t> done(tasks.points.size()), failed(tasks.points.size()), clogged(tasks.points.size());
+  for (const Task& t : tasks.tasks) {
+    const json& r = records[t.index];
+    if (r.is_null()) continue;
+    ++done[t.point];
+    failed[t.point] += is_failure(r) ? 1 : 0;
+    clogged[t.point] += r.value("status", std::string()) == "clogged" ? 1 : 0;
+  }
+  std::string out = "sweep " + spec.name + " (spec " + spec.hash + "), " + std::to_string(tasks.points.size()) +
+                    " grid points x " + std::to_string(spec.repetitions) + " repetitions\n";
+  for (const Axis& axis : spec.grid) out += axis.path + "\t";
+  out += "done\tpending\tfailed\tclogged\n";
+  std::size_t total_done = 0, total_failed = 0;
+  for (std::size_t p = 0; p < tasks.points.size(); ++p) {
+    for (std::size_t a = 0; a < spec.grid.size(); ++a)
+      out += value_text(spec.grid[a].values[tasks.points[p].axis_index[a]]) + "\t";
+    const std::size_t reps = static_cast<std::size_t>(spec.repetitions);
+    out += std::to_string(done[p]) + "\t" + std::to_string(reps - done[p]) + "\t" + std::to_string(failed[p]) + "\t" +
+           std::to_string(clogged[p]) + "\n";
+    total_done += done[p];
+    total_failed += failed[p];
+  }
+  out += "total: " + std::to_string(total_done) + "/" + std::to_string(tasks.tasks.size()) + " done, " +
+         std::to_string(tasks.tasks.size() - total_done) + " pending, " + std::to_string(total_failed) + " failed";
+  if (journal.discarded > 0) out += " (" + std::to_string(journal.discarded) + " damaged journal line(s) will be discarded on resume)";
+  out += "\n";
+  return out;
+}
+
+}  // namespace clogmap::sweep

@@ -1,0 +1,57 @@
+// One sweep end to end over an output folder: check or claim DIR, replay the journal, farm
+// out the pending tasks, then aggregate the journal and write the outputs.
+#pragma once
+
+#include <atomic>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sweep/journal.hpp"
+#include "sweep/scheduler.hpp"
+#include "sweep/spec.hpp"
+#include "sweep/tasks.hpp"
+
+namespace clogmap::sweep {
+
+struct SweepOptions {
+  std::filesystem::path dir;
+  int threads = 1;
+  bool restart = false;  // discard DIR's results, even of a different spec
+  bool resume = false;   // DIR must already hold this sweep
+  bool show_progress = true;
+  std::atomic<bool>* cancel = nullptr;
+};
+
+struct SweepOutcome {
+  std::size_t total = 0;          // tasks in the sweep
+  std::size_t done_before = 0;    // found in the journal
+  std::size_t discarded = 0;      // damaged journal lines removed on open
+  SchedulerReport run;
+  std::size_t failed_total = 0;   // unstable + failed over the whole journal
+  bool complete = false;          // every task recorded; outputs written
+  double output_s = 0.0;          // aggregation + writing the outputs
+  std::vector<std::filesystem::path> outputs;
+};
+
+// Refusals (a different spec in DIR, --resume of nothing, DIR not a folder) throw
+// config::InputError with path "--out"; nothing is created or changed before that check.
+void check_directory(const SweepSpec& spec, const std::filesystem::path& dir, bool restart, bool resume);
+
+SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepOptions& options);
+
+// Journal records placed by task index (null where none); records of ids not in the sweep
+// are ignored. Duplicates (a task run twice) keep the first: results are pure functions.
+std::vector<json> records_by_task(const TaskSet& tasks, const std::vector<json>& journal_records);
+
+// Aggregates the journal of a complete sweep and writes results.h5, CSV and SVG.
+std::vector<std::filesystem::path> write_sweep_outputs(const SweepSpec& spec, const TaskSet& tasks,
+                                                       const std::filesystem::path& dir);
+
+// `clogmap status`: done / pending / failed per grid point, then totals.
+std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const JournalScan& journal);
+
+inline constexpr const char* kJournalFile = "journal.log";
+inline constexpr const char* kSpecFile = "spec.json";
+
+}  // namespace clogmap::sweep

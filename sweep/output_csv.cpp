@@ -1,0 +1,75 @@
+// phase_diagram.csv: one row per grid point, axis columns named by dotted path, then counts,
+// the clog probability with its Wilson interval and mean/std of each observable.
+#include <charconv>
+#include <cmath>
+
+#include "sweep/journal.hpp"
+#include "sweep/output.hpp"
+
+namespace clogmap::sweep {
+namespace {
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char ch : text) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return quoted + "\"";
+}
+
+std::string optional_text(const std::optional<double>& v) { return v ? number_text(*v) : std::string(); }
+
+}  // namespace
+
+std::string number_text(double value) {
+  if (!std::isfinite(value)) return {};
+  char buffer[32];
+  const auto r = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, r.ptr);
+}
+
+std::string units_of_key(const std::string& path) {
+  static const std::pair<const char*, const char*> kSuffixes[] = {
+      {"_N_per_m", "N/m"}, {"_m_per_s", "m/s"}, {"_per_m_s", "1/(m s)"}, {"_kg_m3", "kg/m^3"},
+      {"_Pa", "Pa"},       {"_deg", "deg"},     {"_G", "G (9.8 m/s^2)"}, {"_s", "s"}, {"_m", "m"}};
+  for (const auto& [suffix, units] : kSuffixes) {
+    const std::string s = suffix;
+    if (path.size() > s.size() && path.compare(path.size() - s.size(), s.size(), s) == 0) return units;
+  }
+  return "1";
+}
+
+std::string phase_diagram_csv(const SweepData& data) {
+  std::string out;
+  for (const Axis& axis : data.spec.grid) out += csv_field(axis.path) + ",";
+  out += "repetitions,clogged,drained,timeout,unstable,failed,clog_probability,clog_probability_lo,clog_probability_hi";
+  for (const Observable& o : kObservables) out += std::string(",") + o.key + "_mean," + o.key + "_std";
+  out += "\n";
+  for (std::size_t p = 0; p < data.tasks.points.size(); ++p) {
+    const PointSummary& s = data.aggregate.points[p];
+    for (std::size_t a = 0; a < data.spec.grid.size(); ++a)
+      out += csv_field(value_text(data.spec.grid[a].values[data.tasks.points[p].axis_index[a]])) + ",";
+    // Appended field by field: one long operator+ chain trips a GCC 12 -Wrestrict false positive.
+    for (const std::size_t count : {s.recorded, s.clogged, s.drained, s.timeout, s.unstable, s.failed})
+      out += std::to_string(count) + ",";
+    out += optional_text(s.clog_probability);
+    out += "," + optional_text(s.clog_probability_lo);
+    out += "," + optional_text(s.clog_probability_hi);
+    for (const Stat& stat : s.observables) {
+      out += "," + optional_text(stat.mean);
+      out += "," + optional_text(stat.std);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::vector<std::filesystem::path> write_outputs(const std::filesystem::path& dir, const SweepData& data) {
+  const std::vector<std::filesystem::path> paths = {dir / "results.h5", dir / "phase_diagram.csv",
+                                                    dir / "phase_diagram.svg"};
+  write_results_h5(paths[0], data);
+  write_file_atomic(paths[1], phase_diagram_csv(data));
+  write_file_atomic(paths[2], phase_diagram_svg(data));
+  return paths;
+}
+
+}  // namespace clogmap::sweep

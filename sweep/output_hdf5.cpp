@@ -1,0 +1,346 @@
+// results.h5 (layout in schemas/results.md): the only file that includes hdf5.h. C API behind
+// a small RAII handle, used from one thread; object timestamps off so equal content gives
+// equal bytes.
+#include <hdf5.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+#include "engine/config.hpp"
+#include "sweep/hash.hpp"
+#include "sweep/journal.hpp"
+#include "sweep/output.hpp"
+
+namespace clogmap::sweep {
+namespace {
+
+constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();  // null in the JSON
+
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*close)(hid_t), const std::string& what) : id_(id), close_(close) {
+    if (id_ < 0) throw std::runtime_error("HDF5: cannot " + what);
+  }
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  Handle(Handle&& other) noexcept : id_(other.id_), close_(other.close_) { other.id_ = -1; }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  Handle& operator=(Handle&&) = delete;
+  operator hid_t() const { return id_; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+void check(herr_t status, const std::string& what) {
+  if (status < 0) throw std::runtime_error("HDF5: cannot " + what);
+}
+
+Handle utf8_string_type() {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "copy string type");
+  check(H5Tset_size(type, H5T_VARIABLE), "set string size");
+  check(H5Tset_cset(type, H5T_CSET_UTF8), "set UTF-8");
+  return type;
+}
+
+void string_attribute(hid_t object, const char* name, const std::string& value) {
+  const Handle type = utf8_string_type();
+  const Handle space(H5Screate(H5S_SCALAR), H5Sclose, "create scalar space");
+  const Handle attr(H5Acreate2(object, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                    std::string("create attribute ") + name);
+  const char* text = value.c_str();
+  check(H5Awrite(attr, type, &text), std::string("write attribute ") + name);
+}
+
+class Writer {
+ public:
+  // The file is built in memory (core driver, no backing store) and taken out as one image,
+  // so it reaches the disk through the same temp-name + fsync + rename as every output.
+  Writer()
+      : fapl_(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create file access list"),
+        gcpl_(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "create group list"),
+        dcpl_(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "create dataset list") {
+    check(H5Pset_fapl_core(fapl_, 1 << 20, /*backing_store=*/false), "select the core driver");
+    check(H5Pset_obj_track_times(gcpl_, false), "disable group times");
+    check(H5Pset_obj_track_times(dcpl_, false), "disable dataset times");
+    file_ = H5Fcreate("results.h5", H5F_ACC_TRUNC, H5P_DEFAULT, fapl_);
+    if (file_ < 0) throw std::runtime_error("HDF5: cannot create an in-memory file");
+    root_ = H5Gopen2(file_, "/", H5P_DEFAULT);
+    if (root_ < 0) throw std::runtime_error("HDF5: cannot open /");
+  }
+  ~Writer() {
+    if (root_ >= 0) H5Gclose(root_);
+    if (file_ >= 0) H5Fclose(file_);
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  std::string image() {
+    groups_.clear();
+    check(H5Gclose(root_), "close /");
+    root_ = -1;
+    check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush");
+    const ssize_t size = H5Fget_file_image(file_, nullptr, 0);
+    if (size < 0) throw std::runtime_error("HDF5: cannot size the file image");
+    std::string bytes(static_cast<std::size_t>(size), '\0');
+    if (H5Fget_file_image(file_, bytes.data(), bytes.size()) != size)
+      throw std::runtime_error("HDF5: cannot copy the file image");
+    check(H5Fclose(file_), "close file");
+    file_ = -1;
+    return bytes;
+  }
+
+  hid_t root() const { return root_; }
+
+  // Groups live until the file closes; HDF5 keeps them open through the returned id.
+  hid_t group(hid_t parent, const char* name) {
+    groups_.emplace_back(std::make_unique<Handle>(H5Gcreate2(parent, name, H5P_DEFAULT, gcpl_, H5P_DEFAULT),
+                                                  H5Gclose, std::string("create group ") + name));
+    return *groups_.back();
+  }
+
+  void doubles(hid_t parent, const std::string& name, const std::vector<double>& values, const std::string& units,
+               hsize_t columns = 0) {
+    write(parent, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.data(), values.size(), units, columns);
+  }
+  void uints(hid_t parent, const std::string& name, const std::vector<std::uint64_t>& values,
+             const std::string& units, hsize_t columns = 0) {
+    write(parent, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, values.data(), values.size(), units, columns);
+  }
+  void strings(hid_t parent, const std::string& name, const std::vector<std::string>& values) {
+    std::vector<const char*> pointers;
+    for (const std::string& s : values) pointers.push_back(s.c_str());
+    const Handle type = utf8_string_type();
+    write(parent, name, type, type, pointers.data(), pointers.size(), "none", 0);
+  }
+
+ private:
+  void write(hid_t parent, const std::string& name, hid_t file_type, hid_t memory_type, const void* data,
+             std::size_t count, const std::string& units, hsize_t columns) {
+    hsize_t dims[2] = {static_cast<hsize_t>(count), 0};
+    int rank = 1;
+    if (columns > 0) {
+      dims[0] = count / columns;
+      dims[1] = columns;
+      rank = 2;
+    }
+    const Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose, "create space for " + name);
+    const Handle set(H5Dcreate2(parent, name.c_str(), file_type, space, H5P_DEFAULT, dcpl_, H5P_DEFAULT),
+                     H5Dclose, "create dataset " + name);
+    if (count > 0) check(H5Dwrite(set, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
+    string_attribute(set, "units", units);
+  }
+
+  Handle fapl_, gcpl_, dcpl_;
+  hid_t file_ = -1, root_ = -1;
+  std::vector<std::unique_ptr<Handle>> groups_;
+};
+
+double or_missing(const std::optional<double>& v) { return v ? *v : kMissing; }
+
+double number_or_missing(const json& object, const char* key) {
+  if (!object.is_object() || !object.contains(key) || !object[key].is_number()) return kMissing;
+  return object[key].get<double>();
+}
+
+// An axis as a column: numbers as float64, anything else (presets, enums) as strings.
+void axis_column(Writer& w, hid_t group, const Axis& axis, const std::vector<std::size_t>& which) {
+  bool numeric = true;
+  for (const json& v : axis.values) numeric = numeric && v.is_number();
+  if (numeric) {
+    std::vector<double> values;
+    for (std::size_t i : which) values.push_back(axis.values[i].get<double>());
+    w.doubles(group, axis.path, values, units_of_key(axis.path));
+  } else {
+    std::vector<std::string> values;
+    for (std::size_t i : which) values.push_back(value_text(axis.values[i]));
+    w.strings(group, axis.path, values);
+  }
+}
+
+void histograms(Writer& w, hid_t parent, const char* name, const std::vector<PointSummary>& points,
+                const PooledHistogram PointSummary::*member) {
+  const hid_t g = w.group(parent, name);
+  std::vector<std::uint64_t> counts, zero, below, above, samples;
+  for (const PointSummary& p : points) {
+    const PooledHistogram& h = p.*member;
+    counts.insert(counts.end(), h.counts.begin(), h.counts.end());
+    zero.push_back(h.zero);
+    below.push_back(h.below);
+    above.push_back(h.above);
+    samples.push_back(h.samples);
+  }
+  w.uints(g, "counts", counts, "1", engine::BondHistogram::kBins);
+  w.uints(g, "zero", zero, "1");
+  w.uints(g, "below", below, "1");
+  w.uints(g, "above", above, "1");
+  w.uints(g, "samples", samples, "1");
+}
+
+std::string file_image(const SweepData& d) {
+  Writer w;
+  const hid_t root = w.root();
+  string_attribute(root, "format", "clogmap-sweep-results 1");
+  string_attribute(root, "software_version", CLOGMAP_VERSION);
+  string_attribute(root, "model_version", engine::kModelVersion);
+  string_attribute(root, "spec_name", d.spec.name);
+  string_attribute(root, "spec_hash", d.spec.hash);
+  string_attribute(root, "spec", d.spec.canonical.dump());
+  string_attribute(root, "clog_probability",
+                   "clogged / (drained + clogged + timeout); unstable and failed runs are excluded; "
+                   "95% Wilson score interval");
+
+  constexpr std::size_t kBins = engine::ThroatProfile::kBins;
+
+  const hid_t grid = w.group(root, "grid");
+  json order = json::array();
+  for (const Axis& axis : d.spec.grid) {
+    order.push_back(axis.path);
+    std::vector<std::size_t> all(axis.values.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    axis_column(w, grid, axis, all);
+  }
+  string_attribute(grid, "axes", order.dump());
+
+  // Per task, in task order. Only tasks with a record have a result; others are "pending".
+  const hid_t tasks = w.group(root, "tasks");
+  {
+    std::vector<std::uint64_t> point, repetition, seed;
+    std::vector<std::string> id, status, error;
+    std::vector<std::vector<double>> observables(kObservables.size());
+    std::vector<double> throat;
+    for (const Task& t : d.tasks.tasks) {
+      const json& r = d.records[t.index];
+      point.push_back(t.point);
+      repetition.push_back(static_cast<std::uint64_t>(t.repetition));
+      seed.push_back(t.seed);
+      id.push_back(hex64(t.id));
+      status.push_back(r.is_null() ? "pending" : r.value("status", std::string("failed")));
+      error.push_back(r.is_null() ? "" : r.value("error", std::string()));
+      const json& result = r.is_null() ? r : r["result"];
+      for (std::size_t o = 0; o < kObservables.size(); ++o)
+        observables[o].push_back(number_or_missing(result, kObservables[o].key));
+      for (std::size_t b = 0; b < kBins; ++b) {
+        double v = kMissing;
+        if (result.is_object() && result.contains("throat_profile")) {
+          const json& tv = result["throat_profile"]["v_m_per_s"];
+          if (tv.is_array() && b < tv.size() && tv[b].is_number()) v = tv[b].get<double>();
+        }
+        throat.push_back(v);
+      }
+    }
+    w.strings(tasks, "id", id);
+    w.uints(tasks, "point", point, "1");
+    w.uints(tasks, "repetition", repetition, "1");
+    w.uints(tasks, "seed", seed, "1");
+    w.strings(tasks, "status", status);
+    w.strings(tasks, "error", error);
+    for (std::size_t o = 0; o < kObservables.size(); ++o)
+      w.doubles(tasks, kObservables[o].key, observables[o], kObservables[o].units);
+    w.doubles(tasks, "throat_v_m_per_s", throat, "m/s", kBins);
+  }
+
+  const hid_t points = w.group(root, "points");
+  {
+    for (std::size_t a = 0; a < d.spec.grid.size(); ++a) {
+      std::vector<std::size_t> which;
+      for (const GridPoint& p : d.tasks.points) which.push_back(p.axis_index[a]);
+      axis_column(w, points, d.spec.grid[a], which);
+    }
+    std::vector<std::uint64_t> counts[6];
+    std::vector<double> p, lo, hi;
+    std::vector<std::vector<double>> mean(kObservables.size()), sd(kObservables.size());
+    std::vector<std::uint64_t> n_runs;
+    for (const PointSummary& s : d.aggregate.points) {
+      counts[0].push_back(s.recorded);
+      counts[1].push_back(s.drained);
+      counts[2].push_back(s.clogged);
+      counts[3].push_back(s.timeout);
+      counts[4].push_back(s.unstable);
+      counts[5].push_back(s.failed);
+      p.push_back(or_missing(s.clog_probability));
+      lo.push_back(or_missing(s.clog_probability_lo));
+      hi.push_back(or_missing(s.clog_probability_hi));
+      for (std::size_t o = 0; o < kObservables.size(); ++o) {
+        mean[o].push_back(or_missing(s.observables[o].mean));
+        sd[o].push_back(or_missing(s.observables[o].std));
+      }
+    }
+    const char* count_names[6] = {"repetitions", "drained", "clogged", "timeout", "unstable", "failed"};
+    for (int c = 0; c < 6; ++c) w.uints(points, count_names[c], counts[c], "1");
+    w.doubles(points, "clog_probability", p, "1");
+    w.doubles(points, "clog_probability_lo", lo, "1");
+    w.doubles(points, "clog_probability_hi", hi, "1");
+    for (std::size_t o = 0; o < kObservables.size(); ++o) {
+      w.doubles(points, std::string(kObservables[o].key) + "_mean", mean[o], kObservables[o].units);
+      w.doubles(points, std::string(kObservables[o].key) + "_std", sd[o], kObservables[o].units);
+    }
+
+    const hid_t profile = w.group(points, "throat_profile");
+    std::vector<double> x(d.aggregate.throat_x_m.begin(), d.aggregate.throat_x_m.end()), vm, vs;
+    std::vector<std::uint64_t> runs;
+    for (const PointSummary& s : d.aggregate.points)
+      for (const Stat& b : s.throat_v) {
+        vm.push_back(or_missing(b.mean));
+        vs.push_back(or_missing(b.std));
+        runs.push_back(b.n);
+      }
+    w.doubles(profile, "x_m", x, "m");
+    w.doubles(profile, "v_mean_m_per_s", vm, "m/s", kBins);
+    w.doubles(profile, "v_std_m_per_s", vs, "m/s", kBins);
+    w.uints(profile, "runs", runs, "1", kBins);
+
+    const hid_t bond = w.group(points, "bond_number");
+    std::vector<double> edges;
+    for (int b = 0; b <= engine::BondHistogram::kBins; ++b)
+      edges.push_back(std::pow(10.0, engine::BondHistogram::kLog10Min +
+                                         static_cast<double>(b) / engine::BondHistogram::kBinsPerDecade));
+    w.doubles(bond, "bin_edges", edges, "1");
+    histograms(w, bond, "at_plug_removal", d.aggregate.points, &PointSummary::bond_at_plug_removal);
+    histograms(w, bond, "during_flow", d.aggregate.points, &PointSummary::bond_during_flow);
+  }
+
+  if (!d.aggregate.slices.empty()) {
+    const hid_t boundary = w.group(root, "boundary");
+    string_attribute(boundary, "equation",
+                     "log10(phi_c / (N/m)) = intercept + slope * log10(g / G), through the P_clog = 0.5 crossings");
+    std::vector<std::string> label;
+    std::vector<double> intercept, slope, stderr_s, cg, cphi;
+    std::vector<std::uint64_t> n, cslice;
+    for (std::size_t s = 0; s < d.aggregate.slices.size(); ++s) {
+      const BoundaryFit& f = d.aggregate.slices[s].fit;
+      label.push_back(d.aggregate.slices[s].label);
+      intercept.push_back(or_missing(f.intercept));
+      slope.push_back(or_missing(f.slope));
+      stderr_s.push_back(or_missing(f.slope_stderr));
+      n.push_back(f.g.size());
+      for (std::size_t i = 0; i < f.g.size(); ++i) {
+        cslice.push_back(s);
+        cg.push_back(f.g[i]);
+        cphi.push_back(f.phi_c[i]);
+      }
+    }
+    w.strings(boundary, "slice", label);
+    w.doubles(boundary, "intercept", intercept, "1");
+    w.doubles(boundary, "slope", slope, "1");
+    w.doubles(boundary, "slope_stderr", stderr_s, "1");
+    w.uints(boundary, "crossings", n, "1");
+    w.uints(boundary, "crossing_slice", cslice, "1");
+    w.doubles(boundary, "crossing_gravity_G", cg, "G (9.8 m/s^2)");
+    w.doubles(boundary, "crossing_cohesion_N_per_m", cphi, "N/m");
+  }
+  return w.image();
+}
+
+}  // namespace
+
+void write_results_h5(const std::filesystem::path& path, const SweepData& data) {
+  write_file_atomic(path, file_image(data));
+}
+
+}  // namespace clogmap::sweep

@@ -1,0 +1,50 @@
+// The task farm: an OpenMP dynamic loop over pending tasks, longest expected first; each task
+// is one single-threaded engine run whose record is journalled before it counts as done.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "sweep/journal.hpp"
+#include "sweep/tasks.hpp"
+
+namespace clogmap::sweep {
+
+// OMP_NUM_THREADS, else SLURM_CPUS_PER_TASK (SLURM may not confine the CPUs), else all cores.
+int default_threads();
+
+struct SchedulerOptions {
+  int threads = 1;
+  // Set by a signal handler (or by the farm itself on an I/O error): no new task starts and
+  // in-flight engine runs abort; their tasks stay pending.
+  std::atomic<bool>* cancel = nullptr;
+  bool show_progress = true;       // the progress line on stderr
+  std::size_t total_tasks = 0;     // of the whole sweep, for done/total
+  std::size_t done_before = 0;     // already in the journal
+  std::size_t failed_before = 0;
+};
+
+struct SchedulerReport {
+  std::size_t finished = 0;        // journalled in this call
+  std::size_t failed = 0;          // of them, unstable runs and exceptions
+  bool cancelled = false;
+  double elapsed_s = 0.0;
+  double journal_s = 0.0;          // time spent in Journal::append (summed over threads)
+  std::uint64_t particle_steps = 0;
+};
+
+// The journal record of one task: identity, status ("failed" for exceptions), reason, and
+// config::result_to_json of the run when there is one.
+json task_record(const Task& task, const json& result, const std::string& status, const std::string& error);
+
+// Runs one task and returns its record; on_steps (optional) sees the run's particle steps so
+// far. Never throws except engine::RunCancelled.
+json run_task(const Task& task, const std::atomic<bool>* cancel, const std::function<void(std::uint64_t)>& on_steps);
+
+// Runs pending tasks (any order given; scheduled longest expected first, ties by index).
+// Throws std::runtime_error if the journal cannot be written (after stopping the farm).
+SchedulerReport run_tasks(std::vector<const Task*> pending, Journal& journal, const SchedulerOptions& options);
+
+}  // namespace clogmap::sweep

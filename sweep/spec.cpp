@@ -1,0 +1,236 @@
+#include "sweep/spec.hpp"
+
+#include <charconv>
+#include <cmath>
+
+#include "config/run_config_json.hpp"
+#include "sweep/hash.hpp"
+
+namespace clogmap::sweep {
+namespace {
+
+using config::InputError;
+
+// The built-in spec: small enough for minutes on 2 cores, wide enough to cross the boundary.
+// examples/default.json is the same text (a test keeps them equal).
+constexpr const char* kDefaultSpec = R"({
+  "name": "default",
+  "description": "Built-in quick map: 300 fast-preset particles, Earth vs Moon gravity, four cohesions.",
+  "base": {"preset": "fast", "particles": {"count": 300}},
+  "grid": {
+    "gravity_G": [1.0, 0.16],
+    "material.cohesion_N_per_m": [0.0, 0.01, 0.05, 0.2]
+  },
+  "repetitions": 4,
+  "seed": 1
+})";
+
+const char* type_name(const json& v) {
+  if (v.is_null()) return "null";
+  if (v.is_boolean()) return "a boolean";
+  if (v.is_number()) return "a number";
+  if (v.is_string()) return "a string";
+  if (v.is_array()) return "an array";
+  return "an object";
+}
+
+std::string format_number(double x) { return value_text(json(x)); }
+
+
+std::string index_path(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
+
+std::string axis_path(const std::string& key) {
+  // JSON keys with dots are still one key: write them as grid.<key>, as users do.
+  return "grid." + key;
+}
+
+bool is_valid_name(const std::string& name) {
+  if (name.empty() || name.size() > 64 || name[0] == '.' || name[0] == '-') return false;
+  for (char ch : name) {
+    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
+                    ch == '_' || ch == '-' || ch == '.';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+// Leaf of the default run-config tree at a dotted path, or nullptr.
+const json* run_config_leaf(const json& tree, const std::string& dotted) {
+  const json* node = &tree;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = dotted.find('.', start);
+    const std::string key = dotted.substr(start, dot == std::string::npos ? dot : dot - start);
+    if (key.empty() || !node->is_object() || !node->contains(key)) return nullptr;
+    node = &(*node)[key];
+    if (dot == std::string::npos) return node;
+    start = dot + 1;
+  }
+}
+
+double range_number(const json& range, const std::string& path, std::size_t i) {
+  const json& v = range[i];
+  if (!v.is_number()) throw InputError(index_path(path, i), std::string("expected a number, got ") + type_name(v));
+  const double x = v.get<double>();
+  if (!std::isfinite(x)) throw InputError(index_path(path, i), "must be finite");
+  return x;
+}
+
+// {"log": [min, max, n]} or {"linear": [min, max, n]}: n values, ends included.
+std::vector<json> expand_range(const json& axis, const std::string& path) {
+  if (axis.size() != 1 || !(axis.contains("log") || axis.contains("linear")))
+    throw InputError(path, "expected a list of values, {\"log\": [min, max, n]} or {\"linear\": [min, max, n]}");
+  const bool log = axis.contains("log");
+  const std::string rpath = path + (log ? ".log" : ".linear");
+  const json& range = axis.begin().value();
+  if (!range.is_array() || range.size() != 3)
+    throw InputError(rpath, "expected [min, max, n]");
+  const double lo = range_number(range, rpath, 0);
+  const double hi = range_number(range, rpath, 1);
+  const json& count = range[2];
+  if (!count.is_number_integer())
+    throw InputError(index_path(rpath, 2), std::string("expected an integer count, got ") + type_name(count));
+  if (count.is_number_unsigned() ? count.get<std::uint64_t>() > kMaxAxisValues : count.get<std::int64_t>() > static_cast<std::int64_t>(kMaxAxisValues))
+    throw InputError(index_path(rpath, 2), "at most " + std::to_string(kMaxAxisValues) + " values per axis");
+  const std::int64_t n = count.get<std::int64_t>();
+  if (n < 1) throw InputError(index_path(rpath, 2), "must be >= 1");
+  if (n == 1 && lo != hi) throw InputError(index_path(rpath, 2), "a range with min != max needs n >= 2");
+  if (hi < lo) throw InputError(index_path(rpath, 1), "must be >= min (" + format_number(lo) + ")");
+  if (log && !(lo > 0)) throw InputError(index_path(rpath, 0), "must be > 0 on a log range");
+  std::vector<json> values;
+  for (std::int64_t k = 0; k < n; ++k) {
+    const double t = n == 1 ? 0.0 : static_cast<double>(k) / static_cast<double>(n - 1);
+    double x = log ? std::exp(std::log(lo) + t * (std::log(hi) - std::log(lo))) : lo + t * (hi - lo);
+    if (k == 0) x = lo;       // ends exact, whatever the rounding of the formula
+    if (k == n - 1) x = hi;
+    values.emplace_back(x);
+  }
+  return values;
+}
+
+Axis parse_axis(const std::string& key, const json& axis, const json& defaults) {
+  const std::string path = axis_path(key);
+  if (key == "seed")
+    throw InputError(path, "tasks derive their seeds from the spec's top-level \"seed\"; it cannot be an axis");
+  const json* leaf = run_config_leaf(defaults, key);
+  if (leaf == nullptr) throw InputError(path, "no such run-config key");
+  if (leaf->is_object()) throw InputError(path, "names a group of keys; give a single key such as " + key + "." + leaf->begin().key());
+  Axis out{key, {}};
+  if (axis.is_array()) {
+    if (axis.empty()) throw InputError(path, "empty axis: give at least one value");
+    if (axis.size() > kMaxAxisValues)
+      throw InputError(path, "at most " + std::to_string(kMaxAxisValues) + " values per axis");
+    for (std::size_t i = 0; i < axis.size(); ++i) {
+      if (axis[i].is_object()) throw InputError(index_path(path, i), "expected a value, got an object");
+      if (axis[i].is_number_float() && !std::isfinite(axis[i].get<double>()))
+        throw InputError(index_path(path, i), "must be finite");
+      for (std::size_t j = 0; j < i; ++j)
+        if (axis[j] == axis[i]) throw InputError(index_path(path, i), "repeats value " + value_text(axis[i]));
+      out.values.push_back(axis[i]);
+    }
+  } else if (axis.is_object()) {
+    out.values = expand_range(axis, path);
+  } else {
+    throw InputError(path, std::string("expected a list of values or a range, got ") + type_name(axis));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string value_text(const json& value) {
+  if (value.is_string()) return value.get<std::string>();
+  if (value.is_number_float()) {
+    // Shortest text that reads back to the same double: stable names for files and columns.
+    char buffer[32];
+    const auto r = std::to_chars(buffer, buffer + sizeof buffer, value.get<double>());
+    return std::string(buffer, r.ptr);
+  }
+  return value.dump();
+}
+
+SweepSpec parse_spec(const json& document) {
+  if (!document.is_object()) throw InputError("", std::string("expected a JSON object, got ") + type_name(document));
+  // "$schema" (for editors) and "spec_hash" (written into DIR/spec.json) are ignored on input.
+  static const char* const kKeys[] = {"$schema", "spec_hash", "name", "description", "base", "grid", "repetitions", "seed"};
+  for (const auto& [key, value] : document.items()) {
+    bool known = false;
+    for (const char* k : kKeys) known = known || key == k;
+    if (!known)
+      throw InputError(key, "unknown key (expected name, description, base, grid, repetitions, seed)");
+  }
+  SweepSpec spec;
+  json canonical = json::object();
+
+  if (!document.contains("name")) throw InputError("name", "required");
+  if (!document["name"].is_string()) throw InputError("name", std::string("expected a string, got ") + type_name(document["name"]));
+  spec.name = document["name"].get<std::string>();
+  if (!is_valid_name(spec.name))
+    throw InputError("name", "must be 1-64 characters of A-Z a-z 0-9 _ - . (it names the output folder)");
+  canonical["name"] = spec.name;
+
+  if (document.contains("description")) {
+    if (!document["description"].is_string()) throw InputError("description", "expected a string");
+    canonical["description"] = document["description"];
+  }
+
+  spec.base = document.value("base", json::object());
+  if (!spec.base.is_object()) throw InputError("base", std::string("expected an object (a run config), got ") + type_name(spec.base));
+  if (spec.base.contains("seed"))
+    throw InputError("base.seed", "tasks derive their seeds from the spec's top-level \"seed\"; set that instead");
+  try {
+    (void)config::resolve_run_json(spec.base);
+  } catch (const InputError& e) {
+    throw InputError(e.path().empty() ? "base" : "base." + e.path(), error_reason(e));
+  }
+  canonical["base"] = spec.base;
+
+  if (!document.contains("grid")) throw InputError("grid", "required (an object of axes)");
+  const json& grid = document["grid"];
+  if (!grid.is_object()) throw InputError("grid", std::string("expected an object of axes, got ") + type_name(grid));
+  const json defaults = config::default_run_json();
+  std::size_t points = 1;
+  for (const auto& [key, axis] : grid.items()) {
+    spec.grid.push_back(parse_axis(key, axis, defaults));
+    points *= spec.grid.back().values.size();
+    if (points > kMaxGridPoints)
+      throw InputError("grid", "more than " + std::to_string(kMaxGridPoints) + " grid points");
+  }
+  canonical["grid"] = grid;
+
+  if (document.contains("repetitions")) {
+    const json& r = document["repetitions"];
+    if (!r.is_number_integer()) throw InputError("repetitions", std::string("expected an integer, got ") + type_name(r));
+    if (r.is_number_unsigned() ? r.get<std::uint64_t>() > static_cast<std::uint64_t>(kMaxRepetitions) : r.get<std::int64_t>() > kMaxRepetitions)
+      throw InputError("repetitions", "must be <= " + std::to_string(kMaxRepetitions));
+    if (r.get<std::int64_t>() < 1) throw InputError("repetitions", "must be >= 1");
+    spec.repetitions = r.get<int>();
+  }
+  canonical["repetitions"] = spec.repetitions;
+  if (points * static_cast<std::size_t>(spec.repetitions) > kMaxTasks)
+    throw InputError("repetitions", std::to_string(points) + " grid points x " + std::to_string(spec.repetitions) +
+                                        " repetitions exceed the limit of " + std::to_string(kMaxTasks) + " tasks");
+
+  if (document.contains("seed")) {
+    const json& s = document["seed"];
+    if (!s.is_number_integer()) throw InputError("seed", std::string("expected an integer, got ") + type_name(s));
+    if (s.is_number_unsigned() ? s.get<std::uint64_t>() > kMaxSeed : (s.get<std::int64_t>() < 0 || static_cast<std::uint64_t>(s.get<std::int64_t>()) > kMaxSeed))
+      throw InputError("seed", "must be in [0, 2^53 - 1]");
+    spec.seed = s.get<std::uint64_t>();
+  }
+  canonical["seed"] = spec.seed;
+
+  spec.canonical = std::move(canonical);
+  spec.hash = hex64(fnv1a64(config::canonical_dump(spec.canonical)));
+  return spec;
+}
+
+std::string error_reason(const InputError& e) {
+  return std::string(e.what()).substr(e.path().empty() ? 8 : e.path().size() + 2);  // "(root): " is 8
+}
+
+SweepSpec load_spec(const std::string& path) { return parse_spec(config::read_json_file(path)); }
+
+json default_spec_json() { return json::parse(kDefaultSpec); }
+
+}  // namespace clogmap::sweep

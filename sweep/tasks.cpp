@@ -1,0 +1,149 @@
+#include "sweep/tasks.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_set>
+
+#include "config/run_config_json.hpp"
+#include "engine/config.hpp"
+#include "sweep/hash.hpp"
+
+namespace clogmap::sweep {
+namespace {
+
+using config::InputError;
+
+// Sets a dotted key inside a user config, creating the objects on the way.
+void set_dotted(json& tree, const std::string& dotted, const json& value) {
+  json* node = &tree;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = dotted.find('.', start);
+    const std::string key = dotted.substr(start, dot == std::string::npos ? dot : dot - start);
+    if (dot == std::string::npos) {
+      (*node)[key] = value;
+      return;
+    }
+    json& child = (*node)[key];
+    if (!child.is_object()) child = json::object();
+    node = &child;
+    start = dot + 1;
+  }
+}
+
+bool path_within(const std::string& path, const std::string& axis) {
+  return path == axis || (path.size() > axis.size() && path.compare(0, axis.size(), axis) == 0 &&
+                          (path[axis.size()] == '.' || path[axis.size()] == '['));
+}
+
+std::string describe_point(const SweepSpec& spec, const std::vector<std::size_t>& index) {
+  std::string out;
+  for (std::size_t a = 0; a < spec.grid.size(); ++a)
+    out += (a ? ", " : "") + spec.grid[a].path + "=" + value_text(spec.grid[a].values[index[a]]);
+  return out;
+}
+
+// Resolves base + the given axis values; an error is reported under the spec path that
+// caused it: the axis value when the failing key is the axis, otherwise the base key.
+json resolve_point(const SweepSpec& spec, const std::vector<std::size_t>& index, const std::vector<bool>& use) {
+  json user = spec.base;
+  for (std::size_t a = 0; a < spec.grid.size(); ++a)
+    if (use[a]) set_dotted(user, spec.grid[a].path, spec.grid[a].values[index[a]]);
+  try {
+    return config::resolve_run_json(user);
+  } catch (const InputError& e) {
+    std::size_t culprit = spec.grid.size();
+    std::size_t used = 0;
+    for (std::size_t a = 0; a < spec.grid.size(); ++a) {
+      if (!use[a]) continue;
+      ++used;
+      if (path_within(e.path(), spec.grid[a].path)) culprit = a;
+    }
+    if (culprit < spec.grid.size()) {
+      const std::string where = "grid." + spec.grid[culprit].path + "[" + std::to_string(index[culprit]) + "]";
+      if (used == 1) throw InputError(where, error_reason(e));
+      throw InputError(where, error_reason(e) + " (at grid point " + describe_point(spec, index) + ")");
+    }
+    const std::string key = e.path().empty() ? "base" : "base." + e.path();
+    if (used == 0) throw InputError(key, error_reason(e));
+    throw InputError("grid", "point " + describe_point(spec, index) + " is invalid: " + e.what());
+  }
+}
+
+}  // namespace
+
+std::uint64_t task_id(const json& resolved_config, int repetition) {
+  json identity = resolved_config;
+  identity.erase("seed");  // the seed is derived from the id, never part of it
+  return fnv1a64(config::canonical_dump(identity) + "\nrepetition=" + std::to_string(repetition) +
+                 "\nmodel=" + engine::kModelVersion);
+}
+
+std::uint64_t task_seed(std::uint64_t base_seed, std::uint64_t id) {
+  return splitmix64(id ^ splitmix64(base_seed)) & kMaxSeed;
+}
+
+double expected_cost(const json& resolved_config) {
+  const engine::RunConfig c = config::to_run_config(resolved_config);
+  double d_min = c.particles.diameter.min_m;
+  if (c.particles.diameter.distribution == engine::SizeDistribution::monodisperse) d_min = c.particles.diameter.median_m;
+  if (c.particles.diameter.distribution == engine::SizeDistribution::table && !c.particles.diameter.table.empty()) {
+    d_min = c.particles.diameter.table.front().first;
+    for (const auto& [d, f] : c.particles.diameter.table) d_min = std::min(d_min, d);
+  }
+  return static_cast<double>(c.particles.count) / std::sqrt(c.gravity_G) / d_min;
+}
+
+TaskSet expand_tasks(const SweepSpec& spec) {
+  const std::size_t axes = spec.grid.size();
+  // Each axis value alone over the base first, so a bad value is blamed on exactly itself.
+  std::vector<std::size_t> index(axes, 0);
+  for (std::size_t a = 0; a < axes; ++a) {
+    std::vector<bool> use(axes, false);
+    use[a] = true;
+    for (std::size_t i = 0; i < spec.grid[a].values.size(); ++i) {
+      std::vector<std::size_t> probe(axes, 0);
+      probe[a] = i;
+      (void)resolve_point(spec, probe, use);
+    }
+  }
+
+  TaskSet set;
+  const std::vector<bool> all(axes, true);
+  std::size_t count = 1;
+  for (const Axis& axis : spec.grid) count *= axis.values.size();
+  set.points.reserve(count);
+  for (std::size_t p = 0; p < count; ++p) {
+    // Row-major: the last axis varies fastest.
+    std::size_t rest = p;
+    for (std::size_t a = axes; a-- > 0;) {
+      index[a] = rest % spec.grid[a].values.size();
+      rest /= spec.grid[a].values.size();
+    }
+    set.points.push_back({index, resolve_point(spec, index, all)});
+  }
+
+  std::unordered_set<std::uint64_t> seen;
+  set.tasks.reserve(count * static_cast<std::size_t>(spec.repetitions));
+  for (std::size_t p = 0; p < count; ++p) {
+    const double cost = expected_cost(set.points[p].resolved);
+    for (int r = 0; r < spec.repetitions; ++r) {
+      Task t;
+      t.index = set.tasks.size();
+      t.point = p;
+      t.repetition = r;
+      t.id = task_id(set.points[p].resolved, r);
+      if (!seen.insert(t.id).second)
+        throw InputError("grid", "grid points " + describe_point(spec, set.points[p].axis_index) +
+                                     " and another resolve to the same run config");
+      t.seed = task_seed(spec.seed, t.id);
+      t.expected_cost = cost;
+      t.config = set.points[p].resolved;
+      t.config["seed"] = t.seed;
+      set.tasks.push_back(std::move(t));
+    }
+  }
+  return set;
+}
+
+}  // namespace clogmap::sweep
