@@ -26,7 +26,7 @@ double pile_top(const Particles& p, double floor_y) {
 }
 
 // Places one batch in a band above everything already present; returns the band's bottom.
-double insert_batch(Simulation& sim, const Hopper& hopper, const std::vector<double>& radii, double g, Rng& rng) {
+double insert_batch(Simulation& sim, const Hopper& hopper, const std::vector<double>& radii, Rng& rng) {
   const double r_max = *std::max_element(radii.begin(), radii.end());
   const double y_lo = pile_top(sim.particles(), hopper.y_exit_m) + 2.0 * r_max;
   double area = 0;
@@ -53,9 +53,7 @@ double insert_batch(Simulation& sim, const Hopper& hopper, const std::vector<dou
       if (!clear) continue;
       px.push_back(x);
       py.push_back(y);
-      // Enter at the speed of a fall from the top of the hopper: the pile sees the impacts of
-      // a pour from above without our simulating the fall through the empty reservoir.
-      sim.add_particle(x, y, r, 0.0, -std::sqrt(2.0 * g * std::max(0.0, hopper.y_top_m - y)));
+      sim.add_particle(x, y, r);
       break;
     }
   }
@@ -113,7 +111,7 @@ FillOutcome fill_hopper(Simulation& sim, const RunConfig& config, const Hopper& 
           diameter_sum += 2.0 * radii.back();
         }
         last_batch_begin = p.size();
-        last_band_bottom = insert_batch(sim, hopper, radii, g, rng);
+        last_band_bottom = insert_batch(sim, hopper, radii, rng);
         last_insert_time = t;
         inserted += static_cast<int>(radii.size());
       }

@@ -1,0 +1,85 @@
+// Run config: resolution order, presets, and bad input (one line naming the key, exit 2,
+// nothing written).
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "config/run_config_json.hpp"
+#include "engine/material.hpp"
+#include "test_helpers.hpp"
+
+using namespace clogmap;
+
+TEST_CASE("resolution order: defaults, preset, file keys, then each --set in order") {
+  const config::json user = {{"preset", "paper"}, {"material", {{"friction", 0.3}}}, {"gravity_G", 0.16}};
+  const config::json r = config::resolve_run_json(user, {"gravity_G=0.38", "material.friction=0.7", "gravity_G=0.5"});
+  CHECK(r["preset"] == "paper");
+  CHECK(r["particles"]["diameter"]["min_m"].get<double>() == 0.005e-3);  // from the preset
+  CHECK(r["material"]["friction"].get<double>() == 0.7);
+  CHECK(r["gravity_G"].get<double>() == 0.5);
+  CHECK(r["material"]["restitution"].get<double>() == 0.5);  // default
+
+  SUBCASE("a --set preset chooses the preset, and file keys still override it") {
+    const config::json f = {{"particles", {{"diameter", {{"max_m", 0.4e-3}}}}}};
+    const config::json p = config::resolve_run_json(f, {"preset=paper"});
+    CHECK(p["preset"] == "paper");
+    CHECK(p["particles"]["diameter"]["min_m"].get<double>() == 0.005e-3);
+    CHECK(p["particles"]["diameter"]["max_m"].get<double>() == 0.4e-3);
+  }
+}
+
+TEST_CASE("auto dt is ~1e-7 s for fast and ~5e-9 s for paper (physics.md §3)") {
+  const auto fast = config::to_run_config(config::resolve_run_json(config::json::object()));
+  const auto paper = config::to_run_config(config::resolve_run_json({{"preset", "paper"}}));
+  CHECK(engine::auto_time_step(fast) == doctest::Approx(1.06e-7).epsilon(0.05));
+  CHECK(engine::auto_time_step(paper) > 3e-9);
+  CHECK(engine::auto_time_step(paper) < 7e-9);
+  // The paper's own dt is stable for R_min = 0.05 mm (fast) but not for paper sizes.
+  CHECK(1.1359e-7 < engine::stable_time_step(fast));
+  CHECK(1.1359e-7 > engine::stable_time_step(paper));
+}
+
+TEST_CASE("cohesion given as a LAMMPS surface energy is doubled (phi = 2 gamma)") {
+  const auto c = config::to_run_config(config::resolve_run_json(
+      {{"material", {{"cohesion_N_per_m", 0.01}, {"cohesion_input", "lammps_surface_energy"}}}}));
+  CHECK(c.material.cohesion_N_per_m == doctest::Approx(0.02));
+  CHECK(c.material.wall_cohesion_N_per_m == doctest::Approx(0.02));
+}
+
+TEST_CASE("bad configs: one line naming the key, exit status 2, nothing written") {
+  const std::string dir = test::scratch_dir("bad_config");
+  struct Case {
+    const char* name;
+    const char* json;
+    const char* key;
+  };
+  const Case cases[] = {
+      {"unknown key", R"({"material": {"frictoin": 0.5}})", "material.frictoin"},
+      {"wrong type", R"({"particles": {"count": "many"}})", "particles.count"},
+      {"negative radius", R"({"particles": {"diameter": {"min_m": -1e-4}}})", "particles.diameter.min_m"},
+      {"dt above the stable bound", R"({"dt_s": 1e-6})", "dt_s"},
+      {"orifice wider than the hopper", R"({"hopper": {"orifice_m": 0.03}})", "hopper.orifice_m"},
+      {"unknown preset", R"({"preset": "slow"})", "preset"},
+      {"restitution out of range", R"({"material": {"restitution": 1.5}})", "material.restitution"},
+      {"gravity zero", R"({"gravity_G": 0})", "gravity_G"},
+      {"bad enum", R"({"damping": {"mode": "viscous"}})", "damping.mode"},
+      {"truncated JSON", R"({"gravity_G": 1.0)", "bad.json"},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.name);
+    const std::string config_path = dir + "/bad.json", out = dir + "/result.json";
+    std::ofstream(config_path) << c.json;
+    const auto r = test::run_command(test::binary() + " run " + config_path + " --out " + out);
+    CHECK(r.exit_status == 2);
+    CHECK(r.output.find(c.key) != std::string::npos);
+    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+    CHECK_FALSE(std::filesystem::exists(out));
+  }
+  SUBCASE("a bad --set names its key too") {
+    const auto r = test::run_command(test::binary() + " run --set hopper.widht_m=1 --out " + dir + "/x.json");
+    CHECK(r.exit_status == 2);
+    CHECK(r.output.find("hopper.widht_m") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir + "/x.json"));
+  }
+}

@@ -1,0 +1,164 @@
+// Contact law unit tests (physics.md §2): forces at a given overlap, pull-off, Coulomb cap
+// and spring rescale, action = reaction, wall = infinite partner.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "engine/contact.hpp"
+#include "engine/material.hpp"
+#include "engine/simulation.hpp"
+
+using namespace clogmap::engine;
+
+namespace {
+
+RunConfig base_config() {
+  RunConfig c;
+  c.material.cohesion_N_per_m = 0.0;
+  return c;
+}
+
+PairConstants pair_for(const DerivedMaterial& m, double r1, double r2, double phi) {
+  const double rho = m.density_kg_m3;
+  const double m1 = sphere_mass(r1, rho), m2 = sphere_mass(r2, rho);
+  const double r_eff = r1 * r2 / (r1 + r2), m_eff = m1 * m2 / (m1 + m2);
+  return {r_eff, 2.0 * std::numbers::pi * phi * r_eff, damping_coefficient(m, m_eff)};
+}
+
+}  // namespace
+
+TEST_CASE("moduli follow the LAMMPS gran/hertz/history relations (physics.md §2)") {
+  const DerivedMaterial m = derive_material(base_config());
+  CHECK(m.shear_modulus_Pa == doctest::Approx(23.333e6).epsilon(1e-4));
+  CHECK(m.law.normal_stiffness_Pa == doctest::Approx(43.556e6).epsilon(1e-4));
+  CHECK(m.law.tangential_stiffness_Pa == doctest::Approx(54.444e6).epsilon(1e-4));
+  RunConfig paper = base_config();
+  paper.material.tangential_stiffness = TangentialStiffness::paper;
+  CHECK(derive_material(paper).law.tangential_stiffness_Pa == doctest::Approx(65.33e6).epsilon(1e-3));
+}
+
+TEST_CASE("normal force at rest is K_n sqrt(R_eff delta) delta minus the DMT pull 2 pi phi R_eff") {
+  const DerivedMaterial m = derive_material(base_config());
+  const double r = 1e-4, overlap = 1e-7, phi = 0.05;
+  const PairConstants pc = pair_for(m, r, r, phi);
+  double history = 0;
+  const ContactForce f = contact_force(m.law, pc, {overlap, 0.0, 0.0}, history, 1e-7);
+  const double r_eff = 0.5 * r;
+  const double expected = m.law.normal_stiffness_Pa * std::sqrt(r_eff * overlap) * overlap -
+                          2.0 * std::numbers::pi * phi * r_eff;
+  CHECK(f.normal_N == doctest::Approx(expected).epsilon(1e-12));
+  CHECK(f.tangential_N == 0.0);
+}
+
+TEST_CASE("pull-off: at vanishing overlap the force tends to -2 pi phi R_eff") {
+  const DerivedMaterial m = derive_material(base_config());
+  const double phi = 0.01;
+  const PairConstants pc = pair_for(m, 1e-4, 3e-4, phi);
+  double history = 0;
+  const ContactForce f = contact_force(m.law, pc, {1e-15, 0.0, 0.0}, history, 1e-7);
+  CHECK(f.normal_N == doctest::Approx(-2.0 * std::numbers::pi * phi * pc.effective_radius_m).epsilon(1e-6));
+}
+
+TEST_CASE("damping opposes approach and its restitution-mode coefficient is alpha sqrt(m_eff K_n a)") {
+  const DerivedMaterial m = derive_material(base_config());
+  const PairConstants pc = pair_for(m, 1e-4, 1e-4, 0.0);
+  const double overlap = 1e-7, v = -0.1;
+  double h = 0;
+  const ContactForce approaching = contact_force(m.law, pc, {overlap, v, 0.0}, h, 1e-7);
+  const ContactForce resting = contact_force(m.law, pc, {overlap, 0.0, 0.0}, h, 1e-7);
+  const double a = std::sqrt(pc.effective_radius_m * overlap);
+  const double m_eff = 0.5 * sphere_mass(1e-4, m.density_kg_m3);
+  const double eta = m.tsuji_alpha * std::sqrt(m_eff * m.law.normal_stiffness_Pa * a);
+  CHECK(approaching.normal_N - resting.normal_N == doctest::Approx(-eta * v).epsilon(1e-10));
+}
+
+TEST_CASE("Coulomb cap mu (K_n a delta + F_c) and the LAMMPS spring rescale") {
+  const DerivedMaterial m = derive_material(base_config());
+  const double phi = 0.02, overlap = 2e-8, vt = 0.05, dt = 1e-7;
+  const PairConstants pc = pair_for(m, 1e-4, 2e-4, phi);
+  const double a = std::sqrt(pc.effective_radius_m * overlap);
+  double history = 1e-5;  // far beyond the elastic limit
+  const ContactForce f = contact_force(m.law, pc, {overlap, 0.0, vt}, history, dt);
+  const double elastic = m.law.normal_stiffness_Pa * a * overlap;
+  const double cap = m.law.friction * (elastic + pc.cohesion_force_N);
+  CHECK(f.tangential_N == doctest::Approx(-cap).epsilon(1e-12));
+  // After the rescale the spring + dashpot reproduce exactly the capped force.
+  const double eta_t = 0.5 * pc.damping_coefficient * std::sqrt(a);
+  CHECK(-(m.law.tangential_stiffness_Pa * a * history + eta_t * vt) == doctest::Approx(f.tangential_N).epsilon(1e-12));
+
+  SUBCASE("the paper-literal cap mu |F_n| vanishes at a resting cohesive contact") {
+    DerivedMaterial literal = m;
+    literal.law.cap = FrictionCap::total_normal;
+    const double k_n_root = m.law.normal_stiffness_Pa * std::sqrt(pc.effective_radius_m);
+    const double rest_overlap = std::pow(pc.cohesion_force_N / k_n_root, 2.0 / 3.0);  // F_n = 0
+    double s = 1e-6;
+    const ContactForce g = contact_force(literal.law, pc, {rest_overlap, 0.0, 0.0}, s, dt);
+    CHECK(std::fabs(g.normal_N) < 1e-9 * pc.cohesion_force_N);
+    CHECK(std::fabs(g.tangential_N) < 1e-9 * pc.cohesion_force_N);
+  }
+}
+
+TEST_CASE("below the cap the tangential spring accumulates v_t dt") {
+  const DerivedMaterial m = derive_material(base_config());
+  const PairConstants pc = pair_for(m, 1e-4, 1e-4, 0.0);
+  double history = 0;
+  const double vt = 1e-3, dt = 1e-7, overlap = 1e-7;
+  contact_force(m.law, pc, {overlap, 0.0, vt}, history, dt);
+  CHECK(history == doctest::Approx(vt * dt));
+  contact_force(m.law, pc, {overlap, 0.0, vt}, history, dt);
+  CHECK(history == doctest::Approx(2 * vt * dt));
+}
+
+namespace {
+
+SimulationSetup bare_setup(const RunConfig& c) {
+  return {derive_material(c), 1e-8, 0.0, {}, 1e-5, 1e-3, 4};
+}
+
+}  // namespace
+
+TEST_CASE("pair forces obey action = reaction and conserve angular momentum about the origin") {
+  RunConfig c = base_config();
+  c.material.cohesion_N_per_m = 0.03;
+  Simulation sim(bare_setup(c));
+  sim.add_particle(0.0, 0.0, 1e-4, 0.01, -0.02, 30.0);
+  sim.add_particle(0.9e-4 + 1.9e-4, 0.4e-4, 2e-4, -0.03, 0.01, -10.0);
+  sim.compute_forces();
+  sim.step();  // builds tangential history
+  const Particles& p = sim.particles();
+  CHECK(std::fabs(p.fx[0]) > 0);
+  CHECK(p.fx[0] == doctest::Approx(-p.fx[1]).epsilon(1e-12));
+  CHECK(p.fy[0] == doctest::Approx(-p.fy[1]).epsilon(1e-12));
+  // Torques about the origin: r x F plus spins sum to zero (the contact point's lever arms).
+  const double l_total = p.x[0] * p.fy[0] - p.y[0] * p.fx[0] + p.x[1] * p.fy[1] - p.y[1] * p.fx[1] + p.torque[0] +
+                         p.torque[1];
+  const double scale = std::fabs(p.torque[0]) + std::fabs(p.x[1] * p.fy[1]);
+  CHECK(std::fabs(l_total) < 1e-10 * scale);
+}
+
+TEST_CASE("a wall is a disk of infinite radius and mass") {
+  RunConfig c = base_config();
+  c.material.cohesion_N_per_m = 0.02;
+  const double r = 1e-4, overlap = 2e-7, big = 1e4 * r;
+  SimulationSetup with_wall = bare_setup(c);
+  with_wall.walls.push_back({-1.0, 0.0, 1.0, 0.0, true, true});
+  Simulation wall_sim(with_wall);
+  wall_sim.add_particle(0.0, r - overlap, r, 0.02, -0.05, 40.0);
+  Simulation pair_sim(bare_setup(c));
+  pair_sim.add_particle(0.0, r - overlap, r, 0.02, -0.05, 40.0);
+  pair_sim.add_particle(0.0, -big, big);
+  // Make the partner immovable and its mass infinite in m_eff.
+  pair_sim.particles_mutable().mass[1] = 1e30;
+  pair_sim.particles_mutable().inv_mass[1] = 0;
+  pair_sim.particles_mutable().inv_inertia[1] = 0;
+  for (int s = 0; s < 20; ++s) {
+    wall_sim.step();
+    pair_sim.step();
+  }
+  const Particles& a = wall_sim.particles();
+  const Particles& b = pair_sim.particles();
+  CHECK(a.fy[0] == doctest::Approx(b.fy[0]).epsilon(1e-3));
+  CHECK(a.fx[0] == doctest::Approx(b.fx[0]).epsilon(1e-3));
+  CHECK(a.torque[0] == doctest::Approx(b.torque[0]).epsilon(1e-3));
+}
