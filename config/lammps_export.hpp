@@ -1,0 +1,58 @@
+// The LAMMPS bridge (issue 2 item 7): a LAMMPS data file of a hopper state and an input
+// script that runs it with the same walls, contact law, dt and gravity, for side-by-side
+// checks and the throughput benchmark. Pure text generation: callers write the files
+// (`clogmap export-lammps`, bench/throughput), so both share exactly one code path.
+//
+// What maps exactly and what does not is checked against the Debian LAMMPS (29 Sep 2021) by
+// bench/lammps_contact_check.sh and written into the script's header (lammps_export.cpp).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/config.hpp"
+#include "engine/hopper.hpp"
+#include "engine/simulation.hpp"
+
+namespace clogmap::config {
+
+enum class LammpsPairStyle {
+  automatic,     // gran/hertz/history where it is the exact law, else granular
+  hertz_history, // pair gran/hertz/history + fix wall/gran/region hertz/history
+  granular,      // pair granular dmt|hertz/material + mindlin + viscoelastic|tsuji
+};
+
+// Parses "auto" | "gran/hertz/history" | "granular"; throws InputError("--pair-style", ...).
+LammpsPairStyle parse_lammps_pair_style(const std::string& text);
+
+struct LammpsExportOptions {
+  LammpsPairStyle pair_style = LammpsPairStyle::automatic;
+  std::string data_file_name = "data.clogmap";  // as read_data sees it, relative to the run dir
+  std::int64_t steps = 0;    // default of the script's `nsteps` variable; 0: max_time_s / dt
+  int thermo_every = 0;      // thermo output interval [steps]; 0: about 100 lines per run
+  std::string provenance;    // one line for the headers (command, seed, ...)
+};
+
+struct LammpsExport {
+  std::string data_file;     // atom_style sphere: id type diameter density x y z, + Velocities
+  std::string input_script;  // in.clogmap
+  std::string pair_style;    // "gran/hertz/history" or "granular" (what `automatic` chose)
+  double dt_s;
+  std::int64_t steps;
+  std::vector<std::string> approximations;  // what does not match exactly, one line each
+};
+
+// The state `particles` (typically fill_only's, plug still in) exported with `config`'s law
+// and `hopper`'s walls, plug removed at the start of the LAMMPS run. Throws InputError
+// naming the field for a config LAMMPS cannot express with the requested pair style.
+LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper& hopper,
+                           const engine::Particles& particles, const LammpsExportOptions& options = {});
+
+// LAMMPS's Tsuji alpha, a polynomial in its damping coefficient (pair granular `damping tsuji`).
+double lammps_tsuji_alpha(double coefficient);
+// The coefficient whose LAMMPS polynomial gives `alpha` (clogmap's exact alpha(e)), so that the
+// damping force matches exactly; clamped to [0, 1] where the polynomial cannot reach alpha.
+double lammps_tsuji_coefficient_for_alpha(double alpha);
+
+}  // namespace clogmap::config
