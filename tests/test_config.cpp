@@ -83,3 +83,64 @@ TEST_CASE("bad configs: one line naming the key, exit status 2, nothing written"
     CHECK_FALSE(std::filesystem::exists(dir + "/x.json"));
   }
 }
+
+namespace {
+
+// Every leaf key path of a config tree, "a.b.c".
+void leaf_paths(const config::json& j, const std::string& prefix, std::vector<std::string>& out) {
+  for (const auto& [key, value] : j.items()) {
+    const std::string path = prefix.empty() ? key : prefix + "." + key;
+    if (value.is_object()) {
+      leaf_paths(value, path, out);
+    } else {
+      out.push_back(path);
+    }
+  }
+}
+
+void schema_paths(const config::json& schema, const std::string& prefix, std::vector<std::string>& out) {
+  for (const auto& [key, value] : schema["properties"].items()) {
+    const std::string path = prefix.empty() ? key : prefix + "." + key;
+    REQUIRE_MESSAGE(value.contains("description"), path);
+    if (value.value("type", "") == "object") {
+      schema_paths(value, path, out);
+    } else {
+      out.push_back(path);
+      CHECK_MESSAGE(value.contains("default"), path);
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("schemas/run.schema.json documents exactly the config keys, with their defaults") {
+  std::ifstream in(std::string(CLOGMAP_SOURCE_DIR) + "/schemas/run.schema.json");
+  const config::json schema = config::json::parse(in);
+  std::vector<std::string> documented, actual;
+  schema_paths(schema, "", documented);
+  leaf_paths(config::default_run_json(), "", actual);
+  std::sort(documented.begin(), documented.end());
+  std::sort(actual.begin(), actual.end());
+  CHECK(documented == actual);
+  // Defaults in the schema are the built-in ones (the fast preset).
+  const config::json defaults = config::default_run_json();
+  for (const std::string& path : actual) {
+    config::json node = schema;
+    config::json value = defaults;
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t dot = path.find('.', start);
+      const std::string key = path.substr(start, dot == std::string::npos ? dot : dot - start);
+      node = node["properties"][key];
+      value = value[key];
+      if (dot == std::string::npos) break;
+      start = dot + 1;
+    }
+    CAPTURE(path);
+    if (value.is_number()) {
+      CHECK(node["default"].get<double>() == doctest::Approx(value.get<double>()));
+    } else {
+      CHECK(node["default"] == value);
+    }
+  }
+}

@@ -104,7 +104,8 @@ Simulation disk_on_floor(const RunConfig& c, double r, double overlap, double g,
 
 double hertz_dt(const RunConfig& c, double r) {
   RunConfig probe = c;
-  probe.particles.diameter = {SizeDistribution::monodisperse, 2 * r, 2 * r, 2 * r};
+  probe.particles.diameter.distribution = SizeDistribution::monodisperse;
+  probe.particles.diameter.median_m = 2 * r;
   return auto_time_step(probe);
 }
 
@@ -210,7 +211,8 @@ TEST_CASE("§7.4 incline: slides at g (sin - mu cos) when tan(theta) > 3.5 mu") 
 
 TEST_CASE("§7.5 energy: e = 1, mu = 0, phi = 0 in a closed box drifts < 1e-4 over 1e5 steps") {
   RunConfig c = material(1.0, 0.0, 0.0);
-  c.particles.diameter = {SizeDistribution::uniform_diameter, 1e-4, 3e-4, 2e-4};
+  c.particles.diameter.min_m = 1e-4;
+  c.particles.diameter.max_m = 3e-4;
   const DerivedMaterial m = derive_material(c);
   const double side = 3e-3;
   const std::vector<Segment> box = {{0, 0, side, 0, true, true},
