@@ -14,10 +14,14 @@ std::optional<double> number_at(const json& object, const char* key) {
   return it->get<double>();
 }
 
+std::uint64_t count_of(const json& v) {
+  return v.is_number_integer() && v.get<std::int64_t>() >= 0 ? v.get<std::uint64_t>() : 0;
+}
+
 std::uint64_t count_at(const json& object, const char* key) {
   if (!object.is_object()) return 0;
   const auto it = object.find(key);
-  return it != object.end() && it->is_number_unsigned() ? it->get<std::uint64_t>() : 0;
+  return it != object.end() ? count_of(*it) : 0;
 }
 
 // Adds one run's Bond-number distribution ({"samples", "histogram": {"counts": [...],
@@ -28,7 +32,7 @@ void pool(PooledHistogram& into, const json& bond) {
   const auto counts = histogram.find("counts");
   if (counts != histogram.end() && counts->is_array())
     for (std::size_t b = 0; b < into.counts.size() && b < counts->size(); ++b)
-      if ((*counts)[b].is_number_unsigned()) into.counts[b] += (*counts)[b].get<std::uint64_t>();
+      into.counts[b] += count_of((*counts)[b]);
   into.zero += count_at(histogram, "zero");
   into.below += count_at(histogram, "below");
   into.above += count_at(histogram, "above");

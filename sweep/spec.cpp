@@ -15,11 +15,11 @@ using config::InputError;
 // examples/default.json is the same text (a test keeps them equal).
 constexpr const char* kDefaultSpec = R"({
   "name": "default",
-  "description": "Built-in quick map: 300 fast-preset particles, Earth vs Moon gravity, four cohesions.",
-  "base": {"preset": "fast", "particles": {"count": 300}},
+  "description": "Built-in quick map: 200 fast-preset disks, Earth vs Moon gravity, four cohesions around the flow/clog boundary, 4 repetitions (32 tasks, minutes on 2 cores).",
+  "base": {"preset": "fast", "particles": {"count": 200}},
   "grid": {
     "gravity_G": [1.0, 0.16],
-    "material.cohesion_N_per_m": [0.0, 0.01, 0.05, 0.2]
+    "material.cohesion_N_per_m": [0.0005, 0.001, 0.002, 0.004]
   },
   "repetitions": 4,
   "seed": 1

@@ -1,0 +1,199 @@
+// The sweep through the binary on a test-sized spec: outputs identical for 1 and 2 threads,
+// after SIGINT/SIGTERM + resume and after kill -9 at several points + resume; results.h5 read
+// back with h5py; a different spec refused; `clogmap status`.
+#include <doctest/doctest.h>
+
+#include <signal.h>
+
+#include <map>
+
+#include "sweep/journal.hpp"
+#include "tests/sweep_test_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace t = clogmap::sweep_test;
+
+const std::string kTiny = std::string(CLOGMAP_SOURCE_DIR) + "/tests/data/sweep_tiny.json";
+const char* const kOutputs[] = {"results.h5", "phase_diagram.csv", "phase_diagram.svg"};
+constexpr std::size_t kTasks = 8;
+
+std::vector<std::string> sweep_args(const fs::path& out, int threads) {
+  return {CLOGMAP_BINARY, "sweep", kTiny, "--out", out.string(), "--threads", std::to_string(threads), "--quiet"};
+}
+
+using Outputs = std::map<std::string, std::string>;
+
+Outputs outputs_of(const fs::path& dir) {
+  Outputs o;
+  for (const char* name : kOutputs) o[name] = t::read_file(dir / name);
+  return o;
+}
+
+// The uninterrupted single-thread sweep every other run is compared with (run once).
+const Outputs& reference() {
+  static t::TempDir dir;
+  static const Outputs outputs = [] {
+    const t::Result r = t::run(sweep_args(dir / "out", 1), dir.path());
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    return outputs_of(dir / "out");
+  }();
+  return outputs;
+}
+
+void check_same_as_reference(const fs::path& dir) {
+  const Outputs got = outputs_of(dir);
+  for (const char* name : kOutputs) {
+    CAPTURE(name);
+    CHECK(!got.at(name).empty());
+    CHECK(got.at(name) == reference().at(name));  // bit-identical
+  }
+}
+
+// Records in a journal that a resume would keep.
+std::size_t valid_records(const fs::path& dir) { return clogmap::sweep::read_journal(dir / "journal.log").records.size(); }
+
+}  // namespace
+
+TEST_CASE("sweep e2e: 1 and 2 threads give bit-identical results.h5, CSV and SVG") {
+  t::TempDir tmp;
+  const t::Result r = t::run(sweep_args(tmp / "out", 2), tmp.path());
+  REQUIRE_MESSAGE(r.status == 0, r.err);
+  check_same_as_reference(tmp / "out");
+  // The CSV has one row per grid point and the required columns.
+  const std::string csv = reference().at("phase_diagram.csv");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 5);
+  CHECK(csv.rfind("gravity_G,material.cohesion_N_per_m,repetitions,clogged,drained,timeout,unstable,", 0) == 0);
+  for (const char* column : {"clog_probability_lo", "clog_probability_hi", "discharged_fraction_mean",
+                             "flow_rate_per_s_mean", "flow_rate_per_s_std", "mean_speed_m_per_s_mean"})
+    CHECK(csv.substr(0, csv.find('\n')).find(column) != std::string::npos);
+  // A second run over the finished folder changes nothing.
+  const t::Result again = t::run(sweep_args(tmp / "out", 2), tmp.path());
+  CHECK(again.status == 0);
+  CHECK(again.err.find("0 ran now, 8 already in the journal") != std::string::npos);
+  check_same_as_reference(tmp / "out");
+
+  const t::Result status = t::run({CLOGMAP_BINARY, "status", (tmp / "out").string()}, tmp.path());
+  CHECK(status.status == 0);
+  CHECK(status.out.find("total: 8/8 done, 0 pending") != std::string::npos);
+}
+
+TEST_CASE("sweep e2e: results.h5 reads back with h5py: layout, units on every dataset, spec embedded") {
+  t::TempDir tmp;
+  t::write_text(tmp / "results.h5", reference().at("results.h5"));
+  const std::string script =
+      "import h5py, json, sys, math\n"
+      "f = h5py.File(sys.argv[1], 'r')\n"
+      "missing = []\n"
+      "f.visititems(lambda n, o: missing.append(n) if isinstance(o, h5py.Dataset) and 'units' not in o.attrs else None)\n"
+      "assert not missing, missing\n"
+      "spec = json.loads(f.attrs['spec'])\n"
+      "assert spec['name'] == 'tiny' and isinstance(f.attrs['software_version'], str)\n"
+      "assert f['points/clog_probability'].shape == (4,)\n"
+      "assert f['tasks/status'].shape == (8,) and set(s.decode() if isinstance(s, bytes) else s for s in f['tasks/status'][:]) <= {'drained','clogged','timeout','unstable','failed'}\n"
+      "assert f['points/throat_profile/v_mean_m_per_s'].shape == (4, 10)\n"
+      "assert f['points/bond_number/during_flow/counts'].shape[0] == 4\n"
+      "assert f['grid/gravity_G'].attrs['units'] == 'G (9.8 m/s^2)'\n"
+      "assert 'slope' in f['boundary']\n"
+      "print('ok')\n";
+  t::write_text(tmp / "check.py", script);
+  if (!fs::exists("/usr/bin/python3")) {
+    MESSAGE("no /usr/bin/python3: reading back with h5dump only");
+  } else {
+    const t::Result py = t::run({"/usr/bin/python3", (tmp / "check.py").string(), (tmp / "results.h5").string()},
+                                tmp.path());
+    CHECK_MESSAGE(py.status == 0, py.err);
+    CHECK(py.out == "ok\n");
+  }
+  if (fs::exists("/usr/bin/h5dump")) {
+    const t::Result dump = t::run({"/usr/bin/h5dump", "-H", (tmp / "results.h5").string()}, tmp.path());
+    CHECK(dump.status == 0);
+    CHECK(dump.out.find("DATASET \"clog_probability\"") != std::string::npos);
+  }
+}
+
+TEST_CASE("sweep e2e: SIGTERM and SIGINT stop the sweep with 143 / 130, journal valid; resuming equals uninterrupted") {
+  reference();
+  t::TempDir tmp;
+  const fs::path out = tmp / "out";
+  std::size_t before = 0;
+  for (const int sig : {SIGTERM, SIGINT}) {
+    CAPTURE(sig);
+    const pid_t child = t::spawn(sweep_args(out, 2), tmp / "o.txt", tmp / "e.txt");
+    const auto early = t::wait_for_records(out / "journal.log", before + 1, child);
+    REQUIRE_FALSE_MESSAGE(early.has_value(), "sweep ended before it could be interrupted");
+    ::kill(child, sig);
+    const int status = t::wait_exit(child);
+    CHECK(status == 128 + sig);
+    const std::string err = t::read_file(tmp / "e.txt");
+    CHECK(err.find("resume with: clogmap sweep " + kTiny + " --out " + out.string()) != std::string::npos);
+    const clogmap::sweep::JournalScan scan = clogmap::sweep::read_journal(out / "journal.log");
+    CHECK(scan.clean);  // a signal never leaves a torn record
+    CHECK(scan.records.size() > before);
+    CHECK(scan.records.size() < kTasks);
+    CHECK_FALSE(fs::exists(out / "phase_diagram.csv"));  // no outputs from a partial sweep
+    before = scan.records.size();
+  }
+  const t::Result status = t::run({CLOGMAP_BINARY, "status", out.string()}, tmp.path());
+  CHECK(status.out.find(std::to_string(kTasks - before) + " pending") != std::string::npos);
+  const t::Result resumed = t::run({CLOGMAP_BINARY, "sweep", "--resume", "--out", out.string(), "--quiet"}, tmp.path());
+  REQUIRE_MESSAGE(resumed.status == 0, resumed.err);
+  CHECK(resumed.err.find(std::to_string(before) + " already in the journal") != std::string::npos);
+  check_same_as_reference(out);
+}
+
+TEST_CASE("sweep e2e: kill -9 at several points (start, mid-sweep, end), then resume, equals uninterrupted") {
+  reference();
+  t::TempDir tmp;
+  const fs::path out = tmp / "out";
+  // Kill after these many journalled records: 0 = while the first tasks run, kTasks = while
+  // the outputs are being written (or just after).
+  for (const std::size_t after : {std::size_t{0}, std::size_t{3}, std::size_t{5}, kTasks}) {
+    CAPTURE(after);
+    const pid_t child = t::spawn(sweep_args(out, 2), tmp / "o.txt", tmp / "e.txt");
+    if (const auto early = t::wait_for_records(out / "journal.log", after, child))
+      FAIL("sweep ended (status " << *early << ") before the kill point");
+    ::kill(child, SIGKILL);
+    CHECK(t::wait_exit(child) == 128 + SIGKILL);
+    CHECK(valid_records(out) >= after);
+  }
+  // A torn record as if killed mid-write, for good measure.
+  if (valid_records(out) == kTasks) {
+    // All recorded: drop the last record and leave half of it, so the resume has work to do.
+    std::string text = t::read_file(out / "journal.log");
+    text.resize(text.size() - 1);
+    t::write_text(out / "journal.log", text.substr(0, text.rfind('\n') + 1) + text.substr(text.rfind('\n') + 1, 40));
+  } else {
+    std::ofstream(out / "journal.log", std::ios::app) << "1234abcd {\"id\":\"00";
+  }
+  const t::Result resumed = t::run(sweep_args(out, 2), tmp.path());
+  REQUIRE_MESSAGE(resumed.status == 0, resumed.err);
+  CHECK(resumed.err.find("discarded 1 damaged journal line") != std::string::npos);
+  check_same_as_reference(out);
+  CHECK(valid_records(out) == kTasks);
+}
+
+TEST_CASE("sweep e2e: a folder holding another spec is refused and left untouched; --restart reruns") {
+  t::TempDir tmp;
+  const fs::path out = tmp / "out";
+  fs::create_directories(out);
+  const std::string other = "{\"name\": \"other\", \"base\": {\"particles\": {\"count\": 60}}, \"grid\": {\"gravity_G\": [1.0]}, \"repetitions\": 1}\n";
+  t::write_text(out / "spec.json", other);
+  t::write_text(out / "journal.log", "precious\n");
+  const t::Result refused = t::run(sweep_args(out, 2), tmp.path());
+  CHECK(refused.status == 2);
+  CHECK(refused.err.find("--out: ") != std::string::npos);
+  CHECK(refused.err.find("holds a different sweep") != std::string::npos);
+  CHECK(t::read_file(out / "spec.json") == other);
+  CHECK(t::read_file(out / "journal.log") == "precious\n");
+  const t::Result nothing = t::run({CLOGMAP_BINARY, "sweep", kTiny, "--resume", "--out", (tmp / "none").string()}, tmp.path());
+  CHECK(nothing.status == 2);
+  CHECK_FALSE(fs::exists(tmp / "none"));
+
+  std::vector<std::string> restart = sweep_args(out, 2);
+  restart.push_back("--restart");
+  const t::Result rerun = t::run(restart, tmp.path());
+  REQUIRE_MESSAGE(rerun.status == 0, rerun.err);
+  check_same_as_reference(out);
+}

@@ -1,0 +1,100 @@
+// The journal: checksummed lines, a torn or corrupt tail discarded (never trusted), damage
+// further in removed without losing the valid records behind it.
+#include <doctest/doctest.h>
+
+#include "sweep/journal.hpp"
+#include "tests/sweep_test_support.hpp"
+
+namespace {
+
+using clogmap::sweep::json;
+namespace sw = clogmap::sweep;
+namespace t = clogmap::sweep_test;
+
+json record(int i) { return {{"id", sw::json(i)}, {"status", "drained"}, {"result", {{"x", 0.1 * i}}}}; }
+
+std::string three_records(const std::filesystem::path& file) {
+  {
+    sw::Journal journal(file, "feedface00000000");
+    for (int i = 0; i < 3; ++i) journal.append(record(i));
+  }
+  return t::read_file(file);
+}
+
+}  // namespace
+
+TEST_CASE("sweep journal: records round-trip; a reopened journal appends after them") {
+  t::TempDir tmp;
+  const auto file = tmp / "journal.log";
+  three_records(file);
+  sw::Journal again(file, "feedface00000000");
+  REQUIRE(again.records().size() == 3);
+  CHECK(again.records()[2] == record(2));
+  CHECK(again.discarded() == 0);
+  again.append(record(3));
+  CHECK(sw::read_journal(file).records.size() == 4);
+  CHECK_THROWS_WITH_AS(sw::Journal(file, "0123456789abcdef"), doctest::Contains("belongs to spec"), std::runtime_error);
+}
+
+TEST_CASE("sweep journal: a torn last record (kill -9 mid-write) is discarded and truncated away") {
+  t::TempDir tmp;
+  const auto file = tmp / "journal.log";
+  const std::string intact = three_records(file);
+  const std::string next = sw::encode_record(record(3));
+  for (std::size_t cut : {std::size_t{1}, std::size_t{9}, next.size() / 2, next.size() - 1}) {
+    CAPTURE(cut);
+    t::write_text(file, intact + next.substr(0, cut));
+    const sw::JournalScan scan = sw::read_journal(file);
+    CHECK(scan.records.size() == 3);
+    CHECK(scan.discarded == 1);
+    CHECK_FALSE(scan.clean);
+    sw::Journal journal(file, "feedface00000000");
+    CHECK(journal.records().size() == 3);
+    CHECK(t::read_file(file) == intact);  // the torn bytes are gone before anything is appended
+  }
+}
+
+TEST_CASE("sweep journal: a complete but corrupt last record (bad checksum, flipped byte) is never trusted") {
+  t::TempDir tmp;
+  const auto file = tmp / "journal.log";
+  const std::string intact = three_records(file);
+  std::string bad = sw::encode_record(record(3));
+  bad[bad.size() / 2] ^= 0x20;  // a flipped bit inside the JSON
+  t::write_text(file, intact + bad);
+  sw::Journal journal(file, "feedface00000000");
+  CHECK(journal.records().size() == 3);
+  CHECK(journal.discarded() == 1);
+  CHECK(t::read_file(file) == intact);
+  // A line that is valid JSON with a wrong checksum is rejected as well.
+  t::write_text(file, intact + "00000000 {\"id\": 9}\n");
+  CHECK(sw::read_journal(file).records.size() == 3);
+}
+
+TEST_CASE("sweep journal: damage in the middle drops only the damaged line") {
+  t::TempDir tmp;
+  const auto file = tmp / "journal.log";
+  std::string text = three_records(file);
+  const std::size_t second = text.find('\n', text.find('\n') + 1) + 1;  // start of record 1
+  text[second + 3] = 'x';  // break record 1's checksum
+  t::write_text(file, text);
+  {
+    sw::Journal journal(file, "feedface00000000");
+    REQUIRE(journal.records().size() == 2);
+    CHECK(journal.records()[0] == record(0));
+    CHECK(journal.records()[1] == record(2));
+  }
+  const sw::JournalScan scan = sw::read_journal(file);
+  CHECK(scan.clean);
+  CHECK(scan.records.size() == 2);
+}
+
+TEST_CASE("sweep journal: a missing, empty or header-less file starts a fresh journal") {
+  t::TempDir tmp;
+  const auto file = tmp / "journal.log";
+  for (const char* content : {"", "garbage without newline", "00000000 {}\n"}) {
+    t::write_text(file, content);
+    sw::Journal journal(file, "feedface00000000");
+    CHECK(journal.records().empty());
+    CHECK(sw::read_journal(file).header["spec_hash"] == "feedface00000000");
+  }
+}

@@ -1,0 +1,122 @@
+// Sweep spec parsing and validation: the malformed corpus in tests/data/bad_specs is rejected
+// through the binary with one line naming the JSON path, exit 2 and no output folder.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <fstream>
+
+#include "config/run_config_json.hpp"
+#include "sweep/spec.hpp"
+#include "sweep/tasks.hpp"
+#include "tests/sweep_test_support.hpp"
+
+namespace {
+
+using clogmap::config::InputError;
+using clogmap::sweep::json;
+namespace fs = std::filesystem;
+namespace t = clogmap::sweep_test;
+
+const fs::path kBadSpecs = fs::path(CLOGMAP_SOURCE_DIR) / "tests" / "data" / "bad_specs";
+
+std::vector<std::pair<std::string, std::string>> corpus() {
+  std::vector<std::pair<std::string, std::string>> cases;
+  std::ifstream in(kBadSpecs / "expected.tsv");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::size_t tab = line.find('\t');
+    cases.emplace_back(line.substr(0, tab), line.substr(tab + 1));
+  }
+  return cases;
+}
+
+std::string error_of(const json& spec) {
+  try {
+    clogmap::sweep::expand_tasks(clogmap::sweep::parse_spec(spec));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("sweep spec: every malformed spec of the corpus is rejected by the binary: one line naming the path, exit 2, nothing written") {
+  const auto cases = corpus();
+  REQUIRE(cases.size() >= 25);
+  t::TempDir tmp;
+  // An existing folder must stay exactly as it was, too.
+  fs::create_directories(tmp / "existing");
+  t::write_text(tmp / "existing" / "keep.txt", "untouched");
+  for (const auto& [file, expected] : cases) {
+    CAPTURE(file);
+    const t::Result fresh =
+        t::run({CLOGMAP_BINARY, "sweep", (kBadSpecs / file).string(), "--out", (tmp / "out").string()}, tmp.path());
+    CHECK(fresh.status == 2);
+    CHECK(fresh.err.find(expected) != std::string::npos);
+    CHECK(fresh.err.find("clogmap sweep: ") == 0);
+    CHECK(std::count(fresh.err.begin(), fresh.err.end(), '\n') == 1);
+    CHECK_FALSE(fs::exists(tmp / "out"));
+    CHECK_FALSE(fs::exists(tmp / "results"));  // nor the default results/<name>/
+
+    const t::Result existing =
+        t::run({CLOGMAP_BINARY, "sweep", (kBadSpecs / file).string(), "--out", (tmp / "existing").string()},
+               tmp.path());
+    CHECK(existing.status == 2);
+    CHECK(std::distance(fs::directory_iterator(tmp / "existing"), fs::directory_iterator{}) == 1);
+    CHECK(t::read_file(tmp / "existing" / "keep.txt") == "untouched");
+  }
+}
+
+TEST_CASE("sweep spec: --validate only checks, and a missing spec file is bad input") {
+  t::TempDir tmp;
+  const fs::path smoke = fs::path(CLOGMAP_SOURCE_DIR) / "examples" / "smoke.json";
+  const t::Result ok = t::run({CLOGMAP_BINARY, "sweep", smoke.string(), "--validate"}, tmp.path(), tmp.path());
+  CHECK(ok.status == 0);
+  CHECK(ok.out.find("4 grid points x 2 repetitions = 8 tasks") != std::string::npos);
+  CHECK_FALSE(fs::exists(tmp / "results"));
+  const t::Result missing = t::run({CLOGMAP_BINARY, "sweep", (tmp / "nope.json").string()}, tmp.path(), tmp.path());
+  CHECK(missing.status == 2);
+  CHECK(missing.err.find("nope.json: cannot open file") != std::string::npos);
+}
+
+TEST_CASE("sweep spec: defaults, ranges and canonical form") {
+  const json doc = json::parse(R"({"name": "r", "grid": {"gravity_G": {"log": [0.01, 1, 3]},
+      "material.cohesion_N_per_m": {"linear": [0, 0.1, 5]}}})");
+  const clogmap::sweep::SweepSpec spec = clogmap::sweep::parse_spec(doc);
+  CHECK(spec.repetitions == 16);
+  CHECK(spec.seed == 1);
+  REQUIRE(spec.grid.size() == 2);
+  CHECK(spec.grid[0].path == "gravity_G");  // canonical (sorted) axis order
+  REQUIRE(spec.grid[0].values.size() == 3);
+  CHECK(spec.grid[0].values[0].get<double>() == 0.01);  // ends exact
+  CHECK(spec.grid[0].values[1].get<double>() == doctest::Approx(0.1).epsilon(1e-12));
+  CHECK(spec.grid[0].values[2].get<double>() == 1.0);
+  CHECK(spec.grid[1].values.size() == 5);
+  CHECK(spec.grid[1].values[4].get<double>() == 0.1);
+  CHECK(spec.hash.size() == 16);
+  // Cosmetic keys do not change the identity of a sweep.
+  json with_schema = doc;
+  with_schema["$schema"] = "../schemas/sweep.schema.json";
+  with_schema["spec_hash"] = "0000000000000000";
+  CHECK(clogmap::sweep::parse_spec(with_schema).hash == spec.hash);
+  json other = doc;
+  other["repetitions"] = 4;
+  CHECK(clogmap::sweep::parse_spec(other).hash != spec.hash);
+}
+
+TEST_CASE("sweep spec: a preset can be an axis; errors in combinations name the axis value") {
+  CHECK(error_of(json::parse(R"({"name": "p", "grid": {"preset": ["fast", "paper"]}})")).empty());
+  CHECK(error_of(json::parse(R"({"name": "p", "grid": {"preset": ["fast", "slow"]}})")).find("grid.preset[1]: ") == 0);
+}
+
+TEST_CASE("sweep spec: the built-in default equals examples/default.json and all examples are valid") {
+  const json file = clogmap::config::read_json_file(std::string(CLOGMAP_SOURCE_DIR) + "/examples/default.json");
+  CHECK(clogmap::sweep::parse_spec(file).hash == clogmap::sweep::parse_spec(clogmap::sweep::default_spec_json()).hash);
+  for (const char* name : {"smoke", "fig10", "fig11", "earth-moon", "default"}) {
+    CAPTURE(name);
+    const auto spec = clogmap::sweep::load_spec(std::string(CLOGMAP_SOURCE_DIR) + "/examples/" + name + ".json");
+    CHECK_NOTHROW(clogmap::sweep::expand_tasks(spec));
+  }
+}
