@@ -1,0 +1,477 @@
+// bench/throughput (issue 2 item 9, issue 4): particle-steps per second of the FLOWING
+// 1500-disk hopper on one core, presets fast and paper at phi = 0 and 0.01, and, when `lmp` is
+// on the PATH, LAMMPS on the identical state through the export-lammps code path, at the same
+// dt and law, with the ratio clogmap/LAMMPS.
+//
+// Protocol per preset: fill once (fill_only, phi = 0, plug in; cached on disk since the paper
+// fill is long), then per row build a fresh simulation of the row's config from that state,
+// remove the plug, run W warm-up steps, time K steps. LAMMPS gets the same state (a data file
+// has no contact history, so both start with every tangential spring at zero), runs W steps,
+// then K timed steps; its time is the 'Loop time' of the second run (setup excluded).
+//
+//   bench_throughput [--quick] [--rows fast0,fast0.01,paper0,paper0.01[,fast0h]] [--seconds S]
+//                    [--steps K] [--warmup W] [--seed N] [--no-lammps] [--lmp PATH]
+//                    [--cache DIR | --no-cache] [--keep DIR]
+// A row is <preset><phi>[h]; h: damping.mode=lammps_hertz_history, which LAMMPS runs with
+// pair gran/hertz/history (the others run pair granular dmt + mindlin + tsuji, the exact law).
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "config/lammps_export.hpp"
+#include "config/run_config_json.hpp"
+#include "engine/fill.hpp"
+#include "engine/material.hpp"
+#include "engine/run.hpp"
+
+namespace fs = std::filesystem;
+using namespace clogmap;
+
+namespace {
+
+struct Options {
+  bool quick = false;
+  std::vector<std::string> rows = {"fast0", "fast0.01", "paper0", "paper0.01"};
+  double seconds = 8.0;  // target clogmap time per row
+  std::int64_t steps = 0, warmup = -1;
+  std::uint64_t seed = 1;
+  bool lammps = true;
+  std::string lmp;
+  std::string cache = "/tmp/clogmap_bench_cache";
+  std::string keep;
+  int count = 1500;
+  double settle_s = 2e-3;  // bench-side relaxation after a deposit, only if fill_only's pile is in the air
+};
+
+struct Row {
+  std::string name, preset;
+  double phi;
+  bool hertz_history;
+};
+
+Row parse_row(const std::string& text) {
+  Row r{text, "", 0, false};
+  std::string rest;
+  for (const char* p : {"fast", "paper"})
+    if (text.rfind(p, 0) == 0) {
+      r.preset = p;
+      rest = text.substr(std::string(p).size());
+    }
+  if (r.preset.empty()) throw std::invalid_argument("--rows: '" + text + "' must start with fast or paper");
+  if (!rest.empty() && rest.back() == 'h') {
+    r.hertz_history = true;
+    rest.pop_back();
+  }
+  char* end = nullptr;
+  r.phi = std::strtod(rest.c_str(), &end);
+  if (rest.empty() || *end != '\0' || r.phi < 0)
+    throw std::invalid_argument("--rows: '" + text + "' needs a cohesion phi >= 0 after the preset");
+  return r;
+}
+
+engine::RunConfig make_config(const Options& o, const std::string& preset, double phi, bool hertz_history,
+                              config::json* resolved_out = nullptr) {
+  std::vector<std::string> sets = {"preset=" + preset, "particles.count=" + std::to_string(o.count),
+                                   "seed=" + std::to_string(o.seed)};
+  std::ostringstream phi_text;
+  phi_text.precision(17);
+  phi_text << phi;
+  sets.push_back("material.cohesion_N_per_m=" + phi_text.str());
+  if (hertz_history) sets.push_back("damping.mode=lammps_hertz_history");
+  const config::json resolved = config::resolve_run_json(config::json::object(), sets);
+  if (resolved_out) *resolved_out = resolved;
+  return config::to_run_config(resolved);
+}
+
+// ---- the filled state, cached -------------------------------------------------------------
+
+struct State {
+  std::vector<double> x, y, r, vx, vy, w;
+  std::string note;
+};
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+State state_of(const engine::Simulation& sim) {
+  const engine::Particles& p = sim.particles();
+  return {p.x, p.y, p.radius, p.vx, p.vy, p.omega, ""};
+}
+
+// Drops every disk straight down, lowest first, until it rests on the plug, a wall or a disk
+// already dropped (ballistic deposition, no rolling): a dense pile without simulating the fall.
+void deposit(State& s, const engine::Hopper& h) {
+  std::vector<std::size_t> order(s.x.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s.y[a] < s.y[b]; });
+  const double d = 0.5 * h.orifice_m, tan_t = std::tan(h.half_angle_rad), cos_t = std::cos(h.half_angle_rad);
+  std::vector<std::size_t> placed;
+  for (const std::size_t i : order) {
+    const double x = s.x[i], r = s.r[i], ax = std::fabs(x);
+    double y = h.y_exit_m + r;  // on the plug
+    if (ax + r > d) {
+      y = std::max(y, h.y_orifice_m + (ax + r / cos_t - d) / tan_t);  // on the converging wall
+      if (std::fabs(ax - d) < r) y = std::max(y, h.y_orifice_m + std::sqrt(r * r - (ax - d) * (ax - d)));
+    }
+    for (const std::size_t j : placed) {
+      const double dx = x - s.x[j], rs = r + s.r[j];
+      if (std::fabs(dx) < rs) y = std::max(y, s.y[j] + std::sqrt(rs * rs - dx * dx));
+    }
+    s.y[i] = std::min(s.y[i], y * (1 + 1e-12));
+    s.vx[i] = s.vy[i] = s.w[i] = 0;
+    placed.push_back(i);
+  }
+}
+
+// fill_only, and if its pile is still in the air, a bench-side deposit-and-settle. Why: the
+// fill may report `settled` as soon as the last batch is inserted at rest (seen with the paper
+// preset: 500 steps, 2.6 us, disks still in their insertion bands), and a pile in mid-air is
+// not the flowing hopper we measure. Simulating that fall at the paper dt would cost ~1e7
+// steps, so the bench drops the disks geometrically (deposit) and lets the pile relax for
+// `settle_s` of simulated time at the run's g, plug in.
+State fill_state(const engine::RunConfig& cfg, double settle_s, std::string& log) {
+  const auto t0 = std::chrono::steady_clock::now();
+  engine::FilledHopper filled = engine::fill_only(cfg);
+  if (filled.simulation->unstable()) throw std::runtime_error("fill unstable: " + filled.simulation->instability());
+  State s = state_of(*filled.simulation);
+  const double g = cfg.gravity_G * engine::kStandardGravity;
+  double top = filled.hopper.y_exit_m;
+  for (std::size_t i = 0; i < s.x.size(); ++i) top = std::max(top, s.y[i]);
+  std::ostringstream note;
+  note << "fill_only " << filled.fill.time_s << " s (" << filled.fill.steps << " steps, settled="
+       << filled.fill.settled << ", packing " << filled.fill.packing_fraction << ")";
+  if (filled.fill.time_s < std::sqrt(2.0 * (top - filled.hopper.y_exit_m) / g)) {
+    deposit(s, filled.hopper);
+    auto sim = std::make_unique<engine::Simulation>(engine::hopper_simulation_setup(cfg, filled.hopper));
+    for (std::size_t i = 0; i < s.x.size(); ++i) sim->add_particle(s.x[i], s.y[i], s.r[i], s.vx[i], s.vy[i], s.w[i]);
+    while (sim->time() < settle_s) {
+      for (int k = 0; k < 1000; ++k) sim->step();
+      if (sim->unstable()) throw std::runtime_error("settle unstable: " + sim->instability());
+    }
+    note << "; pile still in the air (engine fill ended early): bench deposit + settle " << sim->time() << " s ("
+         << sim->steps() << " steps), mean speed " << engine::mean_speed(sim->particles()) << " m/s";
+    s = state_of(*sim);
+  }
+  note << ", " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s wall";
+  log = note.str();
+  s.note = log;
+  return s;
+}
+
+State cached_state(const Options& o, const std::string& preset) {
+  config::json resolved;
+  const engine::RunConfig cfg = make_config(o, preset, 0.0, false, &resolved);
+  const std::string key = config::canonical_dump(resolved) + engine::kModelVersion + CLOGMAP_VERSION;
+  char name[64];
+  std::snprintf(name, sizeof name, "fill_%s_%016llx.txt", preset.c_str(),
+                static_cast<unsigned long long>(fnv1a(key)));
+  const std::string path = o.cache.empty() ? "" : o.cache + "/" + name;
+  if (!path.empty() && fs::exists(path)) {
+    std::ifstream in(path);
+    std::string header;
+    std::getline(in, header);
+    State s;
+    double v[6];
+    while (in >> v[0] >> v[1] >> v[2] >> v[3] >> v[4] >> v[5]) {
+      s.x.push_back(v[0]), s.y.push_back(v[1]), s.r.push_back(v[2]);
+      s.vx.push_back(v[3]), s.vy.push_back(v[4]), s.w.push_back(v[5]);
+    }
+    if (static_cast<int>(s.x.size()) == o.count) {
+      s.note = "cached " + path + " (" + header + ")";
+      return s;
+    }
+  }
+  std::fprintf(stderr, "filling %s (%d disks, seed %llu)...\n", preset.c_str(), o.count,
+               static_cast<unsigned long long>(o.seed));
+  std::string log;
+  State s = fill_state(cfg, o.settle_s, log);
+  std::fprintf(stderr, "  %s\n", log.c_str());
+  if (!path.empty()) {
+    fs::create_directories(o.cache);
+    const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+    {
+      std::ofstream out(tmp);
+      out.precision(17);
+      out << log << '\n';
+      for (std::size_t i = 0; i < s.x.size(); ++i)
+        out << s.x[i] << ' ' << s.y[i] << ' ' << s.r[i] << ' ' << s.vx[i] << ' ' << s.vy[i] << ' ' << s.w[i] << '\n';
+    }
+    fs::rename(tmp, path);
+  }
+  return s;
+}
+
+// ---- clogmap ---------------------------------------------------------------------------------
+
+// Rates are per CPU second: on a shared machine the wall clock also counts time the process
+// waited for a core (LAMMPS prints its own "% CPU use"); wall-clock rates are kept too.
+struct Measured {
+  std::int64_t steps = 0;
+  double seconds = 0, cpu_seconds = 0, particle_steps = 0;
+  double pair_fraction = 0;  // LAMMPS: share of the loop in its Pair section
+  std::size_t n_start = 0, n_end = 0;
+  double rate() const { return cpu_seconds > 0 ? particle_steps / cpu_seconds : 0; }
+  double wall_rate() const { return seconds > 0 ? particle_steps / seconds : 0; }
+};
+
+std::unique_ptr<engine::Simulation> build(const engine::RunConfig& cfg, const engine::Hopper& hopper, const State& s) {
+  auto sim = std::make_unique<engine::Simulation>(engine::hopper_simulation_setup(cfg, hopper));
+  for (std::size_t i = 0; i < s.x.size(); ++i) sim->add_particle(s.x[i], s.y[i], s.r[i], s.vx[i], s.vy[i], s.w[i]);
+  sim->set_wall_active(static_cast<std::size_t>(hopper.plug_index), false);
+  return sim;
+}
+
+// Steps with exits removed as engine::run does (every ~1 us of simulated time).
+void advance(engine::Simulation& sim, const engine::Hopper& hopper, std::int64_t steps) {
+  const std::int64_t check_every = std::max<std::int64_t>(1, static_cast<std::int64_t>(1e-6 / sim.dt()));
+  for (std::int64_t k = 0; k < steps; ++k) {
+    sim.step();
+    if ((k + 1) % check_every == 0) {
+      const engine::Particles& p = sim.particles();
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.y[i] < hopper.y_removal_m) sim.remove_particle(i);
+    }
+  }
+  if (sim.unstable()) throw std::runtime_error("unstable: " + sim.instability());
+}
+
+Measured time_clogmap(engine::Simulation& sim, const engine::Hopper& hopper, std::int64_t steps) {
+  Measured m;
+  m.n_start = sim.particles().size();
+  const std::uint64_t ps0 = sim.particle_steps();
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
+  advance(sim, hopper, steps);
+  m.cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  m.particle_steps = static_cast<double>(sim.particle_steps() - ps0);
+  m.steps = steps;
+  m.n_end = sim.particles().size();
+  return m;
+}
+
+// ---- LAMMPS ----------------------------------------------------------------------------------
+
+std::string find_lmp() {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');)
+    if (!dir.empty() && ::access((dir + "/lmp").c_str(), X_OK) == 0) return dir + "/lmp";
+  return "";
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Runs W + K steps; returns the second run's loop time and its particle-steps, the latter
+// integrated from thermo lines every `thermo` steps (LAMMPS drops lost atoms as they leave).
+Measured time_lammps(const Options& o, const std::string& dir, const config::LammpsExport& ex, std::int64_t warmup,
+                     std::int64_t steps) {
+  std::ofstream(dir + "/data.clogmap") << ex.data_file;
+  std::ofstream(dir + "/in.clogmap") << ex.input_script;
+  const std::int64_t thermo = std::max<std::int64_t>(1, steps / 200);
+  std::ofstream(dir + "/in.bench") << "# bench_throughput: in.clogmap runs the warm-up, then the timed run\n"
+                                   << "include in.clogmap\n"
+                                   << "thermo " << thermo << "\n"
+                                   << "run " << steps << "\n";
+  const std::string cmd = "cd " + shell_quote(dir) + " && OMP_NUM_THREADS=1 " + shell_quote(o.lmp) +
+                          " -in in.bench -var nsteps " + std::to_string(std::max<std::int64_t>(warmup, 1)) +
+                          " -log log.lammps -screen none";
+  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("lmp failed: see " + dir + "/log.lammps");
+  std::ifstream log(dir + "/log.lammps");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(log, line);) lines.push_back(line);
+  // The last "Step Time Atoms KinEng" block and the "Loop time" line after it.
+  std::size_t header = lines.size();
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    if (lines[i].find("Step") != std::string::npos && lines[i].find("Atoms") != std::string::npos) header = i;
+  Measured m;
+  std::int64_t prev_step = -1;
+  double prev_atoms = 0;
+  for (std::size_t i = header + 1; i < lines.size(); ++i) {
+    if (lines[i].rfind("Loop time of", 0) == 0) {
+      int procs = 0;
+      long long nsteps = 0;
+      if (std::sscanf(lines[i].c_str(), "Loop time of %lf on %d procs for %lld steps", &m.seconds, &procs,
+                      &nsteps) != 3 ||
+          nsteps != steps)
+        throw std::runtime_error("cannot parse '" + lines[i] + "' in " + dir + "/log.lammps");
+      m.steps = nsteps;
+      // "65.0% CPU use with 1 MPI tasks x 1 OpenMP threads", then the section table.
+      double cpu_percent = 100;
+      for (std::size_t k = i + 1; k < lines.size() && k < i + 20; ++k) {
+        std::sscanf(lines[k].c_str(), "%lf%% CPU use", &cpu_percent);
+        double t_min, t_avg;
+        if (std::sscanf(lines[k].c_str(), "Pair | %lf | %lf", &t_min, &t_avg) == 2 && m.seconds > 0)
+          m.pair_fraction = t_avg / m.seconds;
+      }
+      m.cpu_seconds = m.seconds * cpu_percent / 100.0;
+      break;
+    }
+    std::istringstream in(lines[i]);
+    long long step;
+    double time, atoms;
+    if (!(in >> step >> time >> atoms)) continue;
+    if (prev_step >= 0) m.particle_steps += 0.5 * (prev_atoms + atoms) * static_cast<double>(step - prev_step);
+    if (prev_step < 0) m.n_start = static_cast<std::size_t>(atoms);
+    m.n_end = static_cast<std::size_t>(atoms);
+    prev_step = step;
+    prev_atoms = atoms;
+  }
+  if (m.steps == 0) throw std::runtime_error("no timed run in " + dir + "/log.lammps");
+  return m;
+}
+
+std::int64_t round2(double v) {  // two significant digits, for steps people can reuse
+  if (v < 100) return std::max<std::int64_t>(1, std::llround(v));
+  const double p = std::pow(10.0, std::floor(std::log10(v)) - 1);
+  return static_cast<std::int64_t>(static_cast<double>(std::llround(v / p)) * p);
+}
+
+int run_bench(const Options& o) {
+  std::vector<Row> rows;
+  for (const auto& r : o.rows) rows.push_back(parse_row(r));
+  const bool use_lammps = o.lammps && !o.lmp.empty();
+  std::string work = o.keep;
+  if (use_lammps && work.empty()) {
+    char tmpl[] = "/tmp/clogmap_bench_XXXXXX";
+    if (!::mkdtemp(tmpl)) throw std::runtime_error("mkdtemp failed");
+    work = tmpl;
+  }
+  std::printf("# bench_throughput: flowing %d-disk hopper, one core; clogmap %s; %s\n", o.count, CLOGMAP_VERSION,
+              use_lammps ? ("LAMMPS " + o.lmp + " (serial, OMP_NUM_THREADS=1), files in " + work).c_str()
+                         : "LAMMPS: not run (no lmp on PATH or --no-lammps)");
+  std::vector<std::string> notes;
+  struct Line {
+    Row row;
+    std::size_t n;
+    double dt;
+    Measured c, l;
+    std::string style;
+  };
+  std::vector<Line> out;
+  std::string filled_preset;
+  State state;
+  for (const Row& row : rows) {
+    if (row.preset != filled_preset) {
+      state = cached_state(o, row.preset);
+      filled_preset = row.preset;
+      notes.push_back(row.preset + ": " + state.note);
+    }
+    const engine::RunConfig cfg = make_config(o, row.preset, row.phi, row.hertz_history);
+    const engine::Hopper hopper = engine::make_hopper(cfg.hopper);
+    auto sim = build(cfg, hopper, state);
+    const std::int64_t warmup = o.warmup >= 0 ? o.warmup : (o.quick ? 2000 : 20000);
+    advance(*sim, hopper, warmup);
+    std::int64_t steps = o.steps;
+    if (steps <= 0) {  // calibrate K on a short timed stretch (part of the warm-up)
+      const Measured probe = time_clogmap(*sim, hopper, o.quick ? 500 : 2000);
+      const double target = o.quick ? 1.0 : o.seconds;
+      steps = round2(target * static_cast<double>(probe.steps) / std::max(probe.seconds, 1e-9));
+    }
+    const std::int64_t lammps_warmup = sim->steps();  // same state at the start of the timed run
+    Line line{row, sim->particles().size(), sim->dt(), time_clogmap(*sim, hopper, steps), {}, ""};
+    std::fprintf(stderr, "%s: clogmap %.3g particle-steps/s over %lld steps\n", row.name.c_str(), line.c.rate(),
+                 static_cast<long long>(steps));
+    if (use_lammps) {
+      // The state at the start of the warm-up, exported by the same code path as export-lammps.
+      auto fresh = build(cfg, hopper, state);
+      config::LammpsExportOptions eo;
+      eo.provenance = "bench_throughput row " + row.name + ", seed " + std::to_string(o.seed);
+      const config::LammpsExport ex = config::export_lammps(cfg, hopper, fresh->particles(), eo);
+      line.style = ex.pair_style;
+      const std::string dir = work + "/" + row.name;
+      fs::create_directories(dir);
+      line.l = time_lammps(o, dir, ex, lammps_warmup, steps);
+      std::fprintf(stderr, "%s: LAMMPS %.3g particle-steps/s\n", row.name.c_str(), line.l.rate());
+    }
+    out.push_back(line);
+  }
+  for (const auto& n : notes) std::printf("# %s\n", n.c_str());
+  std::printf("# warm-up steps after plug removal: %lld; N = disks at the start of the timed steps "
+              "(N_end at its end)\n",
+              static_cast<long long>(o.warmup >= 0 ? o.warmup : (o.quick ? 2000 : 20000)));
+  std::printf("# ps/s = particle-steps per CPU second (wall-clock ratio in ratio_wall); L_pair = ns per\n"
+              "# particle-step in LAMMPS's Pair section alone (the rest is mostly its region walls)\n");
+  std::printf("%-10s %6s %5s %5s %10s %8s %12s %7s", "row", "phi", "N", "N_end", "dt_s", "steps", "clogmap_ps/s",
+              "ns/ps");
+  if (use_lammps)
+    std::printf(" %12s %7s %7s %6s %7s %10s  %s", "lammps_ps/s", "ns/ps", "L_pair", "L_Nend", "ratio", "ratio_wall",
+                "lammps_pair_style");
+  std::printf("\n");
+  for (const Line& l : out) {
+    std::printf("%-10s %6g %5zu %5zu %10.4g %8lld %12.4g %7.1f", l.row.name.c_str(), l.row.phi, l.c.n_start,
+                l.c.n_end, l.dt, static_cast<long long>(l.c.steps), l.c.rate(), 1e9 / l.c.rate());
+    if (use_lammps)
+      std::printf(" %12.4g %7.1f %7.1f %6zu %7.2f %10.2f  %s", l.l.rate(), 1e9 / l.l.rate(),
+                  1e9 * l.l.pair_fraction / l.l.rate(), l.l.n_end, l.c.rate() / l.l.rate(),
+                  l.c.wall_rate() / l.l.wall_rate(), l.style.c_str());
+    std::printf("\n");
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  o.lmp = find_lmp();
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(a + ": missing value");
+        return argv[++i];
+      };
+      if (a == "--quick") o.quick = true;
+      else if (a == "--rows") {
+        o.rows.clear();
+        std::stringstream list(value());
+        for (std::string r; std::getline(list, r, ',');) o.rows.push_back(r);
+      } else if (a == "--seconds") o.seconds = std::stod(value());
+      else if (a == "--steps") o.steps = std::stoll(value());
+      else if (a == "--warmup") o.warmup = std::stoll(value());
+      else if (a == "--seed") o.seed = std::stoull(value());
+      else if (a == "--count") o.count = std::stoi(value());
+      else if (a == "--settle-s") o.settle_s = std::stod(value());
+      else if (a == "--no-lammps") o.lammps = false;
+      else if (a == "--lmp") o.lmp = value();
+      else if (a == "--cache") o.cache = value();
+      else if (a == "--no-cache") o.cache.clear();
+      else if (a == "--keep") o.keep = value();
+      else if (a == "-h" || a == "--help") {
+        std::printf("usage: bench_throughput [--quick] [--rows fast0,fast0.01,paper0,paper0.01[,fast0h]] "
+                    "[--seconds S] [--steps K] [--warmup W] [--seed N] [--count N] [--no-lammps] [--lmp PATH] "
+                    "[--cache DIR | --no-cache] [--keep DIR]\n");
+        return 0;
+      } else throw std::invalid_argument("unknown option " + a);
+    }
+    for (const auto& r : o.rows) parse_row(r);
+    return run_bench(o);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "bench_throughput: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_throughput: failed: %s\n", e.what());
+    return 1;
+  }
+}
