@@ -1,0 +1,199 @@
+// `clogmap export-lammps` (issue 2 item 7): the data file is the filled hopper of fill_only for
+// the same config and seed, the script names the right dt and pair style, bad input exits 2
+// with nothing written. Runs without LAMMPS; with `lmp` on the PATH the script is also run.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "config/lammps_export.hpp"
+#include "config/run_config_json.hpp"
+#include "engine/fill.hpp"
+#include "engine/material.hpp"
+#include "engine/run.hpp"
+#include "test_helpers.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using clogmap::test::run_command;
+
+const std::vector<std::string> kSmall = {"particles.count=60", "hopper.throat_length_m=0.002"};
+
+std::string export_cmd(const std::string& out, const std::vector<std::string>& sets, const std::string& extra = "") {
+  std::string cmd = clogmap::test::binary() + " export-lammps --seed 7 --out '" + out + "'";
+  for (const auto& s : sets) cmd += " --set " + s;
+  return cmd + " " + extra;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Atom {
+  double diameter, density, x, y, z;
+};
+
+// Atoms of a LAMMPS data file (atom_style sphere: id type diameter density x y z), by id.
+std::map<long, Atom> read_atoms(const std::string& text, long& declared) {
+  std::istringstream in(text);
+  std::map<long, Atom> atoms;
+  declared = -1;
+  bool in_atoms = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find(" atoms") != std::string::npos && declared < 0) declared = std::stol(line);
+    if (line.rfind("Atoms", 0) == 0) {
+      in_atoms = true;
+      continue;
+    }
+    if (line.rfind("Velocities", 0) == 0) break;
+    if (!in_atoms || line.empty()) continue;
+    std::istringstream fields(line);
+    long id, type;
+    Atom a{};
+    REQUIRE(static_cast<bool>(fields >> id >> type >> a.diameter >> a.density >> a.x >> a.y >> a.z));
+    atoms[id] = a;
+  }
+  return atoms;
+}
+
+clogmap::engine::RunConfig small_config(std::vector<std::string> sets) {
+  sets.push_back("seed=7");
+  return clogmap::config::to_run_config(clogmap::config::resolve_run_json(clogmap::config::json::object(), sets));
+}
+
+std::string lmp_path() {
+  const auto r = run_command("command -v lmp");
+  if (r.exit_status != 0 || r.output.empty()) return "";
+  return r.output.substr(0, r.output.find('\n'));
+}
+
+}  // namespace
+
+TEST_CASE("export-lammps: the data file is fill_only's state, the script has the run's dt and law") {
+  const std::string dir = clogmap::test::scratch_dir("export") + "/out";
+  const auto r = run_command(export_cmd(dir, kSmall));
+  INFO(r.output);
+  REQUIRE(r.exit_status == 0);
+
+  const clogmap::engine::RunConfig config = small_config(kSmall);
+  const clogmap::engine::FilledHopper filled = clogmap::engine::fill_only(config);
+  const clogmap::engine::Particles& p = filled.simulation->particles();
+
+  long declared = 0;
+  const auto atoms = read_atoms(read_text(dir + "/data.clogmap"), declared);
+  CHECK(declared == 60);
+  REQUIRE(atoms.size() == p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto it = atoms.find(static_cast<long>(p.id[i]) + 1);
+    REQUIRE(it != atoms.end());
+    // Numbers are written with enough digits to read back the same double.
+    CHECK(it->second.diameter == 2.0 * p.radius[i]);
+    CHECK(it->second.x == p.x[i]);
+    CHECK(it->second.y == p.y[i]);
+    CHECK(it->second.z == 0.0);
+    CHECK(it->second.density == config.particles.density_kg_m3);
+  }
+
+  const std::string script = read_text(dir + "/in.clogmap");
+  const double dt = clogmap::engine::hopper_simulation_setup(config, filled.hopper).dt_s;
+  CHECK(clogmap::config::export_lammps(config, filled.hopper, p).dt_s == dt);
+  std::istringstream lines(script);
+  double written_dt = 0;
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("timestep ", 0) == 0) written_dt = std::strtod(line.c_str() + 9, nullptr);
+  CHECK(written_dt == dt);  // written with enough digits to be the same double
+  // Default config: restitution damping, so the exact law is pair granular with tsuji damping.
+  CHECK(script.find("pair_style granular\n") != std::string::npos);
+  CHECK(script.find("damping tsuji") != std::string::npos);
+  for (const char* needed : {"dimension 2", "atom_style sphere", "read_data data.clogmap", "fix walls all wall/gran/region",
+                             "fix gravity all gravity 9.8 vector 0 -1 0", "fix integrate all nve/sphere",
+                             "fix twod all enforce2d", "thermo_style", "run ${nsteps}", "# Approximate:"})
+    CHECK_MESSAGE(script.find(needed) != std::string::npos, needed);
+
+  // With LAMMPS at hand, the script must run: a few steps, all disks still there.
+  const std::string lmp = lmp_path();
+  if (lmp.empty()) {
+    MESSAGE("lmp not on PATH: LAMMPS run of the exported script skipped");
+    return;
+  }
+  const auto run = run_command("cd '" + dir + "' && OMP_NUM_THREADS=1 '" + lmp +
+                               "' -in in.clogmap -var nsteps 200 -log log.lammps -screen none");
+  INFO(read_text(dir + "/log.lammps"));
+  REQUIRE(run.exit_status == 0);
+  const std::string log = read_text(dir + "/log.lammps");
+  CHECK(log.find("Loop time of") != std::string::npos);
+  CHECK(log.find("for 200 steps with 60 atoms") != std::string::npos);
+}
+
+TEST_CASE("export-lammps: lammps_hertz_history without cohesion exports pair gran/hertz/history") {
+  const std::string dir = clogmap::test::scratch_dir("export_hh") + "/out";
+  std::vector<std::string> sets = kSmall;
+  sets.push_back("damping.mode=lammps_hertz_history");
+  const auto r = run_command(export_cmd(dir, sets, "--steps 1000"));
+  INFO(r.output);
+  REQUIRE(r.exit_status == 0);
+  const std::string script = read_text(dir + "/in.clogmap");
+  const clogmap::engine::RunConfig config = small_config(sets);
+  const double gamma = clogmap::engine::derive_material(config).gamma_n_per_m_s;
+  CHECK(script.find("pair_style gran/hertz/history 43555555.55555556 54444444.44444445 ") != std::string::npos);
+  CHECK(script.find("fix walls all wall/gran/region hertz/history") != std::string::npos);
+  CHECK(script.find("variable nsteps index 1000") != std::string::npos);
+  CHECK(gamma > 0);
+}
+
+TEST_CASE("export-lammps: bad input exits 2 with one line naming the field, nothing written") {
+  const std::string root = clogmap::test::scratch_dir("export_bad");
+  struct Bad {
+    std::vector<std::string> sets;
+    std::string extra, field;
+  };
+  std::vector<std::string> cohesive = kSmall;
+  cohesive.push_back("material.cohesion_N_per_m=0.01");
+  cohesive.push_back("damping.mode=lammps_hertz_history");
+  const std::vector<Bad> cases = {
+      {kSmall, "--pair-style lj/cut", "--pair-style"},
+      {cohesive, "--pair-style gran/hertz/history", "material.cohesion_N_per_m"},
+      {kSmall, "--pair-style gran/hertz/history", "damping.mode"},
+      {{"particles.count=-5"}, "", "particles.count"},
+      {{"no.such_key=1"}, "", "no.such_key"},
+      {kSmall, "--steps -3", "--steps"},
+  };
+  int k = 0;
+  for (const Bad& bad : cases) {
+    const std::string dir = root + "/out" + std::to_string(k++);
+    const auto r = run_command(export_cmd(dir, bad.sets, bad.extra));
+    INFO(r.output);
+    CHECK(r.exit_status == 2);
+    CHECK(r.output.find(bad.field) != std::string::npos);
+    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+    CHECK(!fs::exists(dir));
+  }
+  // --out naming a file is refused before anything is written.
+  std::ofstream(root + "/a_file") << "x";
+  const auto r = run_command(export_cmd(root + "/a_file", kSmall));
+  CHECK(r.exit_status == 2);
+  CHECK(r.output.find("--out") != std::string::npos);
+  CHECK(read_text(root + "/a_file") == "x");
+}
+
+TEST_CASE("export-lammps: the tsuji coefficient reproduces clogmap's exact alpha(e) in LAMMPS's polynomial") {
+  for (const double e : {0.3, 0.5, 0.7, 0.9}) {
+    clogmap::engine::RunConfig config;
+    config.material.restitution = e;
+    const double alpha = clogmap::engine::derive_material(config).tsuji_alpha;
+    const double c = clogmap::config::lammps_tsuji_coefficient_for_alpha(alpha);
+    CHECK(clogmap::config::lammps_tsuji_alpha(c) == doctest::Approx(alpha).epsilon(1e-12));
+  }
+  // LAMMPS's polynomial at e = 0.5 is not clogmap's alpha(0.5) (physics.md: it realises e = 0.62).
+  CHECK(clogmap::config::lammps_tsuji_alpha(0.5) == doctest::Approx(0.3407).epsilon(1e-3));
+}
