@@ -11,6 +11,7 @@ the physics.md moduli (K_n = 43.556 MPa, K_t = 54.444 MPa from E = 60 MPa, nu = 
      law as 1), pair granular tsuji with the coefficient that reproduces clogmap's exact
      alpha(e) (restitution mode, e = 0.5), and the same three against a wall, where fix
      wall/gran granular needs E/(1+nu) (see config/lammps_export.cpp).
+  3. DMT cohesion (phi = 0.005 N/m, LAMMPS dmt gamma = phi/2), disk-disk and disk-wall.
 
 Both sides integrate at the same dt (clogmap's, t_c/200). Contact times are counted in steps.
 
@@ -171,6 +172,29 @@ def main():
                                      0.1, wall, c["dt_s"], pair_lines, wall_fix, c["contact_time_s"])
             worst = max(worst, abs(e - c["restitution"]))
             print(f"{label:>32} {'wall' if wall else 'disk':>8} {c['restitution']:>10.4f} {e:>10.4f} "
+                  f"{c['contact_time_s']:>13.4g} {tc:>12.4g}")
+    # 3. DMT cohesion, contact-only, gamma = phi/2: slow impacts lose a cohesion-set share of energy.
+    phi = 0.005
+    print()
+    print(f"# 3. DMT cohesion phi = {phi} N/m (LAMMPS dmt gamma = phi/2), viscoelastic gamma_n as in 1")
+    print(f"{'speed_m/s':>10} {'partner':>8} {'e_clogmap':>10} {'e_lammps':>10} {'tc_clogmap_s':>13} {'tc_lammps_s':>12}")
+    for v in (0.3, 0.15, 0.02):
+        for wall in (False, True):
+            c = clogmap_contact(args.clogmap, v, wall, hertz_sets + [f"material.cohesion_N_per_m={phi!r}"])
+            stuck = c["restitution"] is None
+            pair_lines = f"pair_style granular\npair_coeff * * dmt {E!r} {GAMMA_N!r} {NU!r} {phi / 2!r} " \
+                         f"tangential mindlin {K_T!r} 0.5 {MU!r} damping viscoelastic"
+            wall_fix = (f"fix wall all wall/gran/region granular dmt {E / (1 + NU)!r} {GAMMA_N!r} {NU!r} {phi / 2!r} "
+                        f"tangential mindlin {K_T!r} 0.5 {MU!r} damping viscoelastic")
+            t_c = c["hertz_contact_time_s"] * 10 if stuck else c["contact_time_s"]
+            e, tc = lammps_collision(args.lmp, workdir, f"coh_{v}_{int(wall)}", v, wall, c["dt_s"], pair_lines,
+                                     wall_fix, t_c)
+            if stuck:  # LAMMPS: still touching at the end means stuck too
+                print(f"{v:>10g} {'wall' if wall else 'disk':>8} {'stuck':>10} "
+                      f"{'stuck' if tc > 0.99 * 3 * t_c else f'{e:.4f}':>10}")
+                continue
+            worst = max(worst, abs(e - c["restitution"]))
+            print(f"{v:>10g} {'wall' if wall else 'disk':>8} {c['restitution']:>10.4f} {e:>10.4f} "
                   f"{c['contact_time_s']:>13.4g} {tc:>12.4g}")
     print(f"\n# largest |e_clogmap - e_lammps| = {worst:.2g}; LAMMPS files in {workdir}")
     return 0
