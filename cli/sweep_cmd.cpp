@@ -1,10 +1,12 @@
-// `clogmap sweep` (run, resume, validate a sweep) and `clogmap status DIR`.
+// `clogmap sweep` (run, resume, validate, shard a sweep), `clogmap status DIR` and
+// `clogmap merge --out DIR SHARD...`.
 #include <signal.h>
 
 #include <atomic>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cli/commands.hpp"
 #include "sweep/driver.hpp"
@@ -56,6 +58,7 @@ std::string shell_quote(const std::string& text) {
 struct SweepArgs {
   std::string spec_path;
   std::string out;
+  std::string shard;  // "K/N"
   int threads = 0;
   bool resume = false, restart = false, validate = false, quiet = false;
 };
@@ -73,6 +76,17 @@ int sweep_main(const SweepArgs& args) {
     std::fprintf(stderr, "clogmap sweep: %s\n", e.what());
     return 2;
   }
+  std::size_t shard_index = 0, shard_count = 1;
+  if (!args.shard.empty()) {
+    unsigned long k = 0, n = 0;
+    char rest = 0;
+    if (std::sscanf(args.shard.c_str(), "%lu/%lu%c", &k, &n, &rest) != 2 || k < 1 || k > n) {
+      std::fprintf(stderr, "clogmap sweep: --shard: expected K/N with 1 <= K <= N, got \"%s\"\n", args.shard.c_str());
+      return 2;
+    }
+    shard_index = k - 1;
+    shard_count = n;
+  }
   const std::size_t total = tasks.tasks.size();
   if (args.validate) {
     std::printf("%s: valid sweep '%s' (spec %s): %zu grid points x %d repetitions = %zu tasks\n",
@@ -82,7 +96,12 @@ int sweep_main(const SweepArgs& args) {
   }
 
   sweep::SweepOptions options;
-  options.dir = args.out.empty() ? fs::path("results") / spec.name : fs::path(args.out);
+  options.dir = !args.out.empty() ? fs::path(args.out)
+                : shard_count > 1
+                    ? fs::path("results") / spec.name / ("shard-" + std::to_string(shard_index + 1) + "-of-" + std::to_string(shard_count))
+                    : fs::path("results") / spec.name;
+  options.shard_index = shard_index;
+  options.shard_count = shard_count;
   options.threads = args.threads > 0 ? args.threads : sweep::default_threads();
   options.restart = args.restart;
   options.resume = args.resume;
@@ -92,6 +111,7 @@ int sweep_main(const SweepArgs& args) {
   if (!args.spec_path.empty()) resume_command += " " + shell_quote(args.spec_path);
   resume_command += " --out " + shell_quote(options.dir.string());
   if (args.threads > 0) resume_command += " --threads " + std::to_string(args.threads);
+  if (shard_count > 1) resume_command += " --shard " + args.shard;
 
   sweep::SweepOutcome outcome;
   {
@@ -99,9 +119,9 @@ int sweep_main(const SweepArgs& args) {
     g_signal = 0;
     const SignalGuard guard;
     try {
-      std::fprintf(stderr, "clogmap sweep: '%s', %zu tasks (%zu grid points x %d repetitions) into %s on %d thread(s)\n",
-                   spec.name.c_str(), total, tasks.points.size(), spec.repetitions, options.dir.c_str(),
-                   options.threads);
+      std::fprintf(stderr, "clogmap sweep: '%s', %zu tasks (%zu grid points x %d repetitions)%s into %s on %d thread(s)\n",
+                   spec.name.c_str(), total, tasks.points.size(), spec.repetitions,
+                   shard_count > 1 ? (", shard " + args.shard).c_str() : "", options.dir.c_str(), options.threads);
       outcome = sweep::run_sweep(spec, tasks, options);
     } catch (const config::InputError& e) {
       std::fprintf(stderr, "clogmap sweep: %s\n", e.what());
@@ -118,18 +138,51 @@ int sweep_main(const SweepArgs& args) {
   if (g_signal != 0 || !outcome.complete) {
     const int sig = g_signal != 0 ? g_signal : SIGINT;
     std::fprintf(stderr, "clogmap sweep: interrupted by %s: %zu/%zu tasks done and journalled in %s\n",
-                 sig == SIGTERM ? "SIGTERM" : "SIGINT", done, total, options.dir.c_str());
+                 sig == SIGTERM ? "SIGTERM" : "SIGINT", done, outcome.total, options.dir.c_str());
     std::fprintf(stderr, "resume with: %s\n", resume_command.c_str());
     return 128 + sig;
   }
-  std::fprintf(stderr, "clogmap sweep: %zu/%zu tasks done (%zu ran now, %zu already in the journal)", done, total,
-               outcome.run.finished, outcome.done_before);
+  std::fprintf(stderr, "clogmap sweep: %zu/%zu tasks done (%zu ran now, %zu already in the journal)", done,
+               outcome.total, outcome.run.finished, outcome.done_before);
   if (outcome.failed_total > 0)
     std::fprintf(stderr, "; %zu failed (recorded as results, not retried; --restart reruns everything)",
                  outcome.failed_total);
   std::fprintf(stderr, "\n");
-  std::printf("results in %s: results.h5, phase_diagram.csv, phase_diagram.svg\n", options.dir.c_str());
+  if (outcome.run.elapsed_s > 0) {
+    // Journal time is summed over threads; per-thread wall share is that / threads.
+    const double overhead = outcome.run.journal_s / options.threads + outcome.output_s;
+    std::fprintf(stderr, "clogmap sweep: %.1f s wall; journal + outputs %.3f s (%.2f%%)\n", outcome.run.elapsed_s + outcome.output_s,
+                 overhead, 100.0 * overhead / (outcome.run.elapsed_s + outcome.output_s));
+  }
+  if (shard_count > 1)
+    std::printf("shard %s done in %s; join the shards with: clogmap merge --out DIR SHARD_DIR...\n",
+                args.shard.c_str(), options.dir.c_str());
+  else
+    std::printf("results in %s: results.h5, phase_diagram.csv, phase_diagram.svg\n", options.dir.c_str());
   return 0;
+}
+
+int merge_main(const std::string& out, const std::vector<std::string>& inputs) {
+  try {
+    std::vector<fs::path> dirs(inputs.begin(), inputs.end());
+    const std::size_t recorded = sweep::merge_sweeps(out, dirs);
+    const sweep::SweepSpec spec = sweep::load_spec((fs::path(out) / sweep::kSpecFile).string());
+    const std::size_t total = sweep::expand_tasks(spec).tasks.size();
+    std::fprintf(stderr, "clogmap merge: %zu/%zu tasks recorded in %s\n", recorded, total, out.c_str());
+    if (recorded < total) {
+      std::fprintf(stderr, "clogmap merge: incomplete: run the missing shards, or resume with: clogmap sweep --resume --out %s\n",
+                   shell_quote(out).c_str());
+      return 1;
+    }
+    std::printf("results in %s: results.h5, phase_diagram.csv, phase_diagram.svg\n", out.c_str());
+    return 0;
+  } catch (const config::InputError& e) {
+    std::fprintf(stderr, "clogmap merge: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "clogmap merge: error: %s\n", e.what());
+    return 1;
+  }
 }
 
 int status_main(const std::string& dir) {
@@ -165,12 +218,24 @@ void add_sweep_commands(CLI::App& app, int& exit_status) {
       ->excludes(resume);
   sweep->add_flag("--validate", args->validate, "Only check the spec and print the task count");
   sweep->add_flag("--quiet", args->quiet, "No progress line");
+  sweep->add_option("--shard", args->shard,
+                    "Run only shard K of N (tasks with index % N == K - 1; default folder results/<name>/shard-K-of-N); "
+                    "join with `clogmap merge`");
   sweep->callback([args, &exit_status] { exit_status = sweep_main(*args); });
 
   auto dir = std::make_shared<std::string>();
   CLI::App* status = app.add_subcommand("status", "Done / pending / failed tasks per grid point of a sweep folder");
   status->add_option("dir", *dir, "Sweep output folder")->required();
   status->callback([dir, &exit_status] { exit_status = status_main(*dir); });
+
+  auto merge_out = std::make_shared<std::string>();
+  auto merge_in = std::make_shared<std::vector<std::string>>();
+  CLI::App* merge = app.add_subcommand(
+      "merge", "Join the journals of sweep shards (same spec) into one folder and write its outputs");
+  merge->add_option("--out", *merge_out, "Folder of the merged sweep (created, or extended if it holds the same spec)")
+      ->required();
+  merge->add_option("shards", *merge_in, "Shard folders")->required();
+  merge->callback([merge_out, merge_in, &exit_status] { exit_status = merge_main(*merge_out, *merge_in); });
 }
 
 }  // namespace clogmap::cli

@@ -86,13 +86,14 @@ SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepO
   if (!fs::exists(options.dir / kSpecFile)) write_file_atomic(options.dir / kSpecFile, spec_file_text(spec));
 
   SweepOutcome outcome;
-  outcome.total = tasks.tasks.size();
   Journal journal(options.dir / kJournalFile, spec.hash);
   outcome.discarded = journal.discarded();
   const std::vector<json> done = records_by_task(tasks, journal.records());
   std::vector<const Task*> pending;
   std::size_t failed_before = 0;
   for (const Task& t : tasks.tasks) {
+    if (t.index % options.shard_count != options.shard_index) continue;
+    ++outcome.total;
     if (done[t.index].is_null()) pending.push_back(&t);
     else failed_before += is_failure(done[t.index]) ? 1 : 0;  // recorded failures are results: not retried
   }
@@ -108,12 +109,43 @@ SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepO
   if (!pending.empty()) outcome.run = run_tasks(pending, journal, so);
   outcome.failed_total = failed_before + outcome.run.failed;
   outcome.complete = outcome.done_before + outcome.run.finished == outcome.total;
-  if (!outcome.complete) return outcome;
+  if (!outcome.complete || options.shard_count > 1) return outcome;
 
   const auto t0 = std::chrono::steady_clock::now();
   outcome.outputs = write_sweep_outputs(spec, tasks, options.dir);
   outcome.output_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return outcome;
+}
+
+std::size_t merge_sweeps(const fs::path& out, const std::vector<fs::path>& inputs) {
+  if (inputs.empty()) throw InputError("inputs", "give at least one sweep folder to merge");
+  const SweepSpec spec = load_spec((inputs.front() / kSpecFile).string());
+  for (const fs::path& in : inputs) {
+    const SweepSpec other = load_spec((in / kSpecFile).string());
+    if (other.hash != spec.hash)
+      throw InputError(in.string(), "holds spec " + other.hash + ", not " + spec.hash + " of " + inputs.front().string());
+    if (!fs::exists(in / kJournalFile)) throw InputError(in.string(), "has no journal");
+  }
+  const TaskSet tasks = expand_tasks(spec);
+  check_directory(spec, out, /*restart=*/false, /*resume=*/false);
+  fs::create_directories(out);
+  if (!fs::exists(out / kSpecFile)) write_file_atomic(out / kSpecFile, spec_file_text(spec));
+  std::size_t recorded = 0;
+  {
+    Journal journal(out / kJournalFile, spec.hash);
+    std::vector<json> have = records_by_task(tasks, journal.records());
+    for (const fs::path& in : inputs) {
+      const std::vector<json> theirs = records_by_task(tasks, read_journal(in / kJournalFile).records);
+      for (std::size_t i = 0; i < theirs.size(); ++i)
+        if (have[i].is_null() && !theirs[i].is_null()) {
+          journal.append(theirs[i]);
+          have[i] = theirs[i];
+        }
+    }
+    for (const json& r : have) recorded += r.is_null() ? 0 : 1;
+  }
+  if (recorded == tasks.tasks.size()) write_sweep_outputs(spec, tasks, out);
+  return recorded;
 }
 
 std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const JournalScan& journal) {

@@ -21,15 +21,18 @@ struct SweepOptions {
   bool resume = false;   // DIR must already hold this sweep
   bool show_progress = true;
   std::atomic<bool>* cancel = nullptr;
+  // --shard K/N: run only tasks with index % N == K - 1 (stored as shard_index = K - 1); a
+  // shard writes no outputs: `clogmap merge` joins the shards' journals.
+  std::size_t shard_index = 0, shard_count = 1;
 };
 
 struct SweepOutcome {
-  std::size_t total = 0;          // tasks in the sweep
+  std::size_t total = 0;          // tasks in the sweep (in this shard)
   std::size_t done_before = 0;    // found in the journal
   std::size_t discarded = 0;      // damaged journal lines removed on open
   SchedulerReport run;
   std::size_t failed_total = 0;   // unstable + failed over the whole journal
-  bool complete = false;          // every task recorded; outputs written
+  bool complete = false;          // every task (of the shard) recorded; outputs written unless sharded
   double output_s = 0.0;          // aggregation + writing the outputs
   std::vector<std::filesystem::path> outputs;
 };
@@ -47,6 +50,11 @@ std::vector<json> records_by_task(const TaskSet& tasks, const std::vector<json>&
 // Aggregates the journal of a complete sweep and writes results.h5, CSV and SVG.
 std::vector<std::filesystem::path> write_sweep_outputs(const SweepSpec& spec, const TaskSet& tasks,
                                                        const std::filesystem::path& dir);
+
+// `clogmap merge`: copies the records of every input folder's journal (same spec required)
+// into out's journal, then writes the outputs if the union is complete. Returns the number
+// of tasks recorded in out; inputs with another spec throw config::InputError.
+std::size_t merge_sweeps(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs);
 
 // `clogmap status`: done / pending / failed per grid point, then totals.
 std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const JournalScan& journal);

@@ -52,12 +52,15 @@ std::string phase_diagram_csv(const SweepData& data) {
     for (const std::size_t count : {s.recorded, s.clogged, s.drained, s.timeout, s.unstable, s.failed})
       out += std::to_string(count) + ",";
     out += optional_text(s.clog_probability);
-    out += "," + optional_text(s.clog_probability_lo);
-    out += "," + optional_text(s.clog_probability_hi);
-    for (const Stat& stat : s.observables) {
-      out += "," + optional_text(stat.mean);
-      out += "," + optional_text(stat.std);
+    for (const auto* v : {&s.clog_probability_lo, &s.clog_probability_hi}) {
+      out += ',';
+      out += optional_text(*v);
     }
+    for (const Stat& stat : s.observables)
+      for (const auto* v : {&stat.mean, &stat.std}) {
+        out += ',';
+        out += optional_text(*v);
+      }
     out += "\n";
   }
   return out;

@@ -63,7 +63,7 @@ TEST_CASE("sweep aggregate: boundary fit recovers a known line and its slope err
   CHECK(*fit.slope_stderr == Approx(0.057735).epsilon(1e-5));
 }
 
-TEST_CASE("sweep aggregate: a smooth synthetic map with s = 0.6 is fitted exactly; too few crossings give no fit") {
+TEST_CASE("sweep aggregate: a smooth synthetic map with s = 0.6 is fitted exactly and too few crossings give no fit") {
   const double a = -1.0, s = 0.6;
   const std::vector<double> g = {0.01, 0.05, 0.1, 0.5, 1.0};
   std::vector<double> phi = {0.0};  // phi = 0 has no log: skipped
@@ -92,7 +92,7 @@ TEST_CASE("sweep aggregate: a smooth synthetic map with s = 0.6 is fitted exactl
   CHECK(sw::fit_boundary({0.1, 1.0}, phi, never).g.empty());
 }
 
-TEST_CASE("sweep aggregate: counts, probability, means, profiles and pooled histograms per grid point") {
+TEST_CASE("sweep aggregate: counts and probability and means and profiles and pooled histograms per grid point") {
   const sw::SweepSpec spec = sw::parse_spec(json::parse(R"({"name": "a", "base": {"particles": {"count": 100}},
       "grid": {"gravity_G": [1.0, 0.1], "material.cohesion_N_per_m": [0.01, 0.1]}, "repetitions": 4})"));
   const sw::TaskSet tasks = sw::expand_tasks(spec);

@@ -56,7 +56,7 @@ std::size_t valid_records(const fs::path& dir) { return clogmap::sweep::read_jou
 
 }  // namespace
 
-TEST_CASE("sweep e2e: 1 and 2 threads give bit-identical results.h5, CSV and SVG") {
+TEST_CASE("sweep e2e: 1 and 2 threads give bit-identical results.h5 and CSV and SVG") {
   t::TempDir tmp;
   const t::Result r = t::run(sweep_args(tmp / "out", 2), tmp.path());
   REQUIRE_MESSAGE(r.status == 0, r.err);
@@ -79,7 +79,7 @@ TEST_CASE("sweep e2e: 1 and 2 threads give bit-identical results.h5, CSV and SVG
   CHECK(status.out.find("total: 8/8 done, 0 pending") != std::string::npos);
 }
 
-TEST_CASE("sweep e2e: results.h5 reads back with h5py: layout, units on every dataset, spec embedded") {
+TEST_CASE("sweep e2e: results.h5 reads back with h5py with units on every dataset and the spec embedded") {
   t::TempDir tmp;
   t::write_text(tmp / "results.h5", reference().at("results.h5"));
   const std::string script =
@@ -113,7 +113,7 @@ TEST_CASE("sweep e2e: results.h5 reads back with h5py: layout, units on every da
   }
 }
 
-TEST_CASE("sweep e2e: SIGTERM and SIGINT stop the sweep with 143 / 130, journal valid; resuming equals uninterrupted") {
+TEST_CASE("sweep e2e: SIGTERM and SIGINT stop the sweep with 143 and 130 and a valid journal and resuming equals uninterrupted") {
   reference();
   t::TempDir tmp;
   const fs::path out = tmp / "out";
@@ -143,7 +143,7 @@ TEST_CASE("sweep e2e: SIGTERM and SIGINT stop the sweep with 143 / 130, journal 
   check_same_as_reference(out);
 }
 
-TEST_CASE("sweep e2e: kill -9 at several points (start, mid-sweep, end), then resume, equals uninterrupted") {
+TEST_CASE("sweep e2e: kill -9 at several points (start - mid-sweep - end) then resume equals uninterrupted") {
   reference();
   t::TempDir tmp;
   const fs::path out = tmp / "out";
@@ -174,7 +174,7 @@ TEST_CASE("sweep e2e: kill -9 at several points (start, mid-sweep, end), then re
   CHECK(valid_records(out) == kTasks);
 }
 
-TEST_CASE("sweep e2e: a folder holding another spec is refused and left untouched; --restart reruns") {
+TEST_CASE("sweep e2e: a folder holding another spec is refused and left untouched and --restart reruns") {
   t::TempDir tmp;
   const fs::path out = tmp / "out";
   fs::create_directories(out);
@@ -196,4 +196,49 @@ TEST_CASE("sweep e2e: a folder holding another spec is refused and left untouche
   const t::Result rerun = t::run(restart, tmp.path());
   REQUIRE_MESSAGE(rerun.status == 0, rerun.err);
   check_same_as_reference(out);
+}
+
+TEST_CASE("sweep e2e: an unstable run is recorded with its reason and the sweep goes on and a rerun does not retry it") {
+  t::TempDir tmp;
+  // dt 2e-5 s (forced) is far above the stable bound: those runs stop as unstable.
+  t::write_text(tmp / "unstable.json", R"({"name": "unstable", "base": {"particles": {"count": 60,
+      "diameter": {"min_m": 0.4e-3, "max_m": 0.6e-3}}, "fill": {"max_time_s": 0.03}, "max_time_s": 0.03,
+      "force_dt": true}, "grid": {"dt_s": [4e-7, 2e-5]}, "repetitions": 2})");
+  const std::vector<std::string> args = {CLOGMAP_BINARY, "sweep", (tmp / "unstable.json").string(), "--out",
+                                         (tmp / "out").string(), "--threads", "2", "--quiet"};
+  const t::Result first = t::run(args, tmp.path());
+  REQUIRE_MESSAGE(first.status == 0, first.err);
+  CHECK(first.err.find("2 failed (recorded as results, not retried") != std::string::npos);
+  const std::string csv = t::read_file(tmp / "out" / "phase_diagram.csv");
+  CHECK(csv.find("\n2e-05,2,0,0,0,2,0,,") != std::string::npos);  // unstable = 2, no probability
+  const std::string journal = t::read_file(tmp / "out" / "journal.log");
+  CHECK(journal.find("\"status\":\"unstable\"") != std::string::npos);
+  CHECK(journal.find("\"error\":\"overlap above") != std::string::npos);
+  const t::Result again = t::run(args, tmp.path());
+  CHECK(again.status == 0);
+  CHECK(again.err.find("0 ran now, 4 already in the journal") != std::string::npos);
+  CHECK(t::read_file(tmp / "out" / "journal.log") == journal);
+}
+
+TEST_CASE("sweep e2e: shards 1/2 and 2/2 merged equal the single-machine sweep") {
+  reference();
+  t::TempDir tmp;
+  std::vector<std::string> merge = {CLOGMAP_BINARY, "merge", "--out", (tmp / "merged").string()};
+  for (const char* shard : {"1/2", "2/2"}) {
+    const fs::path dir = tmp / (std::string("shard") + shard[0]);
+    std::vector<std::string> args = sweep_args(dir, 1);
+    args.insert(args.end(), {"--shard", shard});
+    const t::Result r = t::run(args, tmp.path());
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    CHECK(valid_records(dir) == kTasks / 2);
+    CHECK_FALSE(fs::exists(dir / "phase_diagram.csv"));  // a shard alone has no outputs
+    merge.push_back(dir.string());
+  }
+  const t::Result merged = t::run(merge, tmp.path());
+  REQUIRE_MESSAGE(merged.status == 0, merged.err);
+  check_same_as_reference(tmp / "merged");
+  const t::Result bad = t::run({CLOGMAP_BINARY, "sweep", kTiny, "--shard", "3/2", "--out", (tmp / "x").string()}, tmp.path());
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("--shard: ") != std::string::npos);
+  CHECK_FALSE(fs::exists(tmp / "x"));
 }

@@ -23,7 +23,7 @@ std::string three_records(const std::filesystem::path& file) {
 
 }  // namespace
 
-TEST_CASE("sweep journal: records round-trip; a reopened journal appends after them") {
+TEST_CASE("sweep journal: records round-trip and a reopened journal appends after them") {
   t::TempDir tmp;
   const auto file = tmp / "journal.log";
   three_records(file);
@@ -54,7 +54,7 @@ TEST_CASE("sweep journal: a torn last record (kill -9 mid-write) is discarded an
   }
 }
 
-TEST_CASE("sweep journal: a complete but corrupt last record (bad checksum, flipped byte) is never trusted") {
+TEST_CASE("sweep journal: a complete but corrupt last record (bad checksum or flipped byte) is never trusted") {
   t::TempDir tmp;
   const auto file = tmp / "journal.log";
   const std::string intact = three_records(file);
@@ -88,7 +88,7 @@ TEST_CASE("sweep journal: damage in the middle drops only the damaged line") {
   CHECK(scan.records.size() == 2);
 }
 
-TEST_CASE("sweep journal: a missing, empty or header-less file starts a fresh journal") {
+TEST_CASE("sweep journal: a missing or empty or header-less file starts a fresh journal") {
   t::TempDir tmp;
   const auto file = tmp / "journal.log";
   for (const char* content : {"", "garbage without newline", "00000000 {}\n"}) {

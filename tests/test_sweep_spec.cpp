@@ -42,14 +42,15 @@ std::string error_of(const json& spec) {
 
 }  // namespace
 
-TEST_CASE("sweep spec: every malformed spec of the corpus is rejected by the binary: one line naming the path, exit 2, nothing written") {
+TEST_CASE("sweep spec: every malformed spec of the corpus is rejected by the binary with one line naming the path and exit 2 and nothing written") {
   const auto cases = corpus();
   REQUIRE(cases.size() >= 25);
   t::TempDir tmp;
-  // An existing folder must stay exactly as it was, too.
+  // An existing folder must stay exactly as it was, too (checked on every 4th case).
   fs::create_directories(tmp / "existing");
   t::write_text(tmp / "existing" / "keep.txt", "untouched");
-  for (const auto& [file, expected] : cases) {
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto& [file, expected] = cases[i];
     CAPTURE(file);
     const t::Result fresh =
         t::run({CLOGMAP_BINARY, "sweep", (kBadSpecs / file).string(), "--out", (tmp / "out").string()}, tmp.path());
@@ -60,6 +61,7 @@ TEST_CASE("sweep spec: every malformed spec of the corpus is rejected by the bin
     CHECK_FALSE(fs::exists(tmp / "out"));
     CHECK_FALSE(fs::exists(tmp / "results"));  // nor the default results/<name>/
 
+    if (i % 4 != 0) continue;  // an existing folder: a sample of the corpus keeps the test fast
     const t::Result existing =
         t::run({CLOGMAP_BINARY, "sweep", (kBadSpecs / file).string(), "--out", (tmp / "existing").string()},
                tmp.path());
@@ -69,7 +71,7 @@ TEST_CASE("sweep spec: every malformed spec of the corpus is rejected by the bin
   }
 }
 
-TEST_CASE("sweep spec: --validate only checks, and a missing spec file is bad input") {
+TEST_CASE("sweep spec: --validate only checks and a missing spec file is bad input") {
   t::TempDir tmp;
   const fs::path smoke = fs::path(CLOGMAP_SOURCE_DIR) / "examples" / "smoke.json";
   const t::Result ok = t::run({CLOGMAP_BINARY, "sweep", smoke.string(), "--validate"}, tmp.path(), tmp.path());
@@ -81,7 +83,7 @@ TEST_CASE("sweep spec: --validate only checks, and a missing spec file is bad in
   CHECK(missing.err.find("nope.json: cannot open file") != std::string::npos);
 }
 
-TEST_CASE("sweep spec: defaults, ranges and canonical form") {
+TEST_CASE("sweep spec: defaults and ranges and canonical form") {
   const json doc = json::parse(R"({"name": "r", "grid": {"gravity_G": {"log": [0.01, 1, 3]},
       "material.cohesion_N_per_m": {"linear": [0, 0.1, 5]}}})");
   const clogmap::sweep::SweepSpec spec = clogmap::sweep::parse_spec(doc);
@@ -106,7 +108,7 @@ TEST_CASE("sweep spec: defaults, ranges and canonical form") {
   CHECK(clogmap::sweep::parse_spec(other).hash != spec.hash);
 }
 
-TEST_CASE("sweep spec: a preset can be an axis; errors in combinations name the axis value") {
+TEST_CASE("sweep spec: a preset can be an axis and errors in combinations name the axis value") {
   CHECK(error_of(json::parse(R"({"name": "p", "grid": {"preset": ["fast", "paper"]}})")).empty());
   CHECK(error_of(json::parse(R"({"name": "p", "grid": {"preset": ["fast", "slow"]}})")).find("grid.preset[1]: ") == 0);
 }

@@ -32,7 +32,7 @@ TEST_CASE("sweep hash: FNV-1a 64 and CRC-32 match their published test vectors")
   CHECK_FALSE(sw::parse_hex64("abc", v));
 }
 
-TEST_CASE("sweep tasks: Cartesian product, point-major order, every task resolved and seeded") {
+TEST_CASE("sweep tasks: Cartesian product in point-major order with every task resolved and seeded") {
   const sw::SweepSpec spec = spec_of(kSpec);
   const sw::TaskSet set = sw::expand_tasks(spec);
   REQUIRE(set.points.size() == 6);
@@ -55,7 +55,7 @@ TEST_CASE("sweep tasks: Cartesian product, point-major order, every task resolve
   CHECK(set.tasks[9].expected_cost == doctest::Approx(set.tasks[0].expected_cost / std::sqrt(0.16)));
 }
 
-TEST_CASE("sweep tasks: ids are stable and unique; seeds follow the base seed and the id") {
+TEST_CASE("sweep tasks: ids are stable and unique and seeds follow the base seed and the id") {
   const sw::TaskSet a = sw::expand_tasks(spec_of(kSpec));
   const sw::TaskSet b = sw::expand_tasks(spec_of(kSpec));
   std::set<std::uint64_t> ids, seeds;
