@@ -3,15 +3,20 @@
 // on the PATH, LAMMPS on the identical state through the export-lammps code path, at the same
 // dt and law, with the ratio clogmap/LAMMPS.
 //
-// Protocol per preset: fill once (fill_only, phi = 0, plug in; cached on disk since the paper
-// fill is long), then per row build a fresh simulation of the row's config from that state,
-// remove the plug, run W warm-up steps, time K steps. LAMMPS gets the same state (a data file
-// has no contact history, so both start with every tangential spring at zero), runs W steps,
-// then K timed steps; its time is the 'Loop time' of the second run (setup excluded).
+// Protocol per preset: fill once (fill_only, phi = 0, plug in; cached on disk since fills are
+// long), then per row build a fresh simulation of the row's config from that state, remove the
+// plug, run W warm-up steps, time K steps (K calibrated to ~--seconds of clogmap time). LAMMPS
+// gets the same state (a data file has no contact history, so both start with every
+// tangential spring at zero), runs the same W steps, then K timed steps; its time is the
+// 'Loop time' of the second run (setup excluded). Rates are per CPU second of the one
+// process (LAMMPS: Loop time x its "% CPU use"), as the machine may be shared; the wall-clock
+// ratio is printed too. With the default W = 20000 the timed window is the start of the
+// discharge (fast: ~2-17 ms after plug removal, paper: ~0.1-3 ms): the pile drains through the
+// orifice but no disk has fallen to the removal line yet.
 //
 //   bench_throughput [--quick] [--rows fast0,fast0.01,paper0,paper0.01[,fast0h]] [--seconds S]
-//                    [--steps K] [--warmup W] [--seed N] [--no-lammps] [--lmp PATH]
-//                    [--cache DIR | --no-cache] [--keep DIR]
+//                    [--steps K] [--warmup W] [--seed N] [--count N] [--no-lammps] [--lmp PATH]
+//                    [--cache DIR | --no-cache] [--keep DIR] [--settle-s T]
 // A row is <preset><phi>[h]; h: damping.mode=lammps_hertz_history, which LAMMPS runs with
 // pair gran/hertz/history (the others run pair granular dmt + mindlin + tsuji, the exact law).
 #include <unistd.h>

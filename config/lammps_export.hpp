@@ -4,7 +4,7 @@
 // (`clogmap export-lammps`, bench/throughput), so both share exactly one code path.
 //
 // What maps exactly and what does not is checked against the Debian LAMMPS (29 Sep 2021) by
-// bench/lammps_contact_check.sh and written into the script's header (lammps_export.cpp).
+// bench/lammps_contact_check.py and written into the script's header (lammps_export.cpp).
 #pragma once
 
 #include <cstdint>
