@@ -15,6 +15,9 @@ option(CLOGMAP_TESTS "Build the doctest suite" ON)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 # sqrt may be vectorised only without errno; nothing here reads errno.
 add_compile_options(-fno-math-errno)
+# No fused multiply-add contraction: the vector clones of the hot loops (target_clones) then
+# give the same bits as the scalar one, so results do not depend on the CPU a build runs on.
+add_compile_options(-ffp-contract=off)
 if(CLOGMAP_NATIVE)
   add_compile_options(-march=native)
 endif()
@@ -28,6 +31,8 @@ find_package(CLI11 CONFIG REQUIRED)
 file(GLOB ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/*.cpp)
 add_library(clogmap_engine STATIC ${ENGINE_SOURCES})
 target_include_directories(clogmap_engine PUBLIC ${CMAKE_SOURCE_DIR})
+# `omp simd` hints only: no OpenMP runtime, no threads in the engine.
+target_compile_options(clogmap_engine PRIVATE -fopenmp-simd)
 
 # config: run config and result as JSON.
 file(GLOB CONFIG_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/config/*.cpp)

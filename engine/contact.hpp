@@ -40,11 +40,13 @@ struct ContactForce {
 };
 
 // Advances the tangential spring `history_m` (s, Eq. 4) by one step of length dt_s.
+// Damping and cap are template arguments so that the hot loop has no branch on them.
+template <DampingMode kDamping, FrictionCap kCap>
 inline ContactForce contact_force(const ContactLaw& law, const PairConstants& pair, const ContactInput& in,
                                   double& history_m, double dt_s) noexcept {
   const double a = std::sqrt(pair.effective_radius_m * in.overlap_m);  // contact radius
-  const double eta_n = law.damping == DampingMode::restitution ? pair.damping_coefficient * std::sqrt(a)
-                                                                : pair.damping_coefficient * a;
+  const double eta_n = kDamping == DampingMode::restitution ? pair.damping_coefficient * std::sqrt(a)
+                                                             : pair.damping_coefficient * a;
   const double elastic = law.normal_stiffness_Pa * a * in.overlap_m;  // K_n a delta
   const double normal = elastic - eta_n * in.normal_speed_m_per_s - pair.cohesion_force_N;
 
@@ -55,15 +57,30 @@ inline ContactForce contact_force(const ContactLaw& law, const PairConstants& pa
   double tangential = -(k_t * history_m + eta_t * in.tangential_speed_m_per_s);
 
   const double cap_base =
-      law.cap == FrictionCap::elastic_plus_cohesive ? elastic + pair.cohesion_force_N : std::fabs(normal);
+      kCap == FrictionCap::elastic_plus_cohesive ? elastic + pair.cohesion_force_N : std::fabs(normal);
   const double limit = law.friction * cap_base;
-  if (std::fabs(tangential) > limit) {
-    // LAMMPS rule: rescale the spring so that the spring + dashpot force equals the cap.
-    const double scaled = std::copysign(limit, tangential);
-    history_m = k_t > 0 ? -(scaled + eta_t * in.tangential_speed_m_per_s) / k_t : 0.0;
-    tangential = scaled;
-  }
+  // LAMMPS rule: when capped, rescale the spring so that spring + dashpot equal the cap.
+  // Written as selects, not branches, so the pair loop vectorises.
+  const bool capped = std::fabs(tangential) > limit;
+  const double scaled = std::copysign(limit, tangential);
+  const double rescaled_history = -(scaled + eta_t * in.tangential_speed_m_per_s) / k_t;
+  history_m = capped ? rescaled_history : history_m;
+  tangential = capped ? scaled : tangential;
   return {normal, tangential};
+}
+
+// The same law with damping and cap taken from `law` at run time.
+inline ContactForce contact_force(const ContactLaw& law, const PairConstants& pair, const ContactInput& in,
+                                  double& history_m, double dt_s) noexcept {
+  using enum DampingMode;
+  using enum FrictionCap;
+  if (law.damping == restitution)
+    return law.cap == elastic_plus_cohesive
+               ? contact_force<restitution, elastic_plus_cohesive>(law, pair, in, history_m, dt_s)
+               : contact_force<restitution, total_normal>(law, pair, in, history_m, dt_s);
+  return law.cap == elastic_plus_cohesive
+             ? contact_force<lammps_hertz_history, elastic_plus_cohesive>(law, pair, in, history_m, dt_s)
+             : contact_force<lammps_hertz_history, total_normal>(law, pair, in, history_m, dt_s);
 }
 
 }  // namespace clogmap::engine

@@ -10,9 +10,15 @@ struct State {
   double x, v;
 };
 
+// x^p for the two exponents used, without pow(): the root-finder calls this ~10^7 times.
+double power(double x, double p) {
+  const double root = std::sqrt(x);
+  return p == 0.5 ? root : p == 0.25 ? std::sqrt(root) : std::pow(x, p);
+}
+
 State derivative(const State& s, double c, double p) {
   const double x = s.x > 0 ? s.x : 0.0;
-  return {s.v, -std::pow(x, 1.5) - c * std::pow(x, p) * s.v};
+  return {s.v, -x * std::sqrt(x) - c * power(x, p) * s.v};
 }
 
 // Root of e(c) = target on [0, c_hi]; e decreases monotonically with c.

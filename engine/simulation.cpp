@@ -18,7 +18,7 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), wall_a
   removed_.reserve(n);
   // ~3 neighbours per disk in a dense 2D packing, plus the skin's: reserve generously.
   for (auto* v : {&pair_i_, &pair_j_, &old_i_, &old_j_}) v->reserve(8 * n);
-  pair_const_.reserve(8 * n);
+  for (auto* v : {&pair_r_eff_, &pair_cohesion_, &pair_damping_}) v->reserve(8 * n);
   pair_history_.reserve(8 * n);
   old_history_.reserve(8 * n);
   found_.reserve(8 * n);
@@ -118,7 +118,9 @@ void Simulation::rebuild() {
   finder_.find_pairs(p_.x.data(), p_.y.data(), p_.radius.data(), n, setup_.skin_m, setup_.cell_size_m, found_);
   pair_i_.clear();
   pair_j_.clear();
-  pair_const_.clear();
+  pair_r_eff_.clear();
+  pair_cohesion_.clear();
+  pair_damping_.clear();
   pair_history_.clear();
   std::size_t cursor = 0;
   for (const PairIndex& pair : found_) {
@@ -130,7 +132,9 @@ void Simulation::rebuild() {
     const double m_eff = p_.mass[pair.i] * p_.mass[pair.j] / (p_.mass[pair.i] + p_.mass[pair.j]);
     pair_i_.push_back(pair.i);
     pair_j_.push_back(pair.j);
-    pair_const_.push_back({r_eff, 2.0 * std::numbers::pi * mat.cohesion_N_per_m * r_eff, damping_coefficient(mat, m_eff)});
+    pair_r_eff_.push_back(r_eff);
+    pair_cohesion_.push_back(2.0 * std::numbers::pi * mat.cohesion_N_per_m * r_eff);
+    pair_damping_.push_back(damping_coefficient(mat, m_eff));
     pair_history_.push_back(carried ? old_history_[cursor] : 0.0);
   }
 
@@ -169,7 +173,8 @@ void Simulation::rebuild() {
   needs_rebuild_ = false;
 }
 
-void Simulation::pair_forces() {
+template <DampingMode kDamping, FrictionCap kCap>
+void Simulation::pair_forces_for() {
   const ContactLaw law = setup_.material.law;
   const double dt = setup_.dt_s;
   const double* __restrict x = p_.x.data();
@@ -201,7 +206,8 @@ void Simulation::pair_forces() {
     const double arm_i = r[i] - 0.5 * overlap, arm_j = r[j] - 0.5 * overlap;
     const double rvx = vx[i] - vx[j], rvy = vy[i] - vy[j];
     const ContactInput in{overlap, rvx * nx + rvy * ny, rvx * tx + rvy * ty - (w[i] * arm_i + w[j] * arm_j)};
-    const ContactForce f = contact_force(law, pair_const_[k], in, pair_history_[k], dt);
+    const PairConstants constants{pair_r_eff_[k], pair_cohesion_[k], pair_damping_[k]};
+    const ContactForce f = contact_force<kDamping, kCap>(law, constants, in, pair_history_[k], dt);
     const double ffx = f.normal_N * nx + f.tangential_N * tx;
     const double ffy = f.normal_N * ny + f.tangential_N * ty;
     fx[i] += ffx;
@@ -210,13 +216,26 @@ void Simulation::pair_forces() {
     fy[j] -= ffy;
     tq[i] -= arm_i * f.tangential_N;
     tq[j] -= arm_j * f.tangential_N;
-    const double ratio = overlap / pair_const_[k].effective_radius_m;
+    const double ratio = overlap / constants.effective_radius_m;
     if (ratio > worst_ratio) {
       worst_ratio = ratio;
       worst = i;
     }
   }
   if (worst_ratio > 0.05) flag_instability("overlap above 5% of R_eff", worst, worst_ratio);
+}
+
+void Simulation::pair_forces() {
+  using enum DampingMode;
+  using enum FrictionCap;
+  const ContactLaw& law = setup_.material.law;
+  if (law.damping == restitution) {
+    law.cap == elastic_plus_cohesive ? pair_forces_for<restitution, elastic_plus_cohesive>()
+                                     : pair_forces_for<restitution, total_normal>();
+  } else {
+    law.cap == elastic_plus_cohesive ? pair_forces_for<lammps_hertz_history, elastic_plus_cohesive>()
+                                     : pair_forces_for<lammps_hertz_history, total_normal>();
+  }
 }
 
 void Simulation::wall_forces() {
@@ -268,13 +287,15 @@ void Simulation::step() {
   const double* __restrict im = p_.inv_mass.data();
   const double* __restrict ii = p_.inv_inertia.data();
   double vmax_sq = 0;
+#pragma omp simd reduction(max : vmax_sq)
   for (std::size_t i = 0; i < n; ++i) {
     vx[i] += half * fx[i] * im[i];
     vy[i] += half * (fy[i] * im[i] - g);
     w[i] += half * tq[i] * ii[i];
     x[i] += dt * vx[i];
     y[i] += dt * vy[i];
-    vmax_sq = std::max(vmax_sq, vx[i] * vx[i] + vy[i] * vy[i]);
+    const double v_sq = vx[i] * vx[i] + vy[i] * vy[i];
+    vmax_sq = v_sq > vmax_sq ? v_sq : vmax_sq;
   }
   time_ += dt;
   drift_since_rebuild_m_ += std::sqrt(vmax_sq) * dt;
@@ -289,6 +310,7 @@ void Simulation::step() {
   tq = p_.torque.data();
   im = p_.inv_mass.data();
   ii = p_.inv_inertia.data();
+#pragma omp simd
   for (std::size_t i = 0; i < m; ++i) {
     vx[i] += half * fx[i] * im[i];
     vy[i] += half * (fy[i] * im[i] - g);

@@ -62,7 +62,7 @@ class Simulation {
     for (std::size_t k = 0; k < pair_i_.size(); ++k) {
       const std::uint32_t i = pair_i_[k], j = pair_j_[k];
       const double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j], rs = p_.radius[i] + p_.radius[j];
-      if (dx * dx + dy * dy < rs * rs) f(i, j, pair_const_[k].effective_radius_m);
+      if (dx * dx + dy * dy < rs * rs) f(i, j, pair_r_eff_[k]);
     }
   }
   std::size_t pair_count() const { return pair_i_.size(); }
@@ -74,6 +74,8 @@ class Simulation {
  private:
   void rebuild();
   void pair_forces();
+  template <DampingMode kDamping, FrictionCap kCap>
+  void pair_forces_for();
   void wall_forces();
   void flag_instability(const char* what, std::size_t particle, double value);
 
@@ -90,7 +92,7 @@ class Simulation {
   std::vector<PairIndex> found_;
   // Pair list (sorted by i, j) with per-pair constants and tangential springs.
   std::vector<std::uint32_t> pair_i_, pair_j_;
-  std::vector<PairConstants> pair_const_;
+  std::vector<double> pair_r_eff_, pair_cohesion_, pair_damping_;  // PairConstants, by field
   std::vector<double> pair_history_;
   // Particle-wall contacts (sorted by particle, wall).
   std::vector<std::uint32_t> wall_i_, wall_w_;
