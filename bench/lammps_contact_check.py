@@ -12,6 +12,7 @@ the physics.md moduli (K_n = 43.556 MPa, K_t = 54.444 MPa from E = 60 MPa, nu = 
      alpha(e) (restitution mode, e = 0.5), and the same three against a wall, where fix
      wall/gran granular needs E/(1+nu) (see config/lammps_export.cpp).
   3. DMT cohesion (phi = 0.005 N/m, LAMMPS dmt gamma = phi/2), disk-disk and disk-wall.
+  4. Oblique disk-disk impacts (tangential law and Coulomb cap), each LAMMPS case run 5 times.
 
 Both sides integrate at the same dt (clogmap's, t_c/200). Contact times are counted in steps.
 
@@ -117,6 +118,58 @@ print "RESULT $({vout}:%.15g) $(f_contact:%.15g)"
     raise RuntimeError(f"no RESULT in {log} ({run.stderr.strip()})")
 
 
+def lammps_oblique(lmp, workdir, name, speed, angle_deg, dt, pair_lines, t_contact):
+    """Oblique disk-disk impact in clogmap's own geometry (engine/collision.cpp): disk 1 above
+    disk 2, n = +y, approach speed split by momentum (equal disks: halves). Returns (e, ratio of
+    the contact-point tangential velocity out/in, omega of disk 1)."""
+    a = math.radians(angle_deg)
+    vn, vt = -speed * math.cos(a), speed * math.sin(a)
+    gap = 1e-10
+    steps = int(math.ceil((3.0 * t_contact) / dt))
+    script = f"""units si
+dimension 2
+atom_style sphere
+atom_modify map array
+boundary f f p
+newton off
+comm_modify vel yes
+region box block -0.001 0.001 -0.001 0.001 -0.5 0.5
+create_box 1 box
+create_atoms 1 single 0 {2 * R + gap!r} 0
+create_atoms 1 single 0 0 0
+set atom * diameter {2 * R!r} density {RHO!r}
+group a id 1
+group b id 2
+velocity a set {vt / 2!r} {vn / 2!r} 0
+velocity b set {-vt / 2!r} {-vn / 2!r} 0
+{pair_lines}
+neighbor 1e-5 bin
+neigh_modify delay 0 every 1 check yes
+fix integrate all nve/sphere
+fix twod all enforce2d
+timestep {dt!r}
+compute spin all property/atom omegaz
+variable w1 equal c_spin[1]
+variable w2 equal c_spin[2]
+thermo_style custom step v_w1 v_w2
+thermo {steps}
+run {steps}
+print "RESULT $((vy[1]-vy[2]):%.15g) $((vx[1]-vx[2]+v_w1*{R!r}+v_w2*{R!r}):%.15g) $(v_w1:%.15g)"
+"""
+    path = os.path.join(workdir, f"in.{name}")
+    with open(path, "w") as f:
+        f.write(script)
+    log = os.path.join(workdir, f"log.{name}")
+    run = subprocess.run([lmp, "-in", path, "-log", log, "-screen", "none"], cwd=workdir,
+                         capture_output=True, text=True)
+    with open(log) as f:
+        for line in f:
+            if line.startswith("RESULT"):
+                _, vn_out, vt_out, w1 = line.split()
+                return -float(vn_out) / vn, float(vt_out) / vt, float(w1)
+    raise RuntimeError(f"no RESULT in {log} ({run.stderr.strip()})")
+
+
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -196,6 +249,41 @@ def main():
             worst = max(worst, abs(e - c["restitution"]))
             print(f"{v:>10g} {'wall' if wall else 'disk':>8} {c['restitution']:>10.4f} {e:>10.4f} "
                   f"{c['contact_time_s']:>13.4g} {tc:>12.4g}")
+    # 4. Oblique impacts: tangential spring, dashpot and Coulomb cap (stick at small angles,
+    # slide at large ones), disk-disk at 0.1 m/s. gran/hertz/history caps at mu |F_n| with the
+    # damping included, which is clogmap's friction_cap=total_normal (its default cap differs).
+    # Each LAMMPS case runs `repeats` times: pair granular (29Sep2021) is not deterministic here.
+    repeats = 5
+    print()
+    print("# 4. oblique disk-disk impacts at 0.1 m/s, mu = 0.5: normal e, contact-point tangential velocity "
+          f"ratio out/in, spin of disk 1; LAMMPS run {repeats} times (n_distinct = different outcomes)")
+    print(f"{'lammps law':>28} {'clogmap cap':>22} {'angle':>5} {'e_clog':>7} {'e_lmp':>7} {'vt_clog':>8} "
+          f"{'vt_lmp':>17} {'w1_clog':>8} {'w1_lmp':>8} {'n_distinct':>10}")
+    worst_t = 0.0
+    oblique = [(cases[0][0], hertz_sets + ["material.friction_cap=total_normal"], cases[0][2], "total_normal"),
+               (cases[0][0], hertz_sets, cases[0][2], "elastic_plus_cohesive"),
+               (cases[2][0], [], cases[2][2], "elastic_plus_cohesive")]
+    for k, (label, sets, pair_lines, cap) in enumerate(oblique):
+        for angle in (10.0, 30.0, 60.0):
+            cmd = [args.clogmap, "contact", "--r1", repr(R), "--r2", repr(R), "--speed", "0.1",
+                   "--angle-deg", repr(angle)]
+            for x in sets:
+                cmd += ["--set", x]
+            c = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
+            runs = [lammps_oblique(args.lmp, workdir, f"obl{k}_{int(angle)}", 0.1, angle, c["dt_s"], pair_lines,
+                                   c["contact_time_s"]) for _ in range(repeats)]
+            e, _, w1 = runs[0]
+            vts = sorted(r[1] for r in runs)
+            o = c["oblique"]
+            if cap == "total_normal" or label.startswith("granular"):
+                worst_t = max(worst_t, min(abs(v - o["tangential_velocity_ratio"]) for v in vts))
+            spread = f"{vts[0]:.4f}" if vts[0] == vts[-1] else f"{vts[0]:.4f}..{vts[-1]:.4f}"
+            print(f"{label:>28} {cap:>22} {angle:>5g} {c['restitution']:>7.4f} {e:>7.4f} "
+                  f"{o['tangential_velocity_ratio']:>8.4f} {spread:>17} {o['omega1_rad_per_s']:>8.4g} {w1:>8.4g} "
+                  f"{len(set(vts)):>10}")
+    print(f"# closest LAMMPS outcome vs clogmap (exact mappings only): largest |tangential ratio difference| = "
+          f"{worst_t:.2g}")
+
     print(f"\n# largest |e_clogmap - e_lammps| = {worst:.2g}; LAMMPS files in {workdir}")
     return 0
 

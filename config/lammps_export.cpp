@@ -220,6 +220,9 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
     wall_law = "granular " + normal(youngs / (1.0 + nu), mat.wall_cohesion_N_per_m) + tangential;
     approx.push_back("Rolling velocity in the contact: pair granular uses R_i omega_i (clogmap (R_i - delta/2) "
                      "omega_i), a relative difference delta/(2R) ~ 1e-4..1e-3 in the tangential slip");
+    approx.push_back("LAMMPS 29Sep2021 pair granular with tangential mindlin is not deterministic here: the same "
+                     "oblique impact run twice gave two outcomes, one matching clogmap to 1e-3, the other not "
+                     "(bench/lammps_contact_check.py part 4); gran/hertz/history is deterministic");
   }
   approx.push_back("Tangential springs at plug removal are not exported (a data file has no contact history): "
                    "LAMMPS starts every spring at zero");
