@@ -4,14 +4,14 @@
 // Other processes on the cores distort the ratio: the CPU share each run got is printed so a
 // loaded machine shows as such.
 //   usage: bench_sweep_efficiency [tasks=12] [particles=60]
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-
-#include <sys/resource.h>
-#include <unistd.h>
 
 #include "sweep/driver.hpp"
 
@@ -73,7 +73,8 @@ int main(int argc, char** argv) {
   const int particles = argc > 2 ? std::atoi(argv[2]) : 60;
   const std::string text = R"({"name": "bench", "base": {"particles": {"count": )" + std::to_string(particles) +
                            R"(, "diameter": {"min_m": 0.4e-3, "max_m": 0.6e-3}}, "fill": {"max_time_s": 0.1},
-      "max_time_s": 0.3}, "grid": {}, "repetitions": )" + std::to_string(n_tasks) + "}";
+      "max_time_s": 0.3}, "grid": {}, "repetitions": )" +
+                           std::to_string(n_tasks) + "}";
   const sw::SweepSpec spec = sw::parse_spec(sw::json::parse(text));
   sw::TaskSet tasks = sw::expand_tasks(spec);
   for (sw::Task& task : tasks.tasks) {  // equal tasks: one seed for all (ids stay distinct)
@@ -94,7 +95,8 @@ int main(int argc, char** argv) {
               static_cast<double>(two.particle_steps) / two.elapsed_s);
   std::printf("  2-thread efficiency (tasks/s ratio / 2): %.1f%% (target >= 95%%)\n", 100.0 * tps2 / (2 * tps1));
   // Per CPU-second of the process: what the farm itself costs, whatever else runs.
-  std::printf("  tasks per CPU-second, 2 threads vs 1: %.1f%%\n", 100.0 * (n_tasks / two.cpu_s) / (n_tasks / one.cpu_s));
+  std::printf("  tasks per CPU-second, 2 threads vs 1: %.1f%%\n",
+              100.0 * (n_tasks / two.cpu_s) / (n_tasks / one.cpu_s));
   // Journal time is summed over threads, so per-thread wall share is journal_s / threads.
   const double overhead = (two.journal_s / 2 + two.output_s) / (two.elapsed_s + two.output_s);
   std::printf("  journal %.4f s (summed over threads) + outputs %.4f s = %.3f%% of the 2-thread sweep (target < 1%%)\n",

@@ -43,7 +43,8 @@ class SignalGuard {
   }
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 std::string shell_quote(const std::string& text) {
@@ -68,9 +69,12 @@ int sweep_main(const SweepArgs& args) {
   SweepSpec spec;
   sweep::TaskSet tasks;
   try {
-    if (!args.spec_path.empty()) spec = sweep::load_spec(args.spec_path);
-    else if (args.resume && !args.out.empty()) spec = sweep::load_spec((fs::path(args.out) / sweep::kSpecFile).string());
-    else spec = sweep::parse_spec(sweep::default_spec_json());
+    if (!args.spec_path.empty())
+      spec = sweep::load_spec(args.spec_path);
+    else if (args.resume && !args.out.empty())
+      spec = sweep::load_spec((fs::path(args.out) / sweep::kSpecFile).string());
+    else
+      spec = sweep::parse_spec(sweep::default_spec_json());
     tasks = sweep::expand_tasks(spec);
   } catch (const config::InputError& e) {
     std::fprintf(stderr, "clogmap sweep: %s\n", e.what());
@@ -90,15 +94,16 @@ int sweep_main(const SweepArgs& args) {
   const std::size_t total = tasks.tasks.size();
   if (args.validate) {
     std::printf("%s: valid sweep '%s' (spec %s): %zu grid points x %d repetitions = %zu tasks\n",
-                args.spec_path.empty() ? "built-in spec" : args.spec_path.c_str(), spec.name.c_str(),
-                spec.hash.c_str(), tasks.points.size(), spec.repetitions, total);
+                args.spec_path.empty() ? "built-in spec" : args.spec_path.c_str(), spec.name.c_str(), spec.hash.c_str(),
+                tasks.points.size(), spec.repetitions, total);
     return 0;
   }
 
   sweep::SweepOptions options;
   options.dir = !args.out.empty() ? fs::path(args.out)
                 : shard_count > 1
-                    ? fs::path("results") / spec.name / ("shard-" + std::to_string(shard_index + 1) + "-of-" + std::to_string(shard_count))
+                    ? fs::path("results") / spec.name /
+                          ("shard-" + std::to_string(shard_index + 1) + "-of-" + std::to_string(shard_count))
                     : fs::path("results") / spec.name;
   options.shard_index = shard_index;
   options.shard_count = shard_count;
@@ -119,7 +124,8 @@ int sweep_main(const SweepArgs& args) {
     g_signal = 0;
     const SignalGuard guard;
     try {
-      std::fprintf(stderr, "clogmap sweep: '%s', %zu tasks (%zu grid points x %d repetitions)%s into %s on %d thread(s)\n",
+      std::fprintf(stderr,
+                   "clogmap sweep: '%s', %zu tasks (%zu grid points x %d repetitions)%s into %s on %d thread(s)\n",
                    spec.name.c_str(), total, tasks.points.size(), spec.repetitions,
                    shard_count > 1 ? (", shard " + args.shard).c_str() : "", options.dir.c_str(), options.threads);
       outcome = sweep::run_sweep(spec, tasks, options);
@@ -151,12 +157,13 @@ int sweep_main(const SweepArgs& args) {
   if (outcome.run.elapsed_s > 0) {
     // Journal time is summed over threads; per-thread wall share is that / threads.
     const double overhead = outcome.run.journal_s / options.threads + outcome.output_s;
-    std::fprintf(stderr, "clogmap sweep: %.1f s wall; journal + outputs %.3f s (%.2f%%)\n", outcome.run.elapsed_s + outcome.output_s,
-                 overhead, 100.0 * overhead / (outcome.run.elapsed_s + outcome.output_s));
+    std::fprintf(stderr, "clogmap sweep: %.1f s wall; journal + outputs %.3f s (%.2f%%)\n",
+                 outcome.run.elapsed_s + outcome.output_s, overhead,
+                 100.0 * overhead / (outcome.run.elapsed_s + outcome.output_s));
   }
   if (shard_count > 1)
-    std::printf("shard %s done in %s; join the shards with: clogmap merge --out DIR SHARD_DIR...\n",
-                args.shard.c_str(), options.dir.c_str());
+    std::printf("shard %s done in %s; join the shards with: clogmap merge --out DIR SHARD_DIR...\n", args.shard.c_str(),
+                options.dir.c_str());
   else
     std::printf("results in %s: results.h5, phase_diagram.csv, phase_diagram.svg\n", options.dir.c_str());
   return 0;
@@ -170,8 +177,10 @@ int merge_main(const std::string& out, const std::vector<std::string>& inputs) {
     const std::size_t total = sweep::expand_tasks(spec).tasks.size();
     std::fprintf(stderr, "clogmap merge: %zu/%zu tasks recorded in %s\n", recorded, total, out.c_str());
     if (recorded < total) {
-      std::fprintf(stderr, "clogmap merge: incomplete: run the missing shards, or resume with: clogmap sweep --resume --out %s\n",
-                   shell_quote(out).c_str());
+      std::fprintf(
+          stderr,
+          "clogmap merge: incomplete: run the missing shards, or resume with: clogmap sweep --resume --out %s\n",
+          shell_quote(out).c_str());
       return 1;
     }
     std::printf("results in %s: results.h5, phase_diagram.csv, phase_diagram.svg\n", out.c_str());
@@ -209,7 +218,9 @@ void add_sweep_commands(CLI::App& app, int& exit_status) {
       "sweep", "Run a phase-diagram sweep (resumable): tasks = grid points x repetitions, one engine run each");
   sweep->add_option("spec", args->spec_path, "Sweep spec JSON (schemas/sweep.schema.json); default: the built-in spec");
   sweep->add_option("--out", args->out, "Output folder (default results/<name>/)");
-  sweep->add_option("--threads", args->threads, "Worker threads (default OMP_NUM_THREADS, SLURM_CPUS_PER_TASK, all cores)")
+  sweep
+      ->add_option("--threads", args->threads,
+                   "Worker threads (default OMP_NUM_THREADS, SLURM_CPUS_PER_TASK, all cores)")
       ->check(CLI::PositiveNumber);
   CLI::Option* resume = sweep->add_flag("--resume", args->resume,
                                         "Continue the sweep in --out (its spec.json when no SPEC is given); "
@@ -218,9 +229,10 @@ void add_sweep_commands(CLI::App& app, int& exit_status) {
       ->excludes(resume);
   sweep->add_flag("--validate", args->validate, "Only check the spec and print the task count");
   sweep->add_flag("--quiet", args->quiet, "No progress line");
-  sweep->add_option("--shard", args->shard,
-                    "Run only shard K of N (tasks with index % N == K - 1; default folder results/<name>/shard-K-of-N); "
-                    "join with `clogmap merge`");
+  sweep->add_option(
+      "--shard", args->shard,
+      "Run only shard K of N (tasks with index % N == K - 1; default folder results/<name>/shard-K-of-N); "
+      "join with `clogmap merge`");
   sweep->callback([args, &exit_status] { exit_status = sweep_main(*args); });
 
   auto dir = std::make_shared<std::string>();

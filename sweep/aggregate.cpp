@@ -31,8 +31,7 @@ void pool(PooledHistogram& into, const json& bond) {
   const json& histogram = bond["histogram"];
   const auto counts = histogram.find("counts");
   if (counts != histogram.end() && counts->is_array())
-    for (std::size_t b = 0; b < into.counts.size() && b < counts->size(); ++b)
-      into.counts[b] += count_of((*counts)[b]);
+    for (std::size_t b = 0; b < into.counts.size() && b < counts->size(); ++b) into.counts[b] += count_of((*counts)[b]);
   into.zero += count_at(histogram, "zero");
   into.below += count_at(histogram, "below");
   into.above += count_at(histogram, "above");
@@ -133,11 +132,16 @@ Aggregate aggregate(const SweepSpec& spec, const TaskSet& tasks, const std::vect
     PointSummary& point = out.points[task.point];
     ++point.recorded;
     const std::string status = record.value("status", std::string("failed"));
-    if (status == "drained") ++point.drained;
-    else if (status == "clogged") ++point.clogged;
-    else if (status == "timeout") ++point.timeout;
-    else if (status == "unstable") ++point.unstable;
-    else ++point.failed;
+    if (status == "drained")
+      ++point.drained;
+    else if (status == "clogged")
+      ++point.clogged;
+    else if (status == "timeout")
+      ++point.timeout;
+    else if (status == "unstable")
+      ++point.unstable;
+    else
+      ++point.failed;
     if (status != "drained" && status != "clogged" && status != "timeout") continue;
     const json& result = record["result"];
     for (std::size_t o = 0; o < kObservables.size(); ++o)
@@ -202,10 +206,12 @@ Aggregate aggregate(const SweepSpec& spec, const TaskSet& tasks, const std::vect
     out.slices[it->second].points.push_back(p);
   }
   for (Slice& slice : out.slices) {
-    std::vector<std::vector<std::optional<double>>> p(g_values.size(), std::vector<std::optional<double>>(phi_values.size()));
+    std::vector<std::vector<std::optional<double>>> p(g_values.size(),
+                                                      std::vector<std::optional<double>>(phi_values.size()));
     for (std::size_t point : slice.points) {
       const auto& idx = tasks.points[point].axis_index;
-      const std::size_t rank = static_cast<std::size_t>(std::find(phi_order.begin(), phi_order.end(), idx[fa]) - phi_order.begin());
+      const std::size_t rank =
+          static_cast<std::size_t>(std::find(phi_order.begin(), phi_order.end(), idx[fa]) - phi_order.begin());
       p[idx[ga]][rank] = out.points[point].clog_probability;
     }
     slice.fit = fit_boundary(g_values, phi_values, p);

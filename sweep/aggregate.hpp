@@ -23,9 +23,9 @@ struct Interval {
 Interval wilson_interval(std::size_t k, std::size_t n, double z = kWilsonZ95);
 
 struct Stat {
-  std::size_t n = 0;            // runs with a value
+  std::size_t n = 0;  // runs with a value
   std::optional<double> mean;
-  std::optional<double> std;    // sample standard deviation (n - 1), needs n >= 2
+  std::optional<double> std;  // sample standard deviation (n - 1), needs n >= 2
 };
 Stat summarize(const std::vector<double>& values);
 
@@ -55,15 +55,15 @@ struct PointSummary {
   std::size_t drained = 0, clogged = 0, timeout = 0, unstable = 0, failed = 0;
   // clogged / (drained + clogged + timeout): unstable and failed runs say nothing about clogging.
   std::optional<double> clog_probability, clog_probability_lo, clog_probability_hi;
-  std::array<Stat, kObservables.size()> observables;  // over drained, clogged and timeout runs
+  std::array<Stat, kObservables.size()> observables;        // over drained, clogged and timeout runs
   std::array<Stat, engine::ThroatProfile::kBins> throat_v;  // per-bin mean -v_y [m/s]
   PooledHistogram bond_at_plug_removal, bond_during_flow;
 };
 
 // log10 phi_c = intercept + slope log10 g, through the P_clog = 0.5 crossings.
 struct BoundaryFit {
-  std::vector<double> g;        // gravity of each crossing [G]
-  std::vector<double> phi_c;    // interpolated critical cohesion [N/m]
+  std::vector<double> g;                                 // gravity of each crossing [G]
+  std::vector<double> phi_c;                             // interpolated critical cohesion [N/m]
   std::optional<double> intercept, slope, slope_stderr;  // stderr needs >= 3 crossings
 };
 
@@ -73,17 +73,17 @@ struct BoundaryFit {
 BoundaryFit fit_boundary(const std::vector<double>& g_values, const std::vector<double>& phi_values,
                          const std::vector<std::vector<std::optional<double>>>& p);
 
-struct Slice {                        // one boundary per combination of the other axes
-  std::vector<std::size_t> points;    // grid points in the slice
-  std::string label;                  // "material.friction=0.5" or "" when there are no others
+struct Slice {                      // one boundary per combination of the other axes
+  std::vector<std::size_t> points;  // grid points in the slice
+  std::string label;                // "material.friction=0.5" or "" when there are no others
   BoundaryFit fit;
 };
 
 struct Aggregate {
   std::vector<PointSummary> points;
   std::array<double, engine::ThroatProfile::kBins> throat_x_m{};  // bin centres, first run's
-  std::optional<std::size_t> gravity_axis, cohesion_axis;  // index into spec.grid
-  std::vector<Slice> slices;          // empty unless both axes exist
+  std::optional<std::size_t> gravity_axis, cohesion_axis;         // index into spec.grid
+  std::vector<Slice> slices;                                      // empty unless both axes exist
 };
 
 inline constexpr const char* kGravityAxis = "gravity_G";

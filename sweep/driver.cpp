@@ -50,7 +50,8 @@ void check_directory(const SweepSpec& spec, const fs::path& dir, bool restart, b
   try {
     existing = load_spec(spec_path.string());
   } catch (const InputError& e) {
-    throw InputError("--out", spec_path.string() + " is not a valid spec (" + e.what() + "); use --restart to discard it");
+    throw InputError("--out",
+                     spec_path.string() + " is not a valid spec (" + e.what() + "); use --restart to discard it");
   }
   if (existing.hash != spec.hash)
     throw InputError("--out", dir.string() + " holds a different sweep (spec hash " + existing.hash + ", this spec " +
@@ -63,7 +64,8 @@ std::vector<json> records_by_task(const TaskSet& tasks, const std::vector<json>&
   std::vector<json> by_task(tasks.tasks.size());
   for (const json& record : journal_records) {
     std::uint64_t id = 0;
-    if (!record.contains("id") || !record["id"].is_string() || !parse_hex64(record["id"].get<std::string>(), id)) continue;
+    if (!record.contains("id") || !record["id"].is_string() || !parse_hex64(record["id"].get<std::string>(), id))
+      continue;
     const auto it = index_of.find(id);
     if (it != index_of.end() && by_task[it->second].is_null()) by_task[it->second] = record;
   }
@@ -94,8 +96,10 @@ SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepO
   for (const Task& t : tasks.tasks) {
     if (t.index % options.shard_count != options.shard_index) continue;
     ++outcome.total;
-    if (done[t.index].is_null()) pending.push_back(&t);
-    else failed_before += is_failure(done[t.index]) ? 1 : 0;  // recorded failures are results: not retried
+    if (done[t.index].is_null())
+      pending.push_back(&t);
+    else
+      failed_before += is_failure(done[t.index]) ? 1 : 0;  // recorded failures are results: not retried
   }
   outcome.done_before = outcome.total - pending.size();
 
@@ -123,7 +127,8 @@ std::size_t merge_sweeps(const fs::path& out, const std::vector<fs::path>& input
   for (const fs::path& in : inputs) {
     const SweepSpec other = load_spec((in / kSpecFile).string());
     if (other.hash != spec.hash)
-      throw InputError(in.string(), "holds spec " + other.hash + ", not " + spec.hash + " of " + inputs.front().string());
+      throw InputError(in.string(),
+                       "holds spec " + other.hash + ", not " + spec.hash + " of " + inputs.front().string());
     if (!fs::exists(in / kJournalFile)) throw InputError(in.string(), "has no journal");
   }
   const TaskSet tasks = expand_tasks(spec);
@@ -174,7 +179,8 @@ std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const Journ
   }
   out += "total: " + std::to_string(total_done) + "/" + std::to_string(tasks.tasks.size()) + " done, " +
          std::to_string(tasks.tasks.size() - total_done) + " pending, " + std::to_string(total_failed) + " failed";
-  if (journal.discarded > 0) out += " (" + std::to_string(journal.discarded) + " damaged journal line(s) will be discarded on resume)";
+  if (journal.discarded > 0)
+    out += " (" + std::to_string(journal.discarded) + " damaged journal line(s) will be discarded on resume)";
   out += "\n";
   return out;
 }

@@ -27,13 +27,13 @@ struct SweepOptions {
 };
 
 struct SweepOutcome {
-  std::size_t total = 0;          // tasks in the sweep (in this shard)
-  std::size_t done_before = 0;    // found in the journal
-  std::size_t discarded = 0;      // damaged journal lines removed on open
+  std::size_t total = 0;        // tasks in the sweep (in this shard)
+  std::size_t done_before = 0;  // found in the journal
+  std::size_t discarded = 0;    // damaged journal lines removed on open
   SchedulerReport run;
-  std::size_t failed_total = 0;   // unstable + failed over the whole journal
-  bool complete = false;          // every task (of the shard) recorded; outputs written unless sharded
-  double output_s = 0.0;          // aggregation + writing the outputs
+  std::size_t failed_total = 0;  // unstable + failed over the whole journal
+  bool complete = false;         // every task (of the shard) recorded; outputs written unless sharded
+  double output_s = 0.0;         // aggregation + writing the outputs
   std::vector<std::filesystem::path> outputs;
 };
 

@@ -29,9 +29,12 @@ bool parse_hex(std::string_view text, std::size_t digits, T& value) {
   T v = 0;
   for (char ch : text) {
     int d;
-    if (ch >= '0' && ch <= '9') d = ch - '0';
-    else if (ch >= 'a' && ch <= 'f') d = ch - 'a' + 10;
-    else return false;  // upper case is never written, so it marks corruption
+    if (ch >= '0' && ch <= '9')
+      d = ch - '0';
+    else if (ch >= 'a' && ch <= 'f')
+      d = ch - 'a' + 10;
+    else
+      return false;  // upper case is never written, so it marks corruption
     v = static_cast<T>((v << 4) | static_cast<T>(d));
   }
   value = v;

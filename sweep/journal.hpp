@@ -5,10 +5,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace clogmap::sweep {
 
@@ -18,11 +17,11 @@ using nlohmann::json;
 std::string encode_record(const json& record);
 
 struct JournalScan {
-  json header;                 // first record ({"clogmap_journal": 1, "spec_hash": ...}); null if none
-  std::vector<json> records;   // valid task records after the header, in file order
+  json header;                   // first record ({"clogmap_journal": 1, "spec_hash": ...}); null if none
+  std::vector<json> records;     // valid task records after the header, in file order
   std::size_t valid_prefix = 0;  // bytes up to the first bad or torn line
-  std::size_t discarded = 0;   // lines rejected (bad checksum, bad JSON, no newline)
-  bool clean = true;           // every byte of the file belongs to a valid line
+  std::size_t discarded = 0;     // lines rejected (bad checksum, bad JSON, no newline)
+  bool clean = true;             // every byte of the file belongs to a valid line
 };
 
 // Pure: splits text into lines and keeps those whose checksum and JSON are intact. A final

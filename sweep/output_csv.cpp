@@ -29,8 +29,9 @@ std::string number_text(double value) {
 
 std::string units_of_key(const std::string& path) {
   static const std::pair<const char*, const char*> kSuffixes[] = {
-      {"_N_per_m", "N/m"}, {"_m_per_s", "m/s"}, {"_per_m_s", "1/(m s)"}, {"_kg_m3", "kg/m^3"},
-      {"_Pa", "Pa"},       {"_deg", "deg"},     {"_G", "G (9.8 m/s^2)"}, {"_s", "s"}, {"_m", "m"}};
+      {"_N_per_m", "N/m"},     {"_m_per_s", "m/s"}, {"_per_m_s", "1/(m s)"},
+      {"_kg_m3", "kg/m^3"},    {"_Pa", "Pa"},       {"_deg", "deg"},
+      {"_G", "G (9.8 m/s^2)"}, {"_s", "s"},         {"_m", "m"}};
   for (const auto& [suffix, units] : kSuffixes) {
     const std::string s = suffix;
     if (path.size() > s.size() && path.compare(path.size() - s.size(), s.size(), s) == 0) return units;

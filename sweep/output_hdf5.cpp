@@ -99,8 +99,8 @@ class Writer {
 
   // Groups live until the file closes; HDF5 keeps them open through the returned id.
   hid_t group(hid_t parent, const char* name) {
-    groups_.emplace_back(std::make_unique<Handle>(H5Gcreate2(parent, name, H5P_DEFAULT, gcpl_, H5P_DEFAULT),
-                                                  H5Gclose, std::string("create group ") + name));
+    groups_.emplace_back(std::make_unique<Handle>(H5Gcreate2(parent, name, H5P_DEFAULT, gcpl_, H5P_DEFAULT), H5Gclose,
+                                                  std::string("create group ") + name));
     return *groups_.back();
   }
 
@@ -108,8 +108,8 @@ class Writer {
                hsize_t columns = 0) {
     write(parent, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.data(), values.size(), units, columns);
   }
-  void uints(hid_t parent, const std::string& name, const std::vector<std::uint64_t>& values,
-             const std::string& units, hsize_t columns = 0) {
+  void uints(hid_t parent, const std::string& name, const std::vector<std::uint64_t>& values, const std::string& units,
+             hsize_t columns = 0) {
     write(parent, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, values.data(), values.size(), units, columns);
   }
   void strings(hid_t parent, const std::string& name, const std::vector<std::string>& values) {
@@ -130,8 +130,8 @@ class Writer {
       rank = 2;
     }
     const Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose, "create space for " + name);
-    const Handle set(H5Dcreate2(parent, name.c_str(), file_type, space, H5P_DEFAULT, dcpl_, H5P_DEFAULT),
-                     H5Dclose, "create dataset " + name);
+    const Handle set(H5Dcreate2(parent, name.c_str(), file_type, space, H5P_DEFAULT, dcpl_, H5P_DEFAULT), H5Dclose,
+                     "create dataset " + name);
     if (count > 0) check(H5Dwrite(set, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
     string_attribute(set, "units", units);
   }
@@ -298,8 +298,8 @@ std::string file_image(const SweepData& d) {
     const hid_t bond = w.group(points, "bond_number");
     std::vector<double> edges;
     for (int b = 0; b <= engine::BondHistogram::kBins; ++b)
-      edges.push_back(std::pow(10.0, engine::BondHistogram::kLog10Min +
-                                         static_cast<double>(b) / engine::BondHistogram::kBinsPerDecade));
+      edges.push_back(std::pow(
+          10.0, engine::BondHistogram::kLog10Min + static_cast<double>(b) / engine::BondHistogram::kBinsPerDecade));
     w.doubles(bond, "bin_edges", edges, "1");
     histograms(w, bond, "at_plug_removal", d.aggregate.points, &PointSummary::bond_at_plug_removal);
     histograms(w, bond, "during_flow", d.aggregate.points, &PointSummary::bond_during_flow);

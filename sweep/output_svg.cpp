@@ -23,11 +23,16 @@ std::string px(double v) { return fmt("%.1f", v); }
 std::string escape(const std::string& text) {
   std::string out;
   for (char ch : text) {
-    if (ch == '<') out += "&lt;";
-    else if (ch == '>') out += "&gt;";
-    else if (ch == '&') out += "&amp;";
-    else if (ch == '"') out += "&quot;";
-    else out += ch;
+    if (ch == '<')
+      out += "&lt;";
+    else if (ch == '>')
+      out += "&gt;";
+    else if (ch == '&')
+      out += "&amp;";
+    else if (ch == '"')
+      out += "&quot;";
+    else
+      out += ch;
   }
   return out;
 }
@@ -38,7 +43,8 @@ std::string colour(const std::optional<double>& p) {
   const double t = std::clamp(*p, 0.0, 1.0);
   const double lo[3] = {33, 102, 172}, mid[3] = {247, 247, 247}, hi[3] = {178, 24, 43};
   double c[3];
-  for (int k = 0; k < 3; ++k) c[k] = t < 0.5 ? lo[k] + (mid[k] - lo[k]) * 2 * t : mid[k] + (hi[k] - mid[k]) * (2 * t - 1);
+  for (int k = 0; k < 3; ++k)
+    c[k] = t < 0.5 ? lo[k] + (mid[k] - lo[k]) * 2 * t : mid[k] + (hi[k] - mid[k]) * (2 * t - 1);
   char buffer[8];
   std::snprintf(buffer, sizeof buffer, "#%02x%02x%02x", static_cast<int>(c[0] + 0.5), static_cast<int>(c[1] + 0.5),
                 static_cast<int>(c[2] + 0.5));
@@ -144,7 +150,8 @@ std::string panel(const SweepData& d, const Slice& slice, double top) {
     s += "<rect x=\"540\" y=\"" + px(top + kY1 - (k + 1) * 30) + "\" width=\"20\" height=\"30\" fill=\"" + colour(p) +
          "\"/>\n";
   }
-  s += "<rect x=\"540\" y=\"" + px(top + kY1 - 300) + "\" width=\"20\" height=\"300\" fill=\"none\" stroke=\"#333\"/>\n";
+  s +=
+      "<rect x=\"540\" y=\"" + px(top + kY1 - 300) + "\" width=\"20\" height=\"300\" fill=\"none\" stroke=\"#333\"/>\n";
   for (int k = 0; k <= 4; ++k)
     s += "<text x=\"566\" y=\"" + px(top + kY1 - k * 75 + 4) + "\" font-size=\"11\">" + fmt("%.2f", k / 4.0) +
          "</text>\n";
@@ -162,8 +169,7 @@ std::string phase_diagram_svg(const SweepData& d) {
                   px(kPanelW) + "\" height=\"" + px(height) + "\" viewBox=\"0 0 " + px(kPanelW) + " " + px(height) +
                   "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   if (agg.slices.empty()) {
-    s += "<text x=\"" + px(kPanelW / 2) + "\" y=\"" + px(kPanelH / 2) +
-         "\" text-anchor=\"middle\" font-size=\"14\">" +
+    s += "<text x=\"" + px(kPanelW / 2) + "\" y=\"" + px(kPanelH / 2) + "\" text-anchor=\"middle\" font-size=\"14\">" +
          escape(d.spec.name + ": a phase diagram needs grid axes " + kGravityAxis + " and " + kCohesionAxis +
                 "; see phase_diagram.csv") +
          "</text>\n";

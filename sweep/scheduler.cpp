@@ -34,8 +34,10 @@ std::string clock_text(double seconds) {
   if (!(seconds >= 0) || seconds > 1e7) return "?";
   const long s = static_cast<long>(seconds + 0.5);
   char buffer[32];
-  if (s >= 3600) std::snprintf(buffer, sizeof buffer, "%ldh%02ldm", s / 3600, s / 60 % 60);
-  else std::snprintf(buffer, sizeof buffer, "%ldm%02lds", s / 60, s % 60);
+  if (s >= 3600)
+    std::snprintf(buffer, sizeof buffer, "%ldh%02ldm", s / 3600, s / 60 % 60);
+  else
+    std::snprintf(buffer, sizeof buffer, "%ldm%02lds", s / 60, s % 60);
   return buffer;
 }
 
@@ -44,9 +46,12 @@ std::string clock_text(double seconds) {
 class Progress {
  public:
   Progress(const SchedulerOptions& options, double total_cost, int slots)
-      : options_(options), tty_(::isatty(STDERR_FILENO) != 0), total_cost_(total_cost),
+      : options_(options),
+        tty_(::isatty(STDERR_FILENO) != 0),
+        total_cost_(total_cost),
         in_flight_(std::make_unique<std::atomic<std::uint64_t>[]>(static_cast<std::size_t>(slots))),
-        slots_(slots), start_(Clock::now()) {
+        slots_(slots),
+        start_(Clock::now()) {
     for (int i = 0; i < slots; ++i) in_flight_[i] = 0;
   }
 
@@ -81,10 +86,9 @@ class Progress {
     for (int i = 0; i < slots_; ++i) steps += in_flight_[i].load(std::memory_order_relaxed);
     const double eta = done_cost_ > 0 ? t * (total_cost_ - done_cost_) / done_cost_ : -1.0;
     std::fprintf(stderr, "%ssweep: %zu/%zu done, %zu failed, elapsed %s, ETA %s, %.3g particle-steps/s%s",
-                 tty_ ? "\r" : "", options_.done_before + done_, options_.total_tasks,
-                 options_.failed_before + failed_, clock_text(t).c_str(),
-                 done_cost_ >= total_cost_ ? "0m00s" : clock_text(eta).c_str(), t > 0 ? static_cast<double>(steps) / t : 0.0,
-                 tty_ ? "\x1b[K" : "\n");
+                 tty_ ? "\r" : "", options_.done_before + done_, options_.total_tasks, options_.failed_before + failed_,
+                 clock_text(t).c_str(), done_cost_ >= total_cost_ ? "0m00s" : clock_text(eta).c_str(),
+                 t > 0 ? static_cast<double>(steps) / t : 0.0, tty_ ? "\x1b[K" : "\n");
     std::fflush(stderr);
   }
 
@@ -110,9 +114,8 @@ int default_threads() {
 }
 
 json task_record(const Task& task, const json& result, const std::string& status, const std::string& error) {
-  json record = {{"id", hex64(task.id)},        {"index", task.index}, {"point", task.point},
-                 {"repetition", task.repetition}, {"seed", task.seed},   {"status", status},
-                 {"result", result}};
+  json record = {{"id", hex64(task.id)}, {"index", task.index}, {"point", task.point}, {"repetition", task.repetition},
+                 {"seed", task.seed},    {"status", status},    {"result", result}};
   if (!error.empty()) record["error"] = error;
   return record;
 }
@@ -145,7 +148,8 @@ SchedulerReport run_tasks(std::vector<const Task*> pending, Journal& journal, co
   std::stable_sort(pending.begin(), pending.end(), [](const Task* a, const Task* b) {
     return a->expected_cost != b->expected_cost ? a->expected_cost > b->expected_cost : a->index < b->index;
   });
-  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(std::max<std::size_t>(1, pending.size()))));
+  const int threads =
+      std::max(1, std::min<int>(options.threads, static_cast<int>(std::max<std::size_t>(1, pending.size()))));
   double total_cost = 0.0;
   for (const Task* t : pending) total_cost += t->expected_cost;
 
@@ -176,7 +180,8 @@ SchedulerReport run_tasks(std::vector<const Task*> pending, Journal& journal, co
       continue;
     }
     const bool failed = record["status"] == "failed" || record["status"] == "unstable";
-    const std::uint64_t steps = record["result"].is_object() ? record["result"].value("particle_steps", std::uint64_t{0}) : 0;
+    const std::uint64_t steps =
+        record["result"].is_object() ? record["result"].value("particle_steps", std::uint64_t{0}) : 0;
     const auto t0 = Clock::now();
     try {
       journal.append(record);

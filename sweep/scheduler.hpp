@@ -20,18 +20,18 @@ struct SchedulerOptions {
   // Set by a signal handler (or by the farm itself on an I/O error): no new task starts and
   // in-flight engine runs abort; their tasks stay pending.
   std::atomic<bool>* cancel = nullptr;
-  bool show_progress = true;       // the progress line on stderr
-  std::size_t total_tasks = 0;     // of the whole sweep, for done/total
-  std::size_t done_before = 0;     // already in the journal
+  bool show_progress = true;    // the progress line on stderr
+  std::size_t total_tasks = 0;  // of the whole sweep, for done/total
+  std::size_t done_before = 0;  // already in the journal
   std::size_t failed_before = 0;
 };
 
 struct SchedulerReport {
-  std::size_t finished = 0;        // journalled in this call
-  std::size_t failed = 0;          // of them, unstable runs and exceptions
+  std::size_t finished = 0;  // journalled in this call
+  std::size_t failed = 0;    // of them, unstable runs and exceptions
   bool cancelled = false;
   double elapsed_s = 0.0;
-  double journal_s = 0.0;          // time spent in Journal::append (summed over threads)
+  double journal_s = 0.0;  // time spent in Journal::append (summed over threads)
   std::uint64_t particle_steps = 0;
 };
 

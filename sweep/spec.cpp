@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 
 #include "config/run_config_json.hpp"
 #include "sweep/hash.hpp"
@@ -36,6 +37,11 @@ const char* type_name(const json& v) {
 
 std::string format_number(double x) { return value_text(json(x)); }
 
+// An integer's value, saturated at the int64 range (a huge unsigned reads as INT64_MAX).
+std::int64_t integer_of(const json& v) {
+  if (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX)) return INT64_MAX;
+  return v.get<std::int64_t>();
+}
 
 std::string index_path(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
@@ -47,8 +53,8 @@ std::string axis_path(const std::string& key) {
 bool is_valid_name(const std::string& name) {
   if (name.empty() || name.size() > 64 || name[0] == '.' || name[0] == '-') return false;
   for (char ch : name) {
-    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
-                    ch == '_' || ch == '-' || ch == '.';
+    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' ||
+                    ch == '-' || ch == '.';
     if (!ok) return false;
   }
   return true;
@@ -83,16 +89,15 @@ std::vector<json> expand_range(const json& axis, const std::string& path) {
   const bool log = axis.contains("log");
   const std::string rpath = path + (log ? ".log" : ".linear");
   const json& range = axis.begin().value();
-  if (!range.is_array() || range.size() != 3)
-    throw InputError(rpath, "expected [min, max, n]");
+  if (!range.is_array() || range.size() != 3) throw InputError(rpath, "expected [min, max, n]");
   const double lo = range_number(range, rpath, 0);
   const double hi = range_number(range, rpath, 1);
   const json& count = range[2];
   if (!count.is_number_integer())
     throw InputError(index_path(rpath, 2), std::string("expected an integer count, got ") + type_name(count));
-  if (count.is_number_unsigned() ? count.get<std::uint64_t>() > kMaxAxisValues : count.get<std::int64_t>() > static_cast<std::int64_t>(kMaxAxisValues))
+  const std::int64_t n = integer_of(count);
+  if (n > static_cast<std::int64_t>(kMaxAxisValues))
     throw InputError(index_path(rpath, 2), "at most " + std::to_string(kMaxAxisValues) + " values per axis");
-  const std::int64_t n = count.get<std::int64_t>();
   if (n < 1) throw InputError(index_path(rpath, 2), "must be >= 1");
   if (n == 1 && lo != hi) throw InputError(index_path(rpath, 2), "a range with min != max needs n >= 2");
   if (hi < lo) throw InputError(index_path(rpath, 1), "must be >= min (" + format_number(lo) + ")");
@@ -101,7 +106,7 @@ std::vector<json> expand_range(const json& axis, const std::string& path) {
   for (std::int64_t k = 0; k < n; ++k) {
     const double t = n == 1 ? 0.0 : static_cast<double>(k) / static_cast<double>(n - 1);
     double x = log ? std::exp(std::log(lo) + t * (std::log(hi) - std::log(lo))) : lo + t * (hi - lo);
-    if (k == 0) x = lo;       // ends exact, whatever the rounding of the formula
+    if (k == 0) x = lo;  // ends exact, whatever the rounding of the formula
     if (k == n - 1) x = hi;
     values.emplace_back(x);
   }
@@ -114,7 +119,8 @@ Axis parse_axis(const std::string& key, const json& axis, const json& defaults) 
     throw InputError(path, "tasks derive their seeds from the spec's top-level \"seed\"; it cannot be an axis");
   const json* leaf = run_config_leaf(defaults, key);
   if (leaf == nullptr) throw InputError(path, "no such run-config key");
-  if (leaf->is_object()) throw InputError(path, "names a group of keys; give a single key such as " + key + "." + leaf->begin().key());
+  if (leaf->is_object())
+    throw InputError(path, "names a group of keys; give a single key such as " + key + "." + leaf->begin().key());
   Axis out{key, {}};
   if (axis.is_array()) {
     if (axis.empty()) throw InputError(path, "empty axis: give at least one value");
@@ -152,18 +158,19 @@ std::string value_text(const json& value) {
 SweepSpec parse_spec(const json& document) {
   if (!document.is_object()) throw InputError("", std::string("expected a JSON object, got ") + type_name(document));
   // "$schema" (for editors) and "spec_hash" (written into DIR/spec.json) are ignored on input.
-  static const char* const kKeys[] = {"$schema", "spec_hash", "name", "description", "base", "grid", "repetitions", "seed"};
+  static const char* const kKeys[] = {"$schema", "spec_hash", "name",        "description",
+                                      "base",    "grid",      "repetitions", "seed"};
   for (const auto& [key, value] : document.items()) {
     bool known = false;
     for (const char* k : kKeys) known = known || key == k;
-    if (!known)
-      throw InputError(key, "unknown key (expected name, description, base, grid, repetitions, seed)");
+    if (!known) throw InputError(key, "unknown key (expected name, description, base, grid, repetitions, seed)");
   }
   SweepSpec spec;
   json canonical = json::object();
 
   if (!document.contains("name")) throw InputError("name", "required");
-  if (!document["name"].is_string()) throw InputError("name", std::string("expected a string, got ") + type_name(document["name"]));
+  if (!document["name"].is_string())
+    throw InputError("name", std::string("expected a string, got ") + type_name(document["name"]));
   spec.name = document["name"].get<std::string>();
   if (!is_valid_name(spec.name))
     throw InputError("name", "must be 1-64 characters of A-Z a-z 0-9 _ - . (it names the output folder)");
@@ -175,7 +182,8 @@ SweepSpec parse_spec(const json& document) {
   }
 
   spec.base = document.value("base", json::object());
-  if (!spec.base.is_object()) throw InputError("base", std::string("expected an object (a run config), got ") + type_name(spec.base));
+  if (!spec.base.is_object())
+    throw InputError("base", std::string("expected an object (a run config), got ") + type_name(spec.base));
   if (spec.base.contains("seed"))
     throw InputError("base.seed", "tasks derive their seeds from the spec's top-level \"seed\"; set that instead");
   try {
@@ -200,11 +208,12 @@ SweepSpec parse_spec(const json& document) {
 
   if (document.contains("repetitions")) {
     const json& r = document["repetitions"];
-    if (!r.is_number_integer()) throw InputError("repetitions", std::string("expected an integer, got ") + type_name(r));
-    if (r.is_number_unsigned() ? r.get<std::uint64_t>() > static_cast<std::uint64_t>(kMaxRepetitions) : r.get<std::int64_t>() > kMaxRepetitions)
-      throw InputError("repetitions", "must be <= " + std::to_string(kMaxRepetitions));
-    if (r.get<std::int64_t>() < 1) throw InputError("repetitions", "must be >= 1");
-    spec.repetitions = r.get<int>();
+    if (!r.is_number_integer())
+      throw InputError("repetitions", std::string("expected an integer, got ") + type_name(r));
+    const std::int64_t n = integer_of(r);
+    if (n > kMaxRepetitions) throw InputError("repetitions", "must be <= " + std::to_string(kMaxRepetitions));
+    if (n < 1) throw InputError("repetitions", "must be >= 1");
+    spec.repetitions = static_cast<int>(n);
   }
   canonical["repetitions"] = spec.repetitions;
   if (points * static_cast<std::size_t>(spec.repetitions) > kMaxTasks)
@@ -214,9 +223,9 @@ SweepSpec parse_spec(const json& document) {
   if (document.contains("seed")) {
     const json& s = document["seed"];
     if (!s.is_number_integer()) throw InputError("seed", std::string("expected an integer, got ") + type_name(s));
-    if (s.is_number_unsigned() ? s.get<std::uint64_t>() > kMaxSeed : (s.get<std::int64_t>() < 0 || static_cast<std::uint64_t>(s.get<std::int64_t>()) > kMaxSeed))
-      throw InputError("seed", "must be in [0, 2^53 - 1]");
-    spec.seed = s.get<std::uint64_t>();
+    const std::int64_t seed = integer_of(s);
+    if (seed < 0 || static_cast<std::uint64_t>(seed) > kMaxSeed) throw InputError("seed", "must be in [0, 2^53 - 1]");
+    spec.seed = static_cast<std::uint64_t>(seed);
   }
   canonical["seed"] = spec.seed;
 

@@ -3,10 +3,9 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "config/run_config_json.hpp"
 
@@ -22,18 +21,18 @@ inline constexpr int kMaxRepetitions = 10'000;
 inline constexpr std::uint64_t kMaxSeed = (std::uint64_t{1} << 53) - 1;  // exact in any JSON reader
 
 struct Axis {
-  std::string path;           // dotted run-config key, e.g. "material.cohesion_N_per_m"
-  std::vector<json> values;   // explicit list, ranges already expanded
+  std::string path;          // dotted run-config key, e.g. "material.cohesion_N_per_m"
+  std::vector<json> values;  // explicit list, ranges already expanded
 };
 
 struct SweepSpec {
-  std::string name;           // also the default output folder results/<name>/
-  json base;                  // user run config (preset + overrides) as given
-  std::vector<Axis> grid;     // sorted by path (the canonical JSON key order)
+  std::string name;        // also the default output folder results/<name>/
+  json base;               // user run config (preset + overrides) as given
+  std::vector<Axis> grid;  // sorted by path (the canonical JSON key order)
   int repetitions = 16;
   std::uint64_t seed = 1;
-  json canonical;             // normalised spec (defaults filled in); hashed and saved
-  std::string hash;           // 16 hex digits of FNV-1a 64 over canonical text
+  json canonical;    // normalised spec (defaults filled in); hashed and saved
+  std::string hash;  // 16 hex digits of FNV-1a 64 over canonical text
 };
 
 // Structure and ranges of the spec itself; grid points are checked by expand_tasks.

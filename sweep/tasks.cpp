@@ -86,7 +86,8 @@ std::uint64_t task_seed(std::uint64_t base_seed, std::uint64_t id) {
 double expected_cost(const json& resolved_config) {
   const engine::RunConfig c = config::to_run_config(resolved_config);
   double d_min = c.particles.diameter.min_m;
-  if (c.particles.diameter.distribution == engine::SizeDistribution::monodisperse) d_min = c.particles.diameter.median_m;
+  if (c.particles.diameter.distribution == engine::SizeDistribution::monodisperse)
+    d_min = c.particles.diameter.median_m;
   if (c.particles.diameter.distribution == engine::SizeDistribution::table && !c.particles.diameter.table.empty()) {
     d_min = c.particles.diameter.table.front().first;
     for (const auto& [d, f] : c.particles.diameter.table) d_min = std::min(d_min, d);

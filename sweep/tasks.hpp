@@ -16,7 +16,7 @@ struct GridPoint {
 };
 
 struct Task {
-  std::size_t index = 0;       // canonical order: point-major, repetition minor
+  std::size_t index = 0;  // canonical order: point-major, repetition minor
   std::size_t point = 0;
   int repetition = 0;
   std::uint64_t id = 0;
@@ -27,7 +27,7 @@ struct Task {
 
 struct TaskSet {
   std::vector<GridPoint> points;
-  std::vector<Task> tasks;     // tasks[i].index == i
+  std::vector<Task> tasks;  // tasks[i].index == i
 };
 
 // Resolves every grid point (errors name grid.<axis>[i] or base.<key>) and builds the tasks.

@@ -109,8 +109,9 @@ TEST_CASE("sweep aggregate: counts and probability and means and profiles and po
     json result = {{"status", status},
                    {"discharged_fraction", 0.1 * t.repetition},
                    {"flow_rate_per_s", status == "drained" ? json(100.0 + t.repetition) : json(nullptr)},
-                   {"throat_profile", {{"x_m", {-4.5, -3.5, -2.5, -1.5, -0.5, 0.5, 1.5, 2.5, 3.5, 4.5}},
-                                       {"v_m_per_s", {nullptr, 1.0 * t.repetition, 1, 1, 1, 1, 1, 1, 1, 1}}}},
+                   {"throat_profile",
+                    {{"x_m", {-4.5, -3.5, -2.5, -1.5, -0.5, 0.5, 1.5, 2.5, 3.5, 4.5}},
+                     {"v_m_per_s", {nullptr, 1.0 * t.repetition, 1, 1, 1, 1, 1, 1, 1, 1}}}},
                    {"bond_number", {{"at_plug_removal", bond}, {"during_flow", bond}}}};
     records[t.index] = {{"status", status}, {"result", status == "failed" ? json(nullptr) : result}};
   }

@@ -2,7 +2,6 @@
 // after SIGINT/SIGTERM + resume and after kill -9 at several points + resume; results.h5 read
 // back with h5py; a different spec refused; `clogmap status`.
 #include <doctest/doctest.h>
-
 #include <signal.h>
 
 #include <map>
@@ -52,7 +51,9 @@ void check_same_as_reference(const fs::path& dir) {
 }
 
 // Records in a journal that a resume would keep.
-std::size_t valid_records(const fs::path& dir) { return clogmap::sweep::read_journal(dir / "journal.log").records.size(); }
+std::size_t valid_records(const fs::path& dir) {
+  return clogmap::sweep::read_journal(dir / "journal.log").records.size();
+}
 
 }  // namespace
 
@@ -86,12 +87,14 @@ TEST_CASE("sweep e2e: results.h5 reads back with h5py with units on every datase
       "import h5py, json, sys, math\n"
       "f = h5py.File(sys.argv[1], 'r')\n"
       "missing = []\n"
-      "f.visititems(lambda n, o: missing.append(n) if isinstance(o, h5py.Dataset) and 'units' not in o.attrs else None)\n"
+      "f.visititems(lambda n, o: missing.append(n) if isinstance(o, h5py.Dataset) and 'units' not in o.attrs else "
+      "None)\n"
       "assert not missing, missing\n"
       "spec = json.loads(f.attrs['spec'])\n"
       "assert spec['name'] == 'tiny' and isinstance(f.attrs['software_version'], str)\n"
       "assert f['points/clog_probability'].shape == (4,)\n"
-      "assert f['tasks/status'].shape == (8,) and set(s.decode() if isinstance(s, bytes) else s for s in f['tasks/status'][:]) <= {'drained','clogged','timeout','unstable','failed'}\n"
+      "assert f['tasks/status'].shape == (8,) and set(s.decode() if isinstance(s, bytes) else s for s in "
+      "f['tasks/status'][:]) <= {'drained','clogged','timeout','unstable','failed'}\n"
       "assert f['points/throat_profile/v_mean_m_per_s'].shape == (4, 10)\n"
       "assert f['points/bond_number/during_flow/counts'].shape[0] == 4\n"
       "assert f['grid/gravity_G'].attrs['units'] == 'G (9.8 m/s^2)'\n"
@@ -101,8 +104,8 @@ TEST_CASE("sweep e2e: results.h5 reads back with h5py with units on every datase
   if (!fs::exists("/usr/bin/python3")) {
     MESSAGE("no /usr/bin/python3: reading back with h5dump only");
   } else {
-    const t::Result py = t::run({"/usr/bin/python3", (tmp / "check.py").string(), (tmp / "results.h5").string()},
-                                tmp.path());
+    const t::Result py =
+        t::run({"/usr/bin/python3", (tmp / "check.py").string(), (tmp / "results.h5").string()}, tmp.path());
     CHECK_MESSAGE(py.status == 0, py.err);
     CHECK(py.out == "ok\n");
   }
@@ -113,7 +116,9 @@ TEST_CASE("sweep e2e: results.h5 reads back with h5py with units on every datase
   }
 }
 
-TEST_CASE("sweep e2e: SIGTERM and SIGINT stop the sweep with 143 and 130 and a valid journal and resuming equals uninterrupted") {
+TEST_CASE(
+    "sweep e2e: SIGTERM and SIGINT stop the sweep with 143 and 130 and a valid journal and resuming equals "
+    "uninterrupted") {
   reference();
   t::TempDir tmp;
   const fs::path out = tmp / "out";
@@ -178,7 +183,9 @@ TEST_CASE("sweep e2e: a folder holding another spec is refused and left untouche
   t::TempDir tmp;
   const fs::path out = tmp / "out";
   fs::create_directories(out);
-  const std::string other = "{\"name\": \"other\", \"base\": {\"particles\": {\"count\": 60}}, \"grid\": {\"gravity_G\": [1.0]}, \"repetitions\": 1}\n";
+  const std::string other =
+      "{\"name\": \"other\", \"base\": {\"particles\": {\"count\": 60}}, \"grid\": {\"gravity_G\": [1.0]}, "
+      "\"repetitions\": 1}\n";
   t::write_text(out / "spec.json", other);
   t::write_text(out / "journal.log", "precious\n");
   const t::Result refused = t::run(sweep_args(out, 2), tmp.path());
@@ -187,7 +194,8 @@ TEST_CASE("sweep e2e: a folder holding another spec is refused and left untouche
   CHECK(refused.err.find("holds a different sweep") != std::string::npos);
   CHECK(t::read_file(out / "spec.json") == other);
   CHECK(t::read_file(out / "journal.log") == "precious\n");
-  const t::Result nothing = t::run({CLOGMAP_BINARY, "sweep", kTiny, "--resume", "--out", (tmp / "none").string()}, tmp.path());
+  const t::Result nothing =
+      t::run({CLOGMAP_BINARY, "sweep", kTiny, "--resume", "--out", (tmp / "none").string()}, tmp.path());
   CHECK(nothing.status == 2);
   CHECK_FALSE(fs::exists(tmp / "none"));
 
@@ -198,14 +206,16 @@ TEST_CASE("sweep e2e: a folder holding another spec is refused and left untouche
   check_same_as_reference(out);
 }
 
-TEST_CASE("sweep e2e: an unstable run is recorded with its reason and the sweep goes on and a rerun does not retry it") {
+TEST_CASE(
+    "sweep e2e: an unstable run is recorded with its reason and the sweep goes on and a rerun does not retry it") {
   t::TempDir tmp;
   // dt 2e-5 s (forced) is far above the stable bound: those runs stop as unstable.
   t::write_text(tmp / "unstable.json", R"({"name": "unstable", "base": {"particles": {"count": 60,
       "diameter": {"min_m": 0.4e-3, "max_m": 0.6e-3}}, "fill": {"max_time_s": 0.03}, "max_time_s": 0.03,
       "force_dt": true}, "grid": {"dt_s": [4e-7, 2e-5]}, "repetitions": 2})");
-  const std::vector<std::string> args = {CLOGMAP_BINARY, "sweep", (tmp / "unstable.json").string(), "--out",
-                                         (tmp / "out").string(), "--threads", "2", "--quiet"};
+  const std::vector<std::string> args = {
+      CLOGMAP_BINARY, "sweep", (tmp / "unstable.json").string(), "--out", (tmp / "out").string(), "--threads", "2",
+      "--quiet"};
   const t::Result first = t::run(args, tmp.path());
   REQUIRE_MESSAGE(first.status == 0, first.err);
   CHECK(first.err.find("2 failed (recorded as results, not retried") != std::string::npos);
@@ -237,7 +247,8 @@ TEST_CASE("sweep e2e: shards 1/2 and 2/2 merged equal the single-machine sweep")
   const t::Result merged = t::run(merge, tmp.path());
   REQUIRE_MESSAGE(merged.status == 0, merged.err);
   check_same_as_reference(tmp / "merged");
-  const t::Result bad = t::run({CLOGMAP_BINARY, "sweep", kTiny, "--shard", "3/2", "--out", (tmp / "x").string()}, tmp.path());
+  const t::Result bad =
+      t::run({CLOGMAP_BINARY, "sweep", kTiny, "--shard", "3/2", "--out", (tmp / "x").string()}, tmp.path());
   CHECK(bad.status == 2);
   CHECK(bad.err.find("--shard: ") != std::string::npos);
   CHECK_FALSE(fs::exists(tmp / "x"));

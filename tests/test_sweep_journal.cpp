@@ -75,7 +75,7 @@ TEST_CASE("sweep journal: damage in the middle drops only the damaged line") {
   const auto file = tmp / "journal.log";
   std::string text = three_records(file);
   const std::size_t second = text.find('\n', text.find('\n') + 1) + 1;  // start of record 1
-  text[second + 3] = 'x';  // break record 1's checksum
+  text[second + 3] = 'x';                                               // break record 1's checksum
   t::write_text(file, text);
   {
     sw::Journal journal(file, "feedface00000000");

@@ -42,7 +42,9 @@ std::string error_of(const json& spec) {
 
 }  // namespace
 
-TEST_CASE("sweep spec: every malformed spec of the corpus is rejected by the binary with one line naming the path and exit 2 and nothing written") {
+TEST_CASE(
+    "sweep spec: every malformed spec of the corpus is rejected by the binary with one line naming the path and exit 2 "
+    "and nothing written") {
   const auto cases = corpus();
   REQUIRE(cases.size() >= 25);
   t::TempDir tmp;
@@ -62,9 +64,8 @@ TEST_CASE("sweep spec: every malformed spec of the corpus is rejected by the bin
     CHECK_FALSE(fs::exists(tmp / "results"));  // nor the default results/<name>/
 
     if (i % 4 != 0) continue;  // an existing folder: a sample of the corpus keeps the test fast
-    const t::Result existing =
-        t::run({CLOGMAP_BINARY, "sweep", (kBadSpecs / file).string(), "--out", (tmp / "existing").string()},
-               tmp.path());
+    const t::Result existing = t::run(
+        {CLOGMAP_BINARY, "sweep", (kBadSpecs / file).string(), "--out", (tmp / "existing").string()}, tmp.path());
     CHECK(existing.status == 2);
     CHECK(std::distance(fs::directory_iterator(tmp / "existing"), fs::directory_iterator{}) == 1);
     CHECK(t::read_file(tmp / "existing" / "keep.txt") == "untouched");
