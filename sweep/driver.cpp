@@ -1,7 +1,12 @@
 #include "sweep/driver.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "config/run_config_json.hpp"
@@ -23,6 +28,26 @@ std::string spec_file_text(const SweepSpec& spec) {
   saved["spec_hash"] = spec.hash;
   return saved.dump(2) + "\n";
 }
+
+// Exclusive flock on DIR itself for the lifetime of a sweep: two sweeps appending to one
+// journal would each skip nothing the other is running. The kernel drops it when the process
+// dies, so kill -9 leaves no stale lock.
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const fs::path& dir) : fd_(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
+    if (fd_ < 0) throw std::runtime_error("cannot open " + dir.string());
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw std::runtime_error("another clogmap sweep or merge is using " + dir.string());
+    }
+  }
+  ~DirectoryLock() { ::close(fd_); }
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  int fd_;
+};
 
 bool is_failure(const json& record) {
   const std::string status = record.value("status", std::string("failed"));
@@ -81,10 +106,12 @@ std::vector<fs::path> write_sweep_outputs(const SweepSpec& spec, const TaskSet& 
 
 SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepOptions& options) {
   check_directory(spec, options.dir, options.restart, options.resume);
+  fs::create_directories(options.dir);
+  const DirectoryLock lock(options.dir);
+  if (!options.restart) check_directory(spec, options.dir, false, options.resume);  // as it is now, locked
   std::error_code ec;
   if (options.restart)
     for (const char* name : kOwnedFiles) fs::remove(options.dir / name, ec);
-  fs::create_directories(options.dir);
   if (!fs::exists(options.dir / kSpecFile)) write_file_atomic(options.dir / kSpecFile, spec_file_text(spec));
 
   SweepOutcome outcome;
@@ -134,6 +161,7 @@ std::size_t merge_sweeps(const fs::path& out, const std::vector<fs::path>& input
   const TaskSet tasks = expand_tasks(spec);
   check_directory(spec, out, /*restart=*/false, /*resume=*/false);
   fs::create_directories(out);
+  const DirectoryLock lock(out);
   if (!fs::exists(out / kSpecFile)) write_file_atomic(out / kSpecFile, spec_file_text(spec));
   std::size_t recorded = 0;
   {

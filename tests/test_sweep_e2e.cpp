@@ -253,3 +253,17 @@ TEST_CASE("sweep e2e: shards 1/2 and 2/2 merged equal the single-machine sweep")
   CHECK(bad.err.find("--shard: ") != std::string::npos);
   CHECK_FALSE(fs::exists(tmp / "x"));
 }
+
+TEST_CASE("sweep e2e: a second sweep into a folder in use is refused") {
+  t::TempDir tmp;
+  const fs::path out = tmp / "out";
+  const pid_t first = t::spawn(sweep_args(out, 1), tmp / "o.txt", tmp / "e.txt");
+  const auto early = t::wait_for_records(out / "journal.log", 0, first);
+  REQUIRE_FALSE(early.has_value());
+  const t::Result second = t::run(sweep_args(out, 1), tmp.path());
+  CHECK(second.status == 1);
+  CHECK(second.err.find("another clogmap sweep or merge is using") != std::string::npos);
+  ::kill(first, SIGINT);
+  CHECK(t::wait_exit(first) == 130);
+  CHECK(clogmap::sweep::read_journal(out / "journal.log").clean);
+}
