@@ -17,15 +17,18 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), wall_a
   p_.reserve(n);
   removed_.reserve(n);
   // ~3 neighbours per disk in a dense 2D packing, plus the skin's: reserve generously.
-  for (auto* v : {&pair_i_, &pair_j_, &old_i_, &old_j_}) v->reserve(8 * n);
+  for (auto* v : {&pair_i_, &pair_j_}) v->reserve(8 * n);
   for (auto* v : {&pair_r_eff_, &pair_cohesion_, &pair_damping_}) v->reserve(8 * n);
   pair_history_.reserve(8 * n);
-  old_history_.reserve(8 * n);
   found_.reserve(8 * n);
   for (auto* v : {&wall_i_, &wall_w_}) v->reserve(n);
   wall_const_.reserve(n);
   wall_history_.reserve(n);
   remap_.reserve(n);
+  order_.reserve(n);
+  scratch_.reserve(n);
+  id_scratch_.reserve(n);
+  carry_.reserve(8 * n);
 }
 
 void Simulation::add_particle(double x, double y, double radius, double vx, double vy, double omega) {
@@ -67,6 +70,45 @@ void Simulation::flag_instability(const char* what, std::size_t particle, double
   instability_ = out.str();
 }
 
+void Simulation::reorder(bool by_cell) {
+  const std::size_t n_old = p_.size();
+  order_.clear();
+  if (by_cell) {
+    double xmin = 1e300, ymin = 1e300, xmax = -1e300;
+    for (std::size_t i = 0; i < n_old; ++i) {
+      xmin = std::min(xmin, p_.x[i]);
+      xmax = std::max(xmax, p_.x[i]);
+      ymin = std::min(ymin, p_.y[i]);
+    }
+    const double inv_cell = 1.0 / setup_.cell_size_m;
+    const auto nx = static_cast<std::uint64_t>((xmax - xmin) * inv_cell) + 1;
+    for (std::size_t i = 0; i < n_old; ++i) {
+      if (removed_[i]) continue;
+      const auto cx = static_cast<std::uint64_t>((p_.x[i] - xmin) * inv_cell);
+      const auto cy = static_cast<std::uint64_t>((p_.y[i] - ymin) * inv_cell);
+      order_.push_back((cy * nx + cx) << 24 | i);  // row-major cell, then old index
+    }
+    std::sort(order_.begin(), order_.end());
+    for (auto& entry : order_) entry &= (1u << 24) - 1;
+  } else {
+    for (std::size_t i = 0; i < n_old; ++i)
+      if (!removed_[i]) order_.push_back(i);
+  }
+  const std::size_t n = order_.size();
+  remap_.assign(n_old, -1);
+  for (std::size_t k = 0; k < n; ++k) remap_[order_[k]] = static_cast<std::int64_t>(k);
+  for (auto* v : {&p_.x, &p_.y, &p_.vx, &p_.vy, &p_.omega, &p_.fx, &p_.fy, &p_.torque, &p_.radius, &p_.mass,
+                  &p_.inv_mass, &p_.inv_inertia}) {
+    scratch_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) scratch_[k] = (*v)[order_[k]];
+    std::swap(*v, scratch_);
+  }
+  id_scratch_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) id_scratch_[k] = p_.id[order_[k]];
+  std::swap(p_.id, id_scratch_);
+  removed_.assign(n, 0);
+}
+
 void Simulation::rebuild() {
   ++rebuilds_;
   const std::size_t n_old = p_.size();
@@ -76,45 +118,28 @@ void Simulation::rebuild() {
       return;
     }
 
-  // Compact away removed disks; remap_ takes old indices to new ones (-1: gone). Monotone, so
-  // sorted pair lists stay sorted after remapping.
   const bool any_removed = std::find(removed_.begin(), removed_.end(), 1) != removed_.end();
-  if (any_removed) {
-    remap_.assign(n_old, -1);
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < n_old; ++i) {
-      if (removed_[i]) continue;
-      remap_[i] = static_cast<std::int64_t>(n);
-      if (n != i) {
-        for (auto* v : {&p_.x, &p_.y, &p_.vx, &p_.vy, &p_.omega, &p_.fx, &p_.fy, &p_.torque, &p_.radius, &p_.mass,
-                        &p_.inv_mass, &p_.inv_inertia})
-          (*v)[n] = (*v)[i];
-        p_.id[n] = p_.id[i];
-      }
-      ++n;
-    }
-    for (auto* v : {&p_.x, &p_.y, &p_.vx, &p_.vy, &p_.omega, &p_.fx, &p_.fy, &p_.torque, &p_.radius, &p_.mass,
-                    &p_.inv_mass, &p_.inv_inertia})
-      v->resize(n);
-    p_.id.resize(n);
-    removed_.assign(n, 0);
-  }
-  auto remap = [&](std::uint32_t i) -> std::int64_t { return any_removed ? remap_[i] : static_cast<std::int64_t>(i); };
+  const bool resort = rebuilds_ % kSortEveryRebuilds == 1;
+  if (any_removed || resort) reorder(resort);
+  const bool reindexed = any_removed || resort;
+  auto remap = [&](std::uint32_t i) -> std::int64_t { return reindexed ? remap_[i] : static_cast<std::int64_t>(i); };
   const std::size_t n = p_.size();
   const DerivedMaterial& mat = setup_.material;
 
   // --- particle pairs ---
-  old_i_.clear();
-  old_j_.clear();
-  old_history_.clear();
+  carry_.clear();
   for (std::size_t k = 0; k < pair_i_.size(); ++k) {
     if (pair_history_[k] == 0.0) continue;  // nothing to carry
-    const std::int64_t i = remap(pair_i_[k]), j = remap(pair_j_[k]);
+    std::int64_t i = remap(pair_i_[k]), j = remap(pair_j_[k]);
     if (i < 0 || j < 0) continue;
-    old_i_.push_back(static_cast<std::uint32_t>(i));
-    old_j_.push_back(static_cast<std::uint32_t>(j));
-    old_history_.push_back(pair_history_[k]);
+    double history = pair_history_[k];
+    if (i > j) {  // the pair's normal, hence its tangent and spring, flip with the order
+      std::swap(i, j);
+      history = -history;
+    }
+    carry_.push_back({static_cast<std::uint64_t>(i) << 32 | static_cast<std::uint64_t>(j), history});
   }
+  if (resort) std::sort(carry_.begin(), carry_.end(), [](const Carried& a, const Carried& b) { return a.key < b.key; });
   finder_.find_pairs(p_.x.data(), p_.y.data(), p_.radius.data(), n, setup_.skin_m, setup_.cell_size_m, found_);
   pair_i_.clear();
   pair_j_.clear();
@@ -124,9 +149,9 @@ void Simulation::rebuild() {
   pair_history_.clear();
   std::size_t cursor = 0;
   for (const PairIndex& pair : found_) {
-    while (cursor < old_i_.size() && (old_i_[cursor] < pair.i || (old_i_[cursor] == pair.i && old_j_[cursor] < pair.j)))
-      ++cursor;
-    const bool carried = cursor < old_i_.size() && old_i_[cursor] == pair.i && old_j_[cursor] == pair.j;
+    const std::uint64_t key = static_cast<std::uint64_t>(pair.i) << 32 | pair.j;
+    while (cursor < carry_.size() && carry_[cursor].key < key) ++cursor;
+    const bool carried = cursor < carry_.size() && carry_[cursor].key == key;
     const double ri = p_.radius[pair.i], rj = p_.radius[pair.j];
     const double r_eff = ri * rj / (ri + rj);
     const double m_eff = p_.mass[pair.i] * p_.mass[pair.j] / (p_.mass[pair.i] + p_.mass[pair.j]);
@@ -135,21 +160,18 @@ void Simulation::rebuild() {
     pair_r_eff_.push_back(r_eff);
     pair_cohesion_.push_back(2.0 * std::numbers::pi * mat.cohesion_N_per_m * r_eff);
     pair_damping_.push_back(damping_coefficient(mat, m_eff));
-    pair_history_.push_back(carried ? old_history_[cursor] : 0.0);
+    pair_history_.push_back(carried ? carry_[cursor].history_m : 0.0);
   }
 
   // --- particle-wall contacts ---
-  old_i_.clear();
-  old_j_.clear();
-  old_history_.clear();
+  carry_.clear();
   for (std::size_t k = 0; k < wall_i_.size(); ++k) {
     if (wall_history_[k] == 0.0) continue;
     const std::int64_t i = remap(wall_i_[k]);
     if (i < 0) continue;
-    old_i_.push_back(static_cast<std::uint32_t>(i));
-    old_j_.push_back(wall_w_[k]);
-    old_history_.push_back(wall_history_[k]);
+    carry_.push_back({static_cast<std::uint64_t>(i) << 32 | wall_w_[k], wall_history_[k]});
   }
+  if (resort) std::sort(carry_.begin(), carry_.end(), [](const Carried& a, const Carried& b) { return a.key < b.key; });
   wall_i_.clear();
   wall_w_.clear();
   wall_const_.clear();
@@ -160,13 +182,14 @@ void Simulation::rebuild() {
       if (!wall_active_[w]) continue;
       const WallProximity prox = wall_proximity(setup_.walls[w], p_.x[i], p_.y[i]);
       if (prox.distance_m >= p_.radius[i] + setup_.skin_m) continue;
-      while (cursor < old_i_.size() && (old_i_[cursor] < i || (old_i_[cursor] == i && old_j_[cursor] < w))) ++cursor;
-      const bool carried = cursor < old_i_.size() && old_i_[cursor] == i && old_j_[cursor] == w;
+      const std::uint64_t key = static_cast<std::uint64_t>(i) << 32 | w;
+      while (cursor < carry_.size() && carry_[cursor].key < key) ++cursor;
+      const bool carried = cursor < carry_.size() && carry_[cursor].key == key;
       const double r = p_.radius[i];
       wall_i_.push_back(i);
       wall_w_.push_back(w);
       wall_const_.push_back({r, 2.0 * std::numbers::pi * mat.wall_cohesion_N_per_m * r, damping_coefficient(mat, p_.mass[i])});
-      wall_history_.push_back(carried ? old_history_[cursor] : 0.0);
+      wall_history_.push_back(carried ? carry_[cursor].history_m : 0.0);
     }
   }
   drift_since_rebuild_m_ = 0;

@@ -73,6 +73,7 @@ class Simulation {
 
  private:
   void rebuild();
+  void reorder(bool by_cell);
   void pair_forces();
   template <DampingMode kDamping, FrictionCap kCap>
   void pair_forces_for();
@@ -98,10 +99,19 @@ class Simulation {
   std::vector<std::uint32_t> wall_i_, wall_w_;
   std::vector<PairConstants> wall_const_;
   std::vector<double> wall_history_;
-  // Scratch of the previous lists for carrying history across a rebuild.
-  std::vector<std::uint32_t> old_i_, old_j_;
-  std::vector<double> old_history_;
-  std::vector<std::int64_t> remap_;
+  // Springs of the previous lists, keyed (i << 32 | j or wall), carried across a rebuild.
+  struct Carried {
+    std::uint64_t key;
+    double history_m;
+  };
+  std::vector<Carried> carry_;
+  // Reordering: survivors of removals, every kSortEveryRebuilds-th time sorted by grid cell
+  // so that neighbours are neighbours in memory too.
+  static constexpr int kSortEveryRebuilds = 20;
+  std::vector<std::uint64_t> order_;  // new index -> old index
+  std::vector<std::int64_t> remap_;   // old index -> new index, -1: removed
+  std::vector<double> scratch_;
+  std::vector<std::uint32_t> id_scratch_;
 
   double time_ = 0;
   std::int64_t steps_ = 0;
