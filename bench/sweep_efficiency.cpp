@@ -54,7 +54,7 @@ Timing run_with(const sw::SweepSpec& spec, const sw::TaskSet& tasks, int threads
     options.threads = threads;
     options.show_progress = false;
     options.total_tasks = tasks.tasks.size();
-    const sw::SchedulerReport report = sw::run_tasks(pending, journal, options);
+    const sw::SchedulerReport report = sw::run_tasks(tasks, pending, journal, options);
     t.elapsed_s = report.elapsed_s;
     t.journal_s = report.journal_s;
     t.particle_steps = report.particle_steps;
@@ -79,7 +79,6 @@ int main(int argc, char** argv) {
   sw::TaskSet tasks = sw::expand_tasks(spec);
   for (sw::Task& task : tasks.tasks) {  // equal tasks: one seed for all (ids stay distinct)
     task.seed = tasks.tasks[0].seed;
-    task.config["seed"] = task.seed;
   }
   const fs::path dir = fs::temp_directory_path() / ("clogmap-bench-" + std::to_string(::getpid()));
   std::printf("sweep efficiency: %d equal tasks of %d particles (load average before: %.2f on %d cores)\n", n_tasks,

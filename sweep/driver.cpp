@@ -137,7 +137,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepO
   so.total_tasks = outcome.total;
   so.done_before = outcome.done_before;
   so.failed_before = failed_before;
-  if (!pending.empty()) outcome.run = run_tasks(pending, journal, so);
+  if (!pending.empty()) outcome.run = run_tasks(tasks, pending, journal, so);
   outcome.failed_total = failed_before + outcome.run.failed;
   outcome.complete = outcome.done_before + outcome.run.finished == outcome.total;
   if (!outcome.complete || options.shard_count > 1) return outcome;

@@ -120,14 +120,15 @@ json task_record(const Task& task, const json& result, const std::string& status
   return record;
 }
 
-json run_task(const Task& task, const std::atomic<bool>* cancel, const std::function<void(std::uint64_t)>& on_steps) {
+json run_task(const Task& task, const json& run_config, const std::atomic<bool>* cancel,
+              const std::function<void(std::uint64_t)>& on_steps) {
   engine::RunHooks hooks;
   hooks.cancel = cancel;
   if (on_steps) hooks.on_progress = [&on_steps](const engine::RunProgress& p) { on_steps(p.particle_steps); };
   try {
-    const engine::RunResult result = engine::run(config::to_run_config(task.config), hooks);
+    const engine::RunResult result = engine::run(config::to_run_config(run_config), hooks);
     const std::string status = engine::to_string(result.status);
-    json result_json = config::result_to_json(result, task.config);
+    json result_json = config::result_to_json(result, run_config);
     // Per-particle exit details and the config (the task id stands for it) would multiply the
     // journal's size; the exit times stay.
     result_json.erase("exits");
@@ -143,7 +144,8 @@ json run_task(const Task& task, const std::atomic<bool>* cancel, const std::func
   }
 }
 
-SchedulerReport run_tasks(std::vector<const Task*> pending, Journal& journal, const SchedulerOptions& options) {
+SchedulerReport run_tasks(const TaskSet& tasks, std::vector<const Task*> pending, Journal& journal,
+                          const SchedulerOptions& options) {
   // Longest first keeps a long low-g run from starting last and idling the other cores.
   std::stable_sort(pending.begin(), pending.end(), [](const Task* a, const Task* b) {
     return a->expected_cost != b->expected_cost ? a->expected_cost > b->expected_cost : a->index < b->index;
@@ -169,7 +171,7 @@ SchedulerReport run_tasks(std::vector<const Task*> pending, Journal& journal, co
     slot->store(0);
     json record;
     try {
-      record = run_task(task, cancel, [slot, &progress](std::uint64_t steps) {
+      record = run_task(task, tasks.run_config(task), cancel, [slot, &progress](std::uint64_t steps) {
         slot->store(steps, std::memory_order_relaxed);
         progress.tick();
       });

@@ -41,10 +41,12 @@ json task_record(const Task& task, const json& result, const std::string& status
 
 // Runs one task and returns its record; on_steps (optional) sees the run's particle steps so
 // far. Never throws except engine::RunCancelled.
-json run_task(const Task& task, const std::atomic<bool>* cancel, const std::function<void(std::uint64_t)>& on_steps);
+json run_task(const Task& task, const json& run_config, const std::atomic<bool>* cancel,
+              const std::function<void(std::uint64_t)>& on_steps);
 
 // Runs pending tasks (any order given; scheduled longest expected first, ties by index).
 // Throws std::runtime_error if the journal cannot be written (after stopping the farm).
-SchedulerReport run_tasks(std::vector<const Task*> pending, Journal& journal, const SchedulerOptions& options);
+SchedulerReport run_tasks(const TaskSet& tasks, std::vector<const Task*> pending, Journal& journal,
+                          const SchedulerOptions& options);
 
 }  // namespace clogmap::sweep

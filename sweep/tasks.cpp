@@ -95,6 +95,12 @@ double expected_cost(const json& resolved_config) {
   return static_cast<double>(c.particles.count) / std::sqrt(c.gravity_G) / d_min;
 }
 
+json TaskSet::run_config(const Task& task) const {
+  json config = points[task.point].resolved;
+  config["seed"] = task.seed;
+  return config;
+}
+
 TaskSet expand_tasks(const SweepSpec& spec) {
   const std::size_t axes = spec.grid.size();
   // Each axis value alone over the base first, so a bad value is blamed on exactly itself.
@@ -139,8 +145,6 @@ TaskSet expand_tasks(const SweepSpec& spec) {
                                      " and another resolve to the same run config");
       t.seed = task_seed(spec.seed, t.id);
       t.expected_cost = cost;
-      t.config = set.points[p].resolved;
-      t.config["seed"] = t.seed;
       set.tasks.push_back(std::move(t));
     }
   }

@@ -22,12 +22,15 @@ struct Task {
   std::uint64_t id = 0;
   std::uint64_t seed = 0;
   double expected_cost = 0.0;  // relative, for longest-first ordering only
-  json config;                 // resolved run config with "seed" set
 };
 
 struct TaskSet {
   std::vector<GridPoint> points;
   std::vector<Task> tasks;  // tasks[i].index == i
+
+  // The task's run config: its point's resolved config with "seed" set (built on demand, so
+  // a 100000-task sweep does not hold 100000 copies).
+  json run_config(const Task& task) const;
 };
 
 // Resolves every grid point (errors name grid.<axis>[i] or base.<key>) and builds the tasks.

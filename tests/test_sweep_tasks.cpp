@@ -48,7 +48,7 @@ TEST_CASE("sweep tasks: Cartesian product in point-major order with every task r
     CHECK(t.index == i);
     CHECK(t.point == i / 3);
     CHECK(t.repetition == static_cast<int>(i % 3));
-    CHECK(t.config["seed"].get<std::uint64_t>() == t.seed);
+    CHECK(set.run_config(t)["seed"].get<std::uint64_t>() == t.seed);
     CHECK(t.seed <= sw::kMaxSeed);
   }
   // Low gravity runs longer: expected cost ~ g^-1/2.
