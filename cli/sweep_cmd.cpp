@@ -137,6 +137,11 @@ int sweep_main(const SweepArgs& args) {
       return 1;
     }
   }
+  if (outcome.foreign > 0)
+    std::fprintf(stderr,
+                 "clogmap sweep: ignored %zu journal record(s) of tasks not in this sweep (made under another "
+                 "model version or other run-config defaults); their points run again\n",
+                 outcome.foreign);
   if (outcome.discarded > 0)
     std::fprintf(stderr, "clogmap sweep: discarded %zu damaged journal line(s); those tasks run again\n",
                  outcome.discarded);

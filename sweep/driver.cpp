@@ -83,7 +83,8 @@ void check_directory(const SweepSpec& spec, const fs::path& dir, bool restart, b
                                   spec.hash + "); use --restart to discard its results, or another --out");
 }
 
-std::vector<json> records_by_task(const TaskSet& tasks, const std::vector<json>& journal_records) {
+std::vector<json> records_by_task(const TaskSet& tasks, const std::vector<json>& journal_records,
+                                  std::size_t* foreign) {
   std::unordered_map<std::uint64_t, std::size_t> index_of;
   for (const Task& t : tasks.tasks) index_of.emplace(t.id, t.index);
   std::vector<json> by_task(tasks.tasks.size());
@@ -92,7 +93,11 @@ std::vector<json> records_by_task(const TaskSet& tasks, const std::vector<json>&
     if (!record.contains("id") || !record["id"].is_string() || !parse_hex64(record["id"].get<std::string>(), id))
       continue;
     const auto it = index_of.find(id);
-    if (it != index_of.end() && by_task[it->second].is_null()) by_task[it->second] = record;
+    if (it == index_of.end()) {
+      if (foreign != nullptr) ++*foreign;
+    } else if (by_task[it->second].is_null()) {
+      by_task[it->second] = record;
+    }
   }
   return by_task;
 }
@@ -117,7 +122,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepO
   SweepOutcome outcome;
   Journal journal(options.dir / kJournalFile, spec.hash);
   outcome.discarded = journal.discarded();
-  const std::vector<json> done = records_by_task(tasks, journal.records());
+  const std::vector<json> done = records_by_task(tasks, journal.records(), &outcome.foreign);
   std::vector<const Task*> pending;
   std::size_t failed_before = 0;
   for (const Task& t : tasks.tasks) {
@@ -182,7 +187,8 @@ std::size_t merge_sweeps(const fs::path& out, const std::vector<fs::path>& input
 }
 
 std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const JournalScan& journal) {
-  const std::vector<json> records = records_by_task(tasks, journal.records);
+  std::size_t foreign = 0;
+  const std::vector<json> records = records_by_task(tasks, journal.records, &foreign);
   std::vector<std::size_t> done(tasks.points.size()), failed(tasks.points.size()), clogged(tasks.points.size());
   for (const Task& t : tasks.tasks) {
     const json& r = records[t.index];
@@ -207,6 +213,8 @@ std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const Journ
   }
   out += "total: " + std::to_string(total_done) + "/" + std::to_string(tasks.tasks.size()) + " done, " +
          std::to_string(tasks.tasks.size() - total_done) + " pending, " + std::to_string(total_failed) + " failed";
+  if (foreign > 0)
+    out += " (" + std::to_string(foreign) + " journal record(s) of another model version or defaults ignored)";
   if (journal.discarded > 0)
     out += " (" + std::to_string(journal.discarded) + " damaged journal line(s) will be discarded on resume)";
   out += "\n";

@@ -30,6 +30,7 @@ struct SweepOutcome {
   std::size_t total = 0;        // tasks in the sweep (in this shard)
   std::size_t done_before = 0;  // found in the journal
   std::size_t discarded = 0;    // damaged journal lines removed on open
+  std::size_t foreign = 0;      // records of tasks not in this sweep (see records_by_task)
   SchedulerReport run;
   std::size_t failed_total = 0;  // unstable + failed over the whole journal
   bool complete = false;         // every task (of the shard) recorded; outputs written unless sharded
@@ -45,7 +46,10 @@ SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepO
 
 // Journal records placed by task index (null where none); records of ids not in the sweep
 // are ignored. Duplicates (a task run twice) keep the first: results are pure functions.
-std::vector<json> records_by_task(const TaskSet& tasks, const std::vector<json>& journal_records);
+// `foreign` (optional) counts records of other tasks: the same spec resolved under other
+// defaults or another engine::kModelVersion, whose results no longer apply.
+std::vector<json> records_by_task(const TaskSet& tasks, const std::vector<json>& journal_records,
+                                  std::size_t* foreign = nullptr);
 
 // Aggregates the journal of a complete sweep and writes results.h5, CSV and SVG.
 std::vector<std::filesystem::path> write_sweep_outputs(const SweepSpec& spec, const TaskSet& tasks,

@@ -78,6 +78,19 @@ TEST_CASE("sweep e2e: 1 and 2 threads give bit-identical results.h5 and CSV and 
   const t::Result status = t::run({CLOGMAP_BINARY, "status", (tmp / "out").string()}, tmp.path());
   CHECK(status.status == 0);
   CHECK(status.out.find("total: 8/8 done, 0 pending") != std::string::npos);
+
+  // A record whose id is no task of this sweep (as after a model-version bump) is ignored and
+  // its task runs again.
+  clogmap::sweep::JournalScan scan = clogmap::sweep::read_journal(tmp / "out" / "journal.log");
+  scan.records.front()["id"] = "ffffffffffffffff";
+  std::string text = clogmap::sweep::encode_record(scan.header);
+  for (const auto& record : scan.records) text += clogmap::sweep::encode_record(record);
+  t::write_text(tmp / "out" / "journal.log", text);
+  const t::Result foreign = t::run(sweep_args(tmp / "out", 2), tmp.path());
+  CHECK(foreign.status == 0);
+  CHECK(foreign.err.find("ignored 1 journal record(s) of tasks not in this sweep") != std::string::npos);
+  CHECK(foreign.err.find("1 ran now, 7 already in the journal") != std::string::npos);
+  check_same_as_reference(tmp / "out");
 }
 
 TEST_CASE("sweep e2e: results.h5 reads back with h5py with units on every dataset and the spec embedded") {
