@@ -173,7 +173,9 @@ TEST_CASE("sweep e2e: kill -9 at several points (start - mid-sweep - end) then r
     if (const auto early = t::wait_for_records(out / "journal.log", after, child))
       FAIL("sweep ended (status " << *early << ") before the kill point");
     ::kill(child, SIGKILL);
-    CHECK(t::wait_exit(child) == 128 + SIGKILL);
+    const int status = t::wait_exit(child);
+    // At the last point the sweep may have finished its outputs before the kill landed.
+    CHECK((status == 128 + SIGKILL || (after == kTasks && status == 0)));
     CHECK(valid_records(out) >= after);
   }
   // A torn record as if killed mid-write, for good measure.
