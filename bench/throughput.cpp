@@ -58,7 +58,7 @@ struct Options {
   std::string cache = "/tmp/clogmap_bench_cache";
   std::string keep;
   int count = 1500;
-  double settle_s = 2e-3;  // bench-side relaxation after a deposit, only if fill_only's pile is in the air
+  double settle_s = 0.02;  // bench-side relaxation after a deposit, only if fill_only's pile is in the air
 };
 
 struct Row {
@@ -119,6 +119,13 @@ State state_of(const engine::Simulation& sim) {
   return {p.x, p.y, p.radius, p.vx, p.vy, p.omega, ""};
 }
 
+// Touching disk-disk contacts per disk: tells a settled pile (~3 in 2D) from a loose one.
+double coordination(const engine::Simulation& sim) {
+  std::size_t touching = 0;
+  sim.for_each_touching_pair([&](std::uint32_t, std::uint32_t, double) { ++touching; });
+  return sim.particles().size() ? 2.0 * static_cast<double>(touching) / static_cast<double>(sim.particles().size()) : 0;
+}
+
 // Drops every disk straight down, lowest first, until it rests on the plug, a wall or a disk
 // already dropped (ballistic deposition, no rolling): a dense pile without simulating the fall.
 void deposit(State& s, const engine::Hopper& h) {
@@ -149,7 +156,8 @@ void deposit(State& s, const engine::Hopper& h) {
 // preset: 500 steps, 2.6 us, disks still in their insertion bands), and a pile in mid-air is
 // not the flowing hopper we measure. Simulating that fall at the paper dt would cost ~1e7
 // steps, so the bench drops the disks geometrically (deposit) and lets the pile relax for
-// `settle_s` of simulated time at the run's g, plug in.
+// `settle_s` of simulated time at the run's g, plug in (2 ms left a bouncing pile with 0.6
+// contacts per disk; 20 ms gives a pile close to the fast preset's ~3).
 State fill_state(const engine::RunConfig& cfg, double settle_s, std::string& log) {
   const auto t0 = std::chrono::steady_clock::now();
   engine::FilledHopper filled = engine::fill_only(cfg);
@@ -160,7 +168,8 @@ State fill_state(const engine::RunConfig& cfg, double settle_s, std::string& log
   for (std::size_t i = 0; i < s.x.size(); ++i) top = std::max(top, s.y[i]);
   std::ostringstream note;
   note << "fill_only " << filled.fill.time_s << " s (" << filled.fill.steps << " steps, settled="
-       << filled.fill.settled << ", packing " << filled.fill.packing_fraction << ")";
+       << filled.fill.settled << ", packing " << filled.fill.packing_fraction << ", contacts/disk "
+       << coordination(*filled.simulation) << ")";
   if (filled.fill.time_s < std::sqrt(2.0 * (top - filled.hopper.y_exit_m) / g)) {
     deposit(s, filled.hopper);
     auto sim = std::make_unique<engine::Simulation>(engine::hopper_simulation_setup(cfg, filled.hopper));
@@ -170,7 +179,8 @@ State fill_state(const engine::RunConfig& cfg, double settle_s, std::string& log
       if (sim->unstable()) throw std::runtime_error("settle unstable: " + sim->instability());
     }
     note << "; pile still in the air (engine fill ended early): bench deposit + settle " << sim->time() << " s ("
-         << sim->steps() << " steps), mean speed " << engine::mean_speed(sim->particles()) << " m/s";
+         << sim->steps() << " steps), mean speed " << engine::mean_speed(sim->particles()) << " m/s, contacts/disk "
+         << coordination(*sim);
     s = state_of(*sim);
   }
   note << ", " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s wall";
