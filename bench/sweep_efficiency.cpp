@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 namespace sw = clogmap::sweep;
 
 struct Timing {
-  double elapsed_s = 0, journal_s = 0, output_s = 0, cpu_s = 0;
+  double elapsed_s = 0, journal_s = 0, output_s = 0, cpu_s = 0, busy_s = 0;
   std::uint64_t particle_steps = 0;
 };
 
@@ -57,6 +57,7 @@ Timing run_with(const sw::SweepSpec& spec, const sw::TaskSet& tasks, int threads
     const sw::SchedulerReport report = sw::run_tasks(tasks, pending, journal, options);
     t.elapsed_s = report.elapsed_s;
     t.journal_s = report.journal_s;
+    t.busy_s = report.busy_s;
     t.particle_steps = report.particle_steps;
   }
   t.cpu_s = process_cpu_s() - cpu0;
@@ -96,6 +97,10 @@ int main(int argc, char** argv) {
   // Per CPU-second of the process: what the farm itself costs, whatever else runs.
   std::printf("  tasks per CPU-second, 2 threads vs 1: %.1f%%\n",
               100.0 * (n_tasks / two.cpu_s) / (n_tasks / one.cpu_s));
+  // The farm's own loss: time a worker spends outside engine runs (scheduling, journal,
+  // waiting at the end); on a busy machine this is the part of efficiency the farm controls.
+  std::printf("  farm utilisation, 2 threads: time in engine runs / (2 x wall) = %.2f%%\n",
+              100.0 * two.busy_s / (2 * two.elapsed_s));
   // Journal time is summed over threads, so per-thread wall share is journal_s / threads.
   const double overhead = (two.journal_s / 2 + two.output_s) / (two.elapsed_s + two.output_s);
   std::printf("  journal %.4f s (summed over threads) + outputs %.4f s = %.3f%% of the 2-thread sweep (target < 1%%)\n",

@@ -170,6 +170,7 @@ SchedulerReport run_tasks(const TaskSet& tasks, std::vector<const Task*> pending
     std::atomic<std::uint64_t>* slot = progress.slot(omp_get_thread_num());
     slot->store(0);
     json record;
+    const auto run_start = Clock::now();
     try {
       record = run_task(task, tasks.run_config(task), cancel, [slot, &progress](std::uint64_t steps) {
         slot->store(steps, std::memory_order_relaxed);
@@ -181,6 +182,7 @@ SchedulerReport run_tasks(const TaskSet& tasks, std::vector<const Task*> pending
       report.cancelled = true;
       continue;
     }
+    const double busy_s = std::chrono::duration<double>(Clock::now() - run_start).count();
     const bool failed = record["status"] == "failed" || record["status"] == "unstable";
     const std::uint64_t steps =
         record["result"].is_object() ? record["result"].value("particle_steps", std::uint64_t{0}) : 0;
@@ -200,6 +202,7 @@ SchedulerReport run_tasks(const TaskSet& tasks, std::vector<const Task*> pending
     ++report.finished;
     report.failed += failed ? 1 : 0;
     report.journal_s += journal_s;
+    report.busy_s += busy_s;
     report.particle_steps += steps;
   }
   progress.finish();

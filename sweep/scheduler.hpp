@@ -32,6 +32,7 @@ struct SchedulerReport {
   bool cancelled = false;
   double elapsed_s = 0.0;
   double journal_s = 0.0;  // time spent in Journal::append (summed over threads)
+  double busy_s = 0.0;     // wall time inside engine runs (summed over threads)
   std::uint64_t particle_steps = 0;
 };
 
