@@ -229,7 +229,8 @@ void add_sweep_commands(CLI::App& app, int& exit_status) {
       ->check(CLI::PositiveNumber);
   CLI::Option* resume = sweep->add_flag("--resume", args->resume,
                                         "Continue the sweep in --out (its spec.json when no SPEC is given); "
-                                        "rerunning the same command resumes too");
+                                        "rerunning the same command resumes too. Recorded tasks are skipped, "
+                                        "failed (unstable) ones included: they are results");
   sweep->add_flag("--restart", args->restart, "Discard the results in the output folder, even of another spec")
       ->excludes(resume);
   sweep->add_flag("--validate", args->validate, "Only check the spec and print the task count");
