@@ -119,6 +119,20 @@ State state_of(const engine::Simulation& sim) {
   return {p.x, p.y, p.radius, p.vx, p.vy, p.omega, ""};
 }
 
+// The engine flags "unstable" on NaN or on an overlap above 5% of R_eff. With the paper sizes
+// (R_min = 2.5 um) a smallest disk wedged in a force chain under the pile's weight exceeds 5%
+// statically (delta ~ (F / (K_n sqrt(R_eff)))^(2/3), ~0.24 um for F ~ 8 uN), so the bench
+// records the overlap flag and goes on; only a non-finite state stops it. Both codes integrate
+// the same state either way.
+std::string g_overlap_flags;
+void check_finite(const engine::Simulation& sim, const char* phase) {
+  if (!sim.unstable()) return;
+  if (sim.instability().rfind("non-finite", 0) == 0)
+    throw std::runtime_error(std::string(phase) + " unstable: " + sim.instability());
+  if (g_overlap_flags.find(sim.instability()) == std::string::npos)
+    g_overlap_flags += std::string(g_overlap_flags.empty() ? "" : "; ") + phase + ": " + sim.instability();
+}
+
 // Touching disk-disk contacts per disk: tells a settled pile (~3 in 2D) from a loose one.
 double coordination(const engine::Simulation& sim) {
   std::size_t touching = 0;
@@ -176,11 +190,12 @@ State fill_state(const engine::RunConfig& cfg, double settle_s, std::string& log
     for (std::size_t i = 0; i < s.x.size(); ++i) sim->add_particle(s.x[i], s.y[i], s.r[i], s.vx[i], s.vy[i], s.w[i]);
     while (sim->time() < settle_s) {
       for (int k = 0; k < 1000; ++k) sim->step();
-      if (sim->unstable()) throw std::runtime_error("settle unstable: " + sim->instability());
+      check_finite(*sim, "settle");
     }
     note << "; pile still in the air (engine fill ended early): bench deposit + settle " << sim->time() << " s ("
          << sim->steps() << " steps), mean speed " << engine::mean_speed(sim->particles()) << " m/s, contacts/disk "
          << coordination(*sim);
+    if (sim->unstable()) note << ", engine flag: " << sim->instability();
     s = state_of(*sim);
   }
   note << ", " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s wall";
@@ -263,7 +278,7 @@ void advance(engine::Simulation& sim, const engine::Hopper& hopper, std::int64_t
         if (p.y[i] < hopper.y_removal_m) sim.remove_particle(i);
     }
   }
-  if (sim.unstable()) throw std::runtime_error("unstable: " + sim.instability());
+  check_finite(sim, "flow");
 }
 
 Measured time_clogmap(engine::Simulation& sim, const engine::Hopper& hopper, std::int64_t steps) {
@@ -422,6 +437,9 @@ int run_bench(const Options& o) {
     out.push_back(line);
   }
   for (const auto& n : notes) std::printf("# %s\n", n.c_str());
+  if (!g_overlap_flags.empty())
+    std::printf("# engine overlap flags (> 5%% of R_eff, not a blow-up; clogmap run would report 'unstable'): %s\n",
+                g_overlap_flags.c_str());
   std::printf("# warm-up steps after plug removal: %lld; N = disks at the start of the timed steps "
               "(N_end at its end)\n",
               static_cast<long long>(o.warmup >= 0 ? o.warmup : (o.quick ? 2000 : 20000)));
