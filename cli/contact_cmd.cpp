@@ -73,7 +73,8 @@ void add_contact_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--config", a->config_path, "Run config JSON for material and damping");
   cmd->add_option("--set", a->sets, "Override a config key by dotted path")
       ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->allow_extra_args(false);
   cmd->callback([a, &exit_status] { exit_status = guarded("contact", [&] { return contact_command(*a); }); });
 }
 

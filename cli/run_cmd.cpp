@@ -84,7 +84,8 @@ void add_run_command(CLI::App& app, int& exit_status) {
   cmd->add_option("config", args->config_path, "Run config JSON (default: the built-in defaults)");
   cmd->add_option("--set", args->sets, "Override a key by dotted path, e.g. material.cohesion_N_per_m=0.01")
       ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->allow_extra_args(false);
   cmd->add_option("--seed", args->seed, "Random seed (same as --set seed=N)");
   cmd->add_option("--out", args->out_path, "Write the result JSON here (default: stdout)");
   cmd->add_option("--snapshot-dir", args->snapshot_dir,

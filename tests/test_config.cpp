@@ -144,3 +144,16 @@ TEST_CASE("schemas/run.schema.json documents exactly the config keys, with their
     }
   }
 }
+
+TEST_CASE("clogmap run: --set takes one value each, so a config file may follow it") {
+  const std::string dir = test::scratch_dir("set_then_file");
+  std::ofstream(dir + "/c.json") << R"({"particles": {"count": 40}, "hopper": {"throat_length_m": 0.002}})";
+  const auto r = test::run_command(test::binary() + " run --set max_time_s=0.0005 " + dir +
+                                   "/c.json --set seed=3 --out " + dir + "/r.json");
+  REQUIRE(r.exit_status == 0);
+  std::ifstream in(dir + "/r.json");
+  const config::json result = config::json::parse(in);
+  CHECK(result["n_particles"] == 40);
+  CHECK(result["seed"] == 3);
+  CHECK(result["config"]["max_time_s"].get<double>() == 0.0005);
+}
