@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <set>
 
 #include "config/run_config_json.hpp"
 #include "sweep/spec.hpp"
@@ -121,5 +122,34 @@ TEST_CASE("sweep spec: the built-in default equals examples/default.json and all
     CAPTURE(name);
     const auto spec = clogmap::sweep::load_spec(std::string(CLOGMAP_SOURCE_DIR) + "/examples/" + name + ".json");
     CHECK_NOTHROW(clogmap::sweep::expand_tasks(spec));
+  }
+}
+
+TEST_CASE(
+    "sweep spec: schemas/sweep.schema.json documents exactly the keys the parser takes with its defaults and limits") {
+  const json schema = clogmap::config::read_json_file(std::string(CLOGMAP_SOURCE_DIR) + "/schemas/sweep.schema.json");
+  const json& props = schema["properties"];
+  std::set<std::string> keys;
+  for (const auto& [key, value] : props.items()) {
+    keys.insert(key);
+    CAPTURE(key);
+    CHECK(value.contains("description"));
+  }
+  CHECK(keys ==
+        std::set<std::string>{"$schema", "spec_hash", "name", "description", "base", "grid", "repetitions", "seed"});
+  CHECK(schema["required"] == json({"name", "grid"}));
+  const clogmap::sweep::SweepSpec defaults = clogmap::sweep::parse_spec(json::parse(R"({"name": "d", "grid": {}})"));
+  CHECK(props["repetitions"]["default"] == defaults.repetitions);
+  CHECK(props["repetitions"]["maximum"] == clogmap::sweep::kMaxRepetitions);
+  CHECK(props["seed"]["default"] == defaults.seed);
+  CHECK(props["seed"]["maximum"] == clogmap::sweep::kMaxSeed);
+  for (const char* name : {"smoke", "fig10", "fig11", "earth-moon", "default"}) {
+    const json example =
+        clogmap::config::read_json_file(std::string(CLOGMAP_SOURCE_DIR) + "/examples/" + name + ".json");
+    for (const auto& [key, value] : example.items()) {
+      CAPTURE(name);
+      CAPTURE(key);
+      CHECK(keys.count(key) == 1);
+    }
   }
 }
