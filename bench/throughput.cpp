@@ -58,7 +58,7 @@ struct Options {
   std::string cache = "/tmp/clogmap_bench_cache";
   std::string keep;
   int count = 1500;
-  double settle_s = 0.02;  // bench-side relaxation after a deposit, only if fill_only's pile is in the air
+  double settle_s = 0.15;  // cap on the bench-side settle after a deposit (only if fill_only's pile is in the air)
 };
 
 struct Row {
@@ -170,8 +170,8 @@ void deposit(State& s, const engine::Hopper& h) {
 // preset: 500 steps, 2.6 us, disks still in their insertion bands), and a pile in mid-air is
 // not the flowing hopper we measure. Simulating that fall at the paper dt would cost ~1e7
 // steps, so the bench drops the disks geometrically (deposit) and lets the pile relax for
-// `settle_s` of simulated time at the run's g, plug in (2 ms left a bouncing pile with 0.6
-// contacts per disk; 20 ms gives a pile close to the fast preset's ~3).
+// `settle_s` at most of simulated time at the run's g, plug in (2 or 20 ms left a collapsing
+// pile with 0.6 or 0.09 contacts per disk; the fast preset's settled pile has ~3).
 State fill_state(const engine::RunConfig& cfg, double settle_s, std::string& log) {
   const auto t0 = std::chrono::steady_clock::now();
   engine::FilledHopper filled = engine::fill_only(cfg);
@@ -188,7 +188,12 @@ State fill_state(const engine::RunConfig& cfg, double settle_s, std::string& log
     deposit(s, filled.hopper);
     auto sim = std::make_unique<engine::Simulation>(engine::hopper_simulation_setup(cfg, filled.hopper));
     for (std::size_t i = 0; i < s.x.size(); ++i) sim->add_particle(s.x[i], s.y[i], s.r[i], s.vx[i], s.vy[i], s.w[i]);
-    while (sim->time() < settle_s) {
+    // A ballistic deposit rests each disk on one support, so it collapses (a house of cards)
+    // before it settles: run until the mean speed is below 1% of sqrt(g <d>), or settle_s.
+    double d_sum = 0;
+    for (const double r : s.r) d_sum += 2 * r;
+    const double slow = 0.01 * std::sqrt(g * d_sum / static_cast<double>(s.r.size()));
+    while (sim->time() < settle_s && (sim->time() < 5e-3 || engine::mean_speed(sim->particles()) >= slow)) {
       for (int k = 0; k < 1000; ++k) sim->step();
       check_finite(*sim, "settle");
     }
