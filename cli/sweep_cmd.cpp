@@ -1,6 +1,7 @@
 // `clogmap sweep` (run, resume, validate, shard a sweep), `clogmap status DIR` and
 // `clogmap merge --out DIR SHARD...`.
 #include <signal.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cstdio>
@@ -24,6 +25,8 @@ static_assert(std::atomic<bool>::is_always_lock_free);
 extern "C" void on_signal(int sig) {
   g_signal = sig;
   g_cancel.store(true);
+  static const char kMessage[] = "\nclogmap sweep: stopping; runs in flight are abandoned (signal again to kill now)\n";
+  [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
 }
 
 // Installs SIGINT/SIGTERM handlers for its lifetime.
@@ -33,7 +36,9 @@ class SignalGuard {
     struct sigaction action {};
     action.sa_handler = on_signal;
     sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_RESTART;  // a journal write in progress completes
+    // SA_RESTART: a journal write in progress completes. SA_RESETHAND: a second signal kills
+    // at once, which the journal survives as it survives kill -9.
+    action.sa_flags = SA_RESTART | SA_RESETHAND;
     sigaction(SIGINT, &action, &old_int_);
     sigaction(SIGTERM, &action, &old_term_);
   }
