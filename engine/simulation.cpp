@@ -12,7 +12,8 @@ void Particles::reserve(std::size_t n) {
   id.reserve(n);
 }
 
-Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), wall_active_(setup_.walls.size(), true) {
+Simulation::Simulation(SimulationSetup setup)
+    : setup_(std::move(setup)), wall_active_(setup_.walls.size(), true), skin_m_(setup_.skin_m) {
   const std::size_t n = setup_.capacity;
   p_.reserve(n);
   removed_.reserve(n);
@@ -68,6 +69,17 @@ void Simulation::flag_instability(const char* what, std::size_t particle, double
   out << what << " at step " << steps_ << " (t = " << time_ << " s), particle id "
       << (particle < p_.id.size() ? p_.id[particle] : 0) << ", value " << value;
   instability_ = out.str();
+}
+
+void Simulation::adapt_skin() {
+  // Fast disks (free fall below the throat) set the rebuild rate through the drift bound; a
+  // wider skin then costs fewer extra pairs than the rebuilds it saves, up to 4x the base.
+  const std::int64_t interval = steps_ - steps_at_rebuild_;
+  if (interval < kFewestStepsPerRebuild) {
+    skin_m_ = std::min(skin_m_ * 1.25, 4.0 * setup_.skin_m);
+  } else if (interval > 8 * kFewestStepsPerRebuild) {
+    skin_m_ = std::max(skin_m_ / 1.25, setup_.skin_m);
+  }
 }
 
 void Simulation::reorder(bool by_cell) {
@@ -140,7 +152,7 @@ void Simulation::rebuild() {
     carry_.push_back({static_cast<std::uint64_t>(i) << 32 | static_cast<std::uint64_t>(j), history});
   }
   if (resort) std::sort(carry_.begin(), carry_.end(), [](const Carried& a, const Carried& b) { return a.key < b.key; });
-  finder_.find_pairs(p_.x.data(), p_.y.data(), p_.radius.data(), n, setup_.skin_m, setup_.cell_size_m, found_);
+  finder_.find_pairs(p_.x.data(), p_.y.data(), p_.radius.data(), n, skin_m_, setup_.cell_size_m, found_);
   pair_i_.clear();
   pair_j_.clear();
   pair_r_eff_.clear();
@@ -181,7 +193,7 @@ void Simulation::rebuild() {
     for (std::uint32_t w = 0; w < setup_.walls.size(); ++w) {
       if (!wall_active_[w]) continue;
       const WallProximity prox = wall_proximity(setup_.walls[w], p_.x[i], p_.y[i]);
-      if (prox.distance_m >= p_.radius[i] + setup_.skin_m) continue;
+      if (prox.distance_m >= p_.radius[i] + skin_m_) continue;
       const std::uint64_t key = static_cast<std::uint64_t>(i) << 32 | w;
       while (cursor < carry_.size() && carry_[cursor].key < key) ++cursor;
       const bool carried = cursor < carry_.size() && carry_[cursor].key == key;
@@ -193,6 +205,7 @@ void Simulation::rebuild() {
     }
   }
   drift_since_rebuild_m_ = 0;
+  steps_at_rebuild_ = steps_;
   needs_rebuild_ = false;
 }
 
@@ -322,7 +335,10 @@ void Simulation::step() {
   }
   time_ += dt;
   drift_since_rebuild_m_ += std::sqrt(vmax_sq) * dt;
-  if (!(2.0 * drift_since_rebuild_m_ < setup_.skin_m)) needs_rebuild_ = true;  // also catches NaN
+  if (!(2.0 * drift_since_rebuild_m_ < skin_m_)) {  // also catches NaN
+    needs_rebuild_ = true;
+    adapt_skin();
+  }
   compute_forces();
   const std::size_t m = p_.size();  // a rebuild may have removed disks
   vx = p_.vx.data();

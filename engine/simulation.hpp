@@ -28,7 +28,7 @@ struct SimulationSetup {
   double dt_s;
   double gravity_m_per_s2;  // along -y
   std::vector<Segment> walls;
-  double skin_m;       // Verlet skin
+  double skin_m;       // Verlet skin; grows up to 4x when rebuilds come too often
   double cell_size_m;  // broad-phase cell, ~ mean diameter + skin
   std::size_t capacity = 0;  // particles expected, to reserve every buffer up front
 };
@@ -74,6 +74,7 @@ class Simulation {
  private:
   void rebuild();
   void reorder(bool by_cell);
+  void adapt_skin();
   void pair_forces();
   template <DampingMode kDamping, FrictionCap kCap>
   void pair_forces_for();
@@ -87,7 +88,10 @@ class Simulation {
   std::uint32_t next_id_ = 0;
   bool needs_rebuild_ = true;
   bool forces_valid_ = false;
+  double skin_m_;
   double drift_since_rebuild_m_ = 0;  // bound on any particle's displacement since the rebuild
+  std::int64_t steps_at_rebuild_ = 0;
+  static constexpr std::int64_t kFewestStepsPerRebuild = 64;
 
   NeighborFinder finder_;
   std::vector<PairIndex> found_;
