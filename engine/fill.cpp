@@ -25,8 +25,12 @@ double pile_top(const Particles& p, double floor_y) {
   return top;
 }
 
-// Places one batch in a band above everything already present; returns the band's bottom.
-double insert_batch(Simulation& sim, const Hopper& hopper, const std::vector<double>& radii, Rng& rng) {
+struct Band {
+  double bottom_m, top_m;
+};
+
+// Places one batch in a band above everything already present.
+Band insert_batch(Simulation& sim, const Hopper& hopper, const std::vector<double>& radii, Rng& rng) {
   const double r_max = *std::max_element(radii.begin(), radii.end());
   const double y_lo = pile_top(sim.particles(), hopper.y_exit_m) + 2.0 * r_max;
   double area = 0;
@@ -57,7 +61,7 @@ double insert_batch(Simulation& sim, const Hopper& hopper, const std::vector<dou
       break;
     }
   }
-  return y_lo;
+  return {y_lo, y_lo + height};
 }
 
 double packing_fraction(const Particles& p, const Hopper& hopper) {
@@ -88,7 +92,11 @@ FillOutcome fill_hopper(Simulation& sim, const RunConfig& config, const Hopper& 
   radii.reserve(static_cast<std::size_t>(batch));
   int inserted = 0;
   std::size_t last_batch_begin = 0;
-  double last_band_bottom = 0, last_insert_time = -1e300;
+  Band last_band{0, 0};
+  double last_insert_time = -1e300;
+  // A batch starts at rest: before it has had the time to fall through its band onto the
+  // pile, a low speed means it has not started falling, not that it has landed.
+  double min_flight = 0;
   double diameter_sum = 0;
   FillOutcome out;
   while (true) {
@@ -99,11 +107,12 @@ FillOutcome fill_hopper(Simulation& sim, const RunConfig& config, const Hopper& 
       bool band_clear = true;
       double batch_speed = 0;
       for (std::size_t i = last_batch_begin; i < p.size(); ++i) {
-        band_clear = band_clear && p.y[i] + p.radius[i] < last_band_bottom;
+        band_clear = band_clear && p.y[i] + p.radius[i] < last_band.bottom_m;
         batch_speed += std::hypot(p.vx[i], p.vy[i]);
       }
       const std::size_t batch_size = p.size() - last_batch_begin;
-      const bool landed = batch_size > 0 && batch_speed / static_cast<double>(batch_size) < landed_speed;
+      const bool landed = batch_size > 0 && t - last_insert_time >= min_flight &&
+                          batch_speed / static_cast<double>(batch_size) < landed_speed;
       if (band_clear || landed || t - last_insert_time > fall_time) {
         radii.clear();
         for (int k = 0; k < std::min(batch, n_total - inserted); ++k) {
@@ -111,8 +120,10 @@ FillOutcome fill_hopper(Simulation& sim, const RunConfig& config, const Hopper& 
           diameter_sum += 2.0 * radii.back();
         }
         last_batch_begin = p.size();
-        last_band_bottom = insert_batch(sim, hopper, radii, rng);
+        last_band = insert_batch(sim, hopper, radii, rng);
         last_insert_time = t;
+        const double r_max = *std::max_element(radii.begin(), radii.end());
+        min_flight = std::sqrt(2.0 * (last_band.top_m - last_band.bottom_m + 2.0 * r_max) / g);
         inserted += static_cast<int>(radii.size());
       }
     }
@@ -120,7 +131,7 @@ FillOutcome fill_hopper(Simulation& sim, const RunConfig& config, const Hopper& 
     out.steps += check_every;
     check(sim.time() - t_start);
     if (sim.unstable()) break;
-    if (inserted == n_total) {
+    if (inserted == n_total && sim.time() - t_start - last_insert_time >= min_flight) {
       const double mean_d = diameter_sum / n_total;
       if (mean_speed(sim.particles()) < config.fill.settle_speed_factor * std::sqrt(g * mean_d)) {
         out.settled = true;
