@@ -67,7 +67,8 @@ void add_export_command(CLI::App& app, int& exit_status) {
   cmd->add_option("config", args->config_path, "Run config JSON (default: the built-in defaults)");
   cmd->add_option("--set", args->sets, "Override a key by dotted path, e.g. material.cohesion_N_per_m=0.01")
       ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->allow_extra_args(false);
   cmd->add_option("--seed", args->seed, "Random seed (same as --set seed=N)");
   cmd->add_option("--out", args->out_dir, "Directory for data.clogmap and in.clogmap")->required();
   cmd->add_option("--pair-style", args->pair_style,
