@@ -19,8 +19,7 @@ struct ContactArgs {
 };
 
 int contact_command(const ContactArgs& a) {
-  const config::json user = a.config_path.empty() ? config::json::object() : config::read_json_file(a.config_path);
-  const config::json resolved = config::resolve_run_json(user, a.sets);
+  const config::json resolved = config::resolve_run_file(a.config_path, a.sets);
   const engine::RunConfig run_config = config::to_run_config(resolved);
   if (!(a.r1 > 0)) throw config::InputError("--r1", "must be > 0 (radius in m)");
   if (!a.wall && !(a.r2 > 0)) throw config::InputError("--r2", "must be > 0 (radius in m), or use --wall");

@@ -23,10 +23,9 @@ struct ExportArgs {
 
 int export_command(const ExportArgs& args) {
   // Everything that can be bad input is checked before the (long) fill and before any write.
-  const config::json user = args.config_path.empty() ? config::json::object() : config::read_json_file(args.config_path);
   std::vector<std::string> sets = args.sets;
   if (args.seed) sets.push_back("seed=" + std::to_string(*args.seed));
-  const config::json resolved = config::resolve_run_json(user, sets);
+  const config::json resolved = config::resolve_run_file(args.config_path, sets);
   const engine::RunConfig run_config = config::to_run_config(resolved);
   config::LammpsExportOptions options;
   options.pair_style = config::parse_lammps_pair_style(args.pair_style);

@@ -41,10 +41,9 @@ class ProgressPrinter {
 };
 
 int run_command(const RunArgs& args) {
-  const config::json user = args.config_path.empty() ? config::json::object() : config::read_json_file(args.config_path);
   std::vector<std::string> sets = args.sets;
   if (args.seed) sets.push_back("seed=" + std::to_string(*args.seed));
-  const config::json resolved = config::resolve_run_json(user, sets);
+  const config::json resolved = config::resolve_run_file(args.config_path, sets);
   const engine::RunConfig run_config = config::to_run_config(resolved);
   if (!args.snapshot_dir.empty() && std::filesystem::exists(args.snapshot_dir) &&
       !std::filesystem::is_directory(args.snapshot_dir))

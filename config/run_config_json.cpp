@@ -14,14 +14,7 @@ std::string join(const std::string& prefix, const std::string& key) {
   return prefix.empty() ? key : prefix + "." + key;
 }
 
-const char* type_name(const json& v) {
-  if (v.is_null()) return "null";
-  if (v.is_boolean()) return "a boolean";
-  if (v.is_number()) return "a number";
-  if (v.is_string()) return "a string";
-  if (v.is_array()) return "an array";
-  return "an object";
-}
+const char* type_name(const json& v) { return json_type_name(v); }
 
 // Typed readers over the resolved tree; each error names the key's full path.
 class Reader {
@@ -357,6 +350,19 @@ engine::RunConfig to_run_config(const json& resolved) {
 }
 
 std::string canonical_dump(const json& value) { return value.dump(); }
+
+const char* json_type_name(const json& v) {
+  if (v.is_null()) return "null";
+  if (v.is_boolean()) return "a boolean";
+  if (v.is_number()) return "a number";
+  if (v.is_string()) return "a string";
+  if (v.is_array()) return "an array";
+  return "an object";
+}
+
+json resolve_run_file(const std::string& path, const std::vector<std::string>& sets) {
+  return resolve_run_json(path.empty() ? json::object() : read_json_file(path), sets);
+}
 
 json read_json_file(const std::string& path) {
   std::ifstream in(path);

@@ -54,4 +54,10 @@ json result_to_json(const engine::RunResult& result, const json& resolved_config
 // Read a JSON file; a missing file or a syntax error throws InputError naming the file.
 json read_json_file(const std::string& path);
 
+// The resolved config of a command line: `path` (empty: built-in defaults) and its --set list.
+json resolve_run_file(const std::string& path, const std::vector<std::string>& sets);
+
+// "a number", "an object", ...: for error messages.
+const char* json_type_name(const json& value);
+
 }  // namespace clogmap::config

@@ -26,14 +26,7 @@ constexpr const char* kDefaultSpec = R"({
   "seed": 1
 })";
 
-const char* type_name(const json& v) {
-  if (v.is_null()) return "null";
-  if (v.is_boolean()) return "a boolean";
-  if (v.is_number()) return "a number";
-  if (v.is_string()) return "a string";
-  if (v.is_array()) return "an array";
-  return "an object";
-}
+const char* type_name(const json& v) { return config::json_type_name(v); }
 
 std::string format_number(double x) { return value_text(json(x)); }
 
