@@ -4,7 +4,8 @@
 //
 // The pour of 1.5e5 disks would cost hours, so every N gets the same cheap protocol instead:
 // disks (fast preset sizes) on a loose hexagonal lattice in the channel, settled with the plug
-// in for --settle steps under 20 G (the lattice compacts), carried over to 1 G, then the plug removed, --warmup steps, and --steps timed steps
+// in for --settle steps under 20 G x sqrt(N / 1500) (the lattice compacts alike at every N),
+// carried over to 1 G, then the plug removed, --warmup steps, and --steps timed steps
 // (CPU time of this thread). What is compared is the per-particle cost of the same kind of
 // state at each N, which is what "linear in N" asks.
 //
@@ -51,10 +52,11 @@ Row measure(int n, int settle, int warmup, int steps) {
   h.orifice_m *= scale;
   h.throat_length_m *= scale;
   const engine::Hopper hopper = engine::make_hopper(h);
-  // Settle under 20 G (the lattice compacts sqrt(20) times sooner), then carry positions and
+  // Settle under 20 G x scale: the lattice compacts in the same number of steps at every N
+  // (the time to fall the pile's height goes as sqrt(height / g)). Then carry positions and
   // velocities over to the 1 G simulation that is measured.
   engine::SimulationSetup settle_setup = engine::hopper_simulation_setup(config, hopper);
-  settle_setup.gravity_m_per_s2 *= 20.0;
+  settle_setup.gravity_m_per_s2 *= 20.0 * scale;
   engine::Simulation settling(settle_setup);
   engine::Rng rng(1);
   const double spacing = engine::largest_diameter_m(config.particles.diameter) * 1.02;
