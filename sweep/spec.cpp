@@ -16,11 +16,11 @@ using config::InputError;
 // examples/default.json is the same text (a test keeps them equal).
 constexpr const char* kDefaultSpec = R"({
   "name": "default",
-  "description": "Built-in quick map: 200 fast-preset disks above a 2 mm throat (so the pile sits in the converging section, not in the throat), Earth vs Moon gravity, four cohesions around the flow/clog boundary, 4 repetitions (32 tasks, minutes on 2 cores).",
+  "description": "Built-in quick map: 200 fast-preset disks above a 2 mm throat (so the pile sits in the converging section, not in the throat), Earth vs Moon gravity, five cohesions spanning the flow/clog boundary at both, 4 repetitions (40 tasks, minutes on 2 cores).",
   "base": {"preset": "fast", "particles": {"count": 200}, "hopper": {"throat_length_m": 0.002}},
   "grid": {
     "gravity_G": [1.0, 0.16],
-    "material.cohesion_N_per_m": [0.0005, 0.001, 0.002, 0.004]
+    "material.cohesion_N_per_m": [0.0001, 0.0003, 0.001, 0.003, 0.01]
   },
   "repetitions": 4,
   "seed": 1
