@@ -38,10 +38,9 @@ int DischargeObserver::check(Simulation& sim, double t) {
     if (last >= hopper_.y_mid_throat_m && p.y[i] < hopper_.y_mid_throat_m)
       crossings_.push_back({t, p.x[i], -p.vy[i]});
     last = p.y[i];
-    if (p.y[i] < hopper_.y_removal_m && last > -1e299) {
+    if (p.y[i] < hopper_.y_removal_m) {  // gone at the next step's list rebuild
       exits_.push_back({t, p.x[i], p.vx[i], p.vy[i], p.radius[i]});
       exit_mass_.push_back(p.mass[i]);
-      last = -1e300;  // logged once even before the removal takes effect
       sim.remove_particle(i);
       ++new_exits;
     }

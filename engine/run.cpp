@@ -50,12 +50,18 @@ void check_runnable(const RunConfig& config) {
     throw std::invalid_argument("dt_s: above the stable bound (set force_dt to run anyway)");
 }
 
+// The hopper and its simulation, before the fill.
+FilledHopper empty_hopper(const RunConfig& config) {
+  check_runnable(config);
+  FilledHopper state{make_hopper(config.hopper), nullptr, {}};
+  state.simulation = std::make_unique<Simulation>(hopper_simulation_setup(config, state.hopper));
+  return state;
+}
+
 }  // namespace
 
 FilledHopper fill_only(const RunConfig& config) {
-  check_runnable(config);
-  FilledHopper filled{make_hopper(config.hopper), nullptr, {}};
-  filled.simulation = std::make_unique<Simulation>(hopper_simulation_setup(config, filled.hopper));
+  FilledHopper filled = empty_hopper(config);
   Rng rng(config.seed);
   filled.fill = fill_hopper(*filled.simulation, config, filled.hopper, rng, [](double) {});
   return filled;
@@ -63,9 +69,9 @@ FilledHopper fill_only(const RunConfig& config) {
 
 RunResult run(const RunConfig& config, const RunHooks& hooks) {
   const auto wall_start = std::chrono::steady_clock::now();
-  check_runnable(config);
-  const Hopper hopper = make_hopper(config.hopper);
-  Simulation sim(hopper_simulation_setup(config, hopper));
+  FilledHopper state = empty_hopper(config);
+  const Hopper& hopper = state.hopper;
+  Simulation& sim = *state.simulation;
   Rng rng(config.seed);
   const double g = config.gravity_G * kStandardGravity;
   const int n = config.particles.count;
@@ -122,6 +128,8 @@ RunResult run(const RunConfig& config, const RunHooks& hooks) {
     double next_sample = 0;
     const int drained_count = (19 * n + 19) / 20;  // >= 95% of N
     const double still_speed = 0.01 * std::sqrt(g * mean_d);
+    // Pause that counts as a clog (and, when flow resumes after it, as a restart): physics.md §4.
+    auto tau_for = [&](double mean_interval) { return std::max(0.1 * t_drain, 20.0 * mean_interval); };
     double last_exit = 0, first_exit = -1;
     result.status = RunStatus::timeout;
     while (true) {
@@ -138,8 +146,7 @@ RunResult run(const RunConfig& config, const RunHooks& hooks) {
           const double mean_interval = exits.size() >= 2 && first_exit >= 0
                                            ? (exits[k].time_s - first_exit) / static_cast<double>(k)
                                            : 0.0;
-          const double tau = std::max(0.1 * t_drain, 20.0 * mean_interval);
-          if (k > 0 && exits[k].time_s - last_exit > tau) ++result.restarts;
+          if (k > 0 && exits[k].time_s - last_exit > tau_for(mean_interval)) ++result.restarts;
           if (first_exit < 0) first_exit = exits[k].time_s;
           last_exit = exits[k].time_s;
         }
@@ -155,8 +162,7 @@ RunResult run(const RunConfig& config, const RunHooks& hooks) {
         break;
       }
       const double mean_interval = discharged >= 2 ? (last_exit - first_exit) / (discharged - 1) : 0.0;
-      const double tau = std::max(0.1 * t_drain, 20.0 * mean_interval);
-      if (t - last_exit >= tau && observer.remaining_above_exit(sim) * 20 >= n &&
+      if (t - last_exit >= tau_for(mean_interval) && observer.remaining_above_exit(sim) * 20 >= n &&
           observer.mean_speed_above_exit(sim) < still_speed) {
         result.status = RunStatus::clogged;
         result.clog_time_s = last_exit;
