@@ -209,10 +209,10 @@ void Simulation::rebuild() {
   needs_rebuild_ = false;
 }
 
-template <DampingMode kDamping, FrictionCap kCap>
-void Simulation::pair_forces_for() {
-  const ContactLaw law = setup_.material.law;
-  const double dt = setup_.dt_s;
+void Simulation::pair_forces() {
+  // Three passes per chunk of the list: find the touching pairs (branch-free compaction),
+  // gather their inputs, evaluate the law in vector lanes; then scatter the forces in list
+  // order, so the sums are those of a plain loop over the pairs.
   const double* __restrict x = p_.x.data();
   const double* __restrict y = p_.y.data();
   const double* __restrict vx = p_.vx.data();
@@ -222,56 +222,61 @@ void Simulation::pair_forces_for() {
   double* __restrict fx = p_.fx.data();
   double* __restrict fy = p_.fy.data();
   double* __restrict tq = p_.torque.data();
+  const std::uint32_t* __restrict pi = pair_i_.data();
+  const std::uint32_t* __restrict pj = pair_j_.data();
+  double* __restrict history = pair_history_.data();
+  PairBlock& b = *block_;
   double worst_ratio = 0;
   std::size_t worst = 0;
   const std::size_t count = pair_i_.size();
-  for (std::size_t k = 0; k < count; ++k) {
-    const std::uint32_t i = pair_i_[k], j = pair_j_[k];
-    const double dx = x[i] - x[j], dy = y[i] - y[j];
-    const double dist_sq = dx * dx + dy * dy;
-    const double radius_sum = r[i] + r[j];
-    if (dist_sq >= radius_sum * radius_sum) {
-      pair_history_[k] = 0.0;  // contact open: the spring is forgotten
-      continue;
+  for (std::size_t begin = 0; begin < count; begin += PairBlock::kCapacity) {
+    const std::size_t end = std::min(count, begin + PairBlock::kCapacity);
+    std::size_t m = 0;
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::uint32_t i = pi[k], j = pj[k];
+      const double dx = x[i] - x[j], dy = y[i] - y[j];
+      const double dist_sq = dx * dx + dy * dy;
+      const double radius_sum = r[i] + r[j];
+      const bool touching = dist_sq < radius_sum * radius_sum;
+      b.dx[m] = dx;
+      b.dy[m] = dy;
+      b.dist_sq[m] = dist_sq;
+      b.radius_sum[m] = radius_sum;
+      b.pair[m] = static_cast<std::uint32_t>(k);
+      history[k] = touching ? history[k] : 0.0;  // contact open: the spring is forgotten
+      m += touching;
     }
-    const double dist = std::sqrt(dist_sq);
-    const double overlap = radius_sum - dist;
-    const double inv = 1.0 / dist;
-    const double nx = dx * inv, ny = dy * inv;  // from j to i
-    const double tx = -ny, ty = nx;
-    const double arm_i = r[i] - 0.5 * overlap, arm_j = r[j] - 0.5 * overlap;
-    const double rvx = vx[i] - vx[j], rvy = vy[i] - vy[j];
-    const ContactInput in{overlap, rvx * nx + rvy * ny, rvx * tx + rvy * ty - (w[i] * arm_i + w[j] * arm_j)};
-    const PairConstants constants{pair_r_eff_[k], pair_cohesion_[k], pair_damping_[k]};
-    const ContactForce f = contact_force<kDamping, kCap>(law, constants, in, pair_history_[k], dt);
-    const double ffx = f.normal_N * nx + f.tangential_N * tx;
-    const double ffy = f.normal_N * ny + f.tangential_N * ty;
-    fx[i] += ffx;
-    fy[i] += ffy;
-    fx[j] -= ffx;
-    fy[j] -= ffy;
-    tq[i] -= arm_i * f.tangential_N;
-    tq[j] -= arm_j * f.tangential_N;
-    const double ratio = overlap / constants.effective_radius_m;
-    if (ratio > worst_ratio) {
-      worst_ratio = ratio;
-      worst = i;
+    b.count = m;
+    for (std::size_t l = 0; l < m; ++l) {
+      const std::uint32_t k = b.pair[l], i = pi[k], j = pj[k];
+      b.radius_i[l] = r[i];
+      b.radius_j[l] = r[j];
+      b.rvx[l] = vx[i] - vx[j];
+      b.rvy[l] = vy[i] - vy[j];
+      b.omega_i[l] = w[i];
+      b.omega_j[l] = w[j];
+      b.effective_radius[l] = pair_r_eff_[k];
+      b.cohesion[l] = pair_cohesion_[k];
+      b.damping[l] = pair_damping_[k];
+      b.history[l] = history[k];
+    }
+    evaluate_pair_block(setup_.material.law, setup_.dt_s, b);
+    for (std::size_t l = 0; l < m; ++l) {
+      const std::uint32_t k = b.pair[l], i = pi[k], j = pj[k];
+      history[k] = b.history[l];
+      fx[i] += b.force_x[l];
+      fy[i] += b.force_y[l];
+      fx[j] -= b.force_x[l];
+      fy[j] -= b.force_y[l];
+      tq[i] -= b.torque_i[l];
+      tq[j] -= b.torque_j[l];
+      if (b.overlap_ratio[l] > worst_ratio) {
+        worst_ratio = b.overlap_ratio[l];
+        worst = i;
+      }
     }
   }
   if (worst_ratio > 0.05) flag_instability("overlap above 5% of R_eff", worst, worst_ratio);
-}
-
-void Simulation::pair_forces() {
-  using enum DampingMode;
-  using enum FrictionCap;
-  const ContactLaw& law = setup_.material.law;
-  if (law.damping == restitution) {
-    law.cap == elastic_plus_cohesive ? pair_forces_for<restitution, elastic_plus_cohesive>()
-                                     : pair_forces_for<restitution, total_normal>();
-  } else {
-    law.cap == elastic_plus_cohesive ? pair_forces_for<lammps_hertz_history, elastic_plus_cohesive>()
-                                     : pair_forces_for<lammps_hertz_history, total_normal>();
-  }
 }
 
 void Simulation::wall_forces() {

@@ -4,12 +4,14 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "engine/contact.hpp"
 #include "engine/material.hpp"
 #include "engine/neighbors.hpp"
+#include "engine/pair_block.hpp"
 #include "engine/walls.hpp"
 
 namespace clogmap::engine {
@@ -76,8 +78,6 @@ class Simulation {
   void reorder(bool by_cell);
   void adapt_skin();
   void pair_forces();
-  template <DampingMode kDamping, FrictionCap kCap>
-  void pair_forces_for();
   void wall_forces();
   void flag_instability(const char* what, std::size_t particle, double value);
 
@@ -99,6 +99,7 @@ class Simulation {
   std::vector<std::uint32_t> pair_i_, pair_j_;
   std::vector<double> pair_r_eff_, pair_cohesion_, pair_damping_;  // PairConstants, by field
   std::vector<double> pair_history_;
+  std::unique_ptr<PairBlock> block_ = std::make_unique<PairBlock>();  // scratch of pair_forces
   // Particle-wall contacts (sorted by particle, wall).
   std::vector<std::uint32_t> wall_i_, wall_w_;
   std::vector<PairConstants> wall_const_;
