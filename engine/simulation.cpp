@@ -144,12 +144,10 @@ void Simulation::rebuild() {
     if (pair_history_[k] == 0.0) continue;  // nothing to carry
     std::int64_t i = remap(pair_i_[k]), j = remap(pair_j_[k]);
     if (i < 0 || j < 0) continue;
-    double history = pair_history_[k];
-    if (i > j) {  // the pair's normal, hence its tangent and spring, flip with the order
-      std::swap(i, j);
-      history = -history;
-    }
-    carry_.push_back({static_cast<std::uint64_t>(i) << 32 | static_cast<std::uint64_t>(j), history});
+    // Swapping i and j reverses n, t and v_i - v_j alike, so the scalar spring along t (and
+    // the force it gives on each disk) is the same in either order: it carries over as it is.
+    if (i > j) std::swap(i, j);
+    carry_.push_back({static_cast<std::uint64_t>(i) << 32 | static_cast<std::uint64_t>(j), pair_history_[k]});
   }
   if (resort) std::sort(carry_.begin(), carry_.end(), [](const Carried& a, const Carried& b) { return a.key < b.key; });
   finder_.find_pairs(p_.x.data(), p_.y.data(), p_.radius.data(), n, skin_m_, setup_.cell_size_m, found_);

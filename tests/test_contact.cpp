@@ -137,6 +137,46 @@ TEST_CASE("pair forces obey action = reaction and conserve angular momentum abou
   CHECK(std::fabs(l_total) < 1e-10 * scale);
 }
 
+TEST_CASE("a pair's tangential spring is the same whichever disk is i: re-sorting the list leaves the motion unchanged") {
+  // Two cohesive disks spinning about each other (the contact slides, so the spring loads),
+  // once alone and once with 400 far-away disks, one of which leaves every 100 steps: that
+  // rebuilds the list 400 times and re-sorts it by cell every 20th time, which swaps which of
+  // the two is i whenever their cells change order. Swapping i and j reverses n, t and
+  // v_i - v_j, so the scalar spring must carry over unchanged; the pair's motion (one pair:
+  // the same arithmetic whatever the indices) must then be identical in both runs.
+  RunConfig c = base_config();
+  c.material.cohesion_N_per_m = 0.3;  // holds the spinning pair together
+  SimulationSetup setup = bare_setup(c);
+  setup.cell_size_m = 1.5e-4;  // smaller than the pair: the two change cells as it turns
+  Simulation alone(setup), crowded(setup);
+  for (Simulation* sim : {&alone, &crowded}) {
+    sim->add_particle(-0.999e-4, 0.0, 1e-4, 0.0, 0.5);
+    sim->add_particle(0.999e-4, 0.0, 1e-4, 0.0, -0.5);
+  }
+  for (int k = 0; k < 400; ++k) crowded.add_particle(1e-3 * k, 0.01, 1e-4);
+  bool swapped = false;
+  for (int s = 0; s < 40000; ++s) {
+    if (s % 100 == 99) crowded.remove_particle(crowded.particles().size() - 1);
+    alone.step();
+    crowded.step();
+    const Particles& q = crowded.particles();
+    swapped = swapped || q.id[0] != 0;
+  }
+  CHECK(swapped);  // the test exercised what it is about
+  CHECK(crowded.rebuilds() > 400);
+  const Particles& a = alone.particles();
+  const Particles& b = crowded.particles();
+  // The pair has turned by more than a right angle.
+  const std::size_t a0 = a.id[0] == 0 ? 0 : 1, b0 = b.id[0] == 0 ? 0 : 1;
+  CHECK(std::fabs(a.x[a0] - a.x[1 - a0]) < 1.5e-4);
+  for (const auto& [ia, ib] : {std::pair{a0, b0}, std::pair{1 - a0, 1 - b0}}) {
+    CHECK(a.x[ia] == b.x[ib]);
+    CHECK(a.y[ia] == b.y[ib]);
+    CHECK(a.vx[ia] == b.vx[ib]);
+    CHECK(a.omega[ia] == b.omega[ib]);
+  }
+}
+
 TEST_CASE("a wall is a disk of infinite radius and mass") {
   RunConfig c = base_config();
   c.material.cohesion_N_per_m = 0.02;
