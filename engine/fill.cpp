@@ -25,6 +25,18 @@ double pile_top(const Particles& p, double floor_y) {
   return top;
 }
 
+// Height above y_lo of the channel (throat, cone, reservoir as they come) holding `area`.
+double band_height(const Hopper& hopper, double y_lo, double area) {
+  const double target = hopper.area_below(y_lo) + area;
+  double lo = y_lo, hi = y_lo + 1e-3 * (hopper.y_top_m - hopper.y_exit_m);
+  while (hopper.area_below(hi) < target) hi = y_lo + 2.0 * (hi - y_lo);
+  for (int k = 0; k < 60; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (hopper.area_below(mid) < target ? lo : hi) = mid;
+  }
+  return hi - y_lo;
+}
+
 struct Band {
   double bottom_m, top_m;
 };
@@ -36,7 +48,7 @@ Band insert_batch(Simulation& sim, const Hopper& hopper, const std::vector<doubl
   double area = 0;
   for (const double r : radii) area += std::numbers::pi * r * r;
   const double loose_fraction = 0.3;  // sparse enough that random placement succeeds quickly
-  double height = std::max(area / loose_fraction / (2.0 * hopper.half_width_at(y_lo)), 2.0 * r_max);
+  double height = std::max(band_height(hopper, y_lo, area / loose_fraction), 2.0 * r_max);
   const double wall_factor = 1.0 / std::cos(hopper.half_angle_rad);  // clearance from a slanted wall
 
   std::vector<double> px, py;
