@@ -16,7 +16,7 @@
 //
 //   bench_throughput [--quick] [--rows fast0,fast0.01,paper0,paper0.01[,fast0h]] [--seconds S]
 //                    [--steps K] [--warmup W] [--seed N] [--count N] [--no-lammps] [--lmp PATH]
-//                    [--cache DIR | --no-cache] [--keep DIR] [--settle-s T]
+//                    [--cache DIR | --no-cache] [--keep DIR] [--fill-max-overlap R]
 // A row is <preset><phi>[h]; h: damping.mode=lammps_hertz_history, which LAMMPS runs with
 // pair gran/hertz/history (the others run pair granular dmt + mindlin + tsuji, the exact law).
 #include <unistd.h>
@@ -58,7 +58,7 @@ struct Options {
   std::string cache = "/tmp/clogmap_bench_cache";
   std::string keep;
   int count = 1500;
-  double settle_s = 0.15;  // cap on the bench-side settle after a deposit (only if fill_only's pile is in the air)
+  double fill_max_overlap = 0.25;  // max_overlap_ratio of the fill (paper sizes exceed 5% statically)
 };
 
 struct Row {
@@ -140,69 +140,23 @@ double coordination(const engine::Simulation& sim) {
   return sim.particles().size() ? 2.0 * static_cast<double>(touching) / static_cast<double>(sim.particles().size()) : 0;
 }
 
-// Drops every disk straight down, lowest first, until it rests on the plug, a wall or a disk
-// already dropped (ballistic deposition, no rolling): a dense pile without simulating the fall.
-void deposit(State& s, const engine::Hopper& h) {
-  std::vector<std::size_t> order(s.x.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s.y[a] < s.y[b]; });
-  const double d = 0.5 * h.orifice_m, tan_t = std::tan(h.half_angle_rad), cos_t = std::cos(h.half_angle_rad);
-  std::vector<std::size_t> placed;
-  for (const std::size_t i : order) {
-    const double x = s.x[i], r = s.r[i], ax = std::fabs(x);
-    double y = h.y_exit_m + r;  // on the plug
-    if (ax + r > d) {
-      y = std::max(y, h.y_orifice_m + (ax + r / cos_t - d) / tan_t);  // on the converging wall
-      if (std::fabs(ax - d) < r) y = std::max(y, h.y_orifice_m + std::sqrt(r * r - (ax - d) * (ax - d)));
-    }
-    for (const std::size_t j : placed) {
-      const double dx = x - s.x[j], rs = r + s.r[j];
-      if (std::fabs(dx) < rs) y = std::max(y, s.y[j] + std::sqrt(rs * rs - dx * dx));
-    }
-    s.y[i] = std::min(s.y[i], y * (1 + 1e-12));
-    s.vx[i] = s.vy[i] = s.w[i] = 0;
-    placed.push_back(i);
-  }
-}
-
-// fill_only, and if its pile is still in the air, a bench-side deposit-and-settle. Why: the
-// fill may report `settled` as soon as the last batch is inserted at rest (seen with the paper
-// preset: 500 steps, 2.6 us, disks still in their insertion bands), and a pile in mid-air is
-// not the flowing hopper we measure. Simulating that fall at the paper dt would cost ~1e7
-// steps, so the bench drops the disks geometrically (deposit) and lets the pile relax for
-// `settle_s` at most of simulated time at the run's g, plug in (2 or 20 ms left a collapsing
-// pile with 0.6 or 0.09 contacts per disk; the fast preset's settled pile has ~3).
-State fill_state(const engine::RunConfig& cfg, double settle_s, std::string& log) {
+// fill_only with the run's own protocol. With the paper sizes a smallest disk wedged in a
+// force chain exceeds the 5% overlap flag statically, which stops a fill early (seen: 300 of
+// 1500 disks in); the bench fills with max_overlap_ratio = --fill-max-overlap (default 0.25)
+// and records the flag like every other. Both codes then integrate the same state.
+State fill_state(const engine::RunConfig& run_cfg, double fill_max_overlap, std::string& log) {
   const auto t0 = std::chrono::steady_clock::now();
+  engine::RunConfig cfg = run_cfg;
+  cfg.max_overlap_ratio = std::max(cfg.max_overlap_ratio, fill_max_overlap);
   engine::FilledHopper filled = engine::fill_only(cfg);
-  if (filled.simulation->unstable()) throw std::runtime_error("fill unstable: " + filled.simulation->instability());
+  check_finite(*filled.simulation, "fill");
+  if (static_cast<int>(filled.simulation->particles().size()) != cfg.particles.count || !filled.fill.settled)
+    throw std::runtime_error("fill ended before the pile settled: " + filled.simulation->instability());
   State s = state_of(*filled.simulation);
-  const double g = cfg.gravity_G * engine::kStandardGravity;
-  double top = filled.hopper.y_exit_m;
-  for (std::size_t i = 0; i < s.x.size(); ++i) top = std::max(top, s.y[i]);
   std::ostringstream note;
   note << "fill_only " << filled.fill.time_s << " s (" << filled.fill.steps << " steps, settled="
        << filled.fill.settled << ", packing " << filled.fill.packing_fraction << ", contacts/disk "
        << coordination(*filled.simulation) << ")";
-  if (filled.fill.time_s < std::sqrt(2.0 * (top - filled.hopper.y_exit_m) / g)) {
-    deposit(s, filled.hopper);
-    auto sim = std::make_unique<engine::Simulation>(engine::hopper_simulation_setup(cfg, filled.hopper));
-    for (std::size_t i = 0; i < s.x.size(); ++i) sim->add_particle(s.x[i], s.y[i], s.r[i], s.vx[i], s.vy[i], s.w[i]);
-    // A ballistic deposit rests each disk on one support, so it collapses (a house of cards)
-    // before it settles: run until the mean speed is below 1% of sqrt(g <d>), or settle_s.
-    double d_sum = 0;
-    for (const double r : s.r) d_sum += 2 * r;
-    const double slow = 0.01 * std::sqrt(g * d_sum / static_cast<double>(s.r.size()));
-    while (sim->time() < settle_s && (sim->time() < 5e-3 || engine::mean_speed(sim->particles()) >= slow)) {
-      for (int k = 0; k < 1000; ++k) sim->step();
-      check_finite(*sim, "settle");
-    }
-    note << "; pile still in the air (engine fill ended early): bench deposit + settle " << sim->time() << " s ("
-         << sim->steps() << " steps), mean speed " << engine::mean_speed(sim->particles()) << " m/s, contacts/disk "
-         << coordination(*sim);
-    if (sim->unstable()) note << ", engine flag: " << sim->instability();
-    s = state_of(*sim);
-  }
   note << ", " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s wall";
   log = note.str();
   s.note = log;
@@ -212,7 +166,8 @@ State fill_state(const engine::RunConfig& cfg, double settle_s, std::string& log
 State cached_state(const Options& o, const std::string& preset) {
   config::json resolved;
   const engine::RunConfig cfg = make_config(o, preset, 0.0, false, &resolved);
-  const std::string key = config::canonical_dump(resolved) + engine::kModelVersion + CLOGMAP_VERSION;
+  const std::string key = config::canonical_dump(resolved) + engine::kModelVersion + CLOGMAP_VERSION +
+                          " fill_max_overlap=" + std::to_string(o.fill_max_overlap);
   char name[64];
   std::snprintf(name, sizeof name, "fill_%s_%016llx.txt", preset.c_str(),
                 static_cast<unsigned long long>(fnv1a(key)));
@@ -235,7 +190,7 @@ State cached_state(const Options& o, const std::string& preset) {
   std::fprintf(stderr, "filling %s (%d disks, seed %llu)...\n", preset.c_str(), o.count,
                static_cast<unsigned long long>(o.seed));
   std::string log;
-  State s = fill_state(cfg, o.settle_s, log);
+  State s = fill_state(cfg, o.fill_max_overlap, log);
   std::fprintf(stderr, "  %s\n", log.c_str());
   if (!path.empty()) {
     fs::create_directories(o.cache);
@@ -490,7 +445,7 @@ int main(int argc, char** argv) {
       else if (a == "--warmup") o.warmup = std::stoll(value());
       else if (a == "--seed") o.seed = std::stoull(value());
       else if (a == "--count") o.count = std::stoi(value());
-      else if (a == "--settle-s") o.settle_s = std::stod(value());
+      else if (a == "--fill-max-overlap") o.fill_max_overlap = std::stod(value());
       else if (a == "--no-lammps") o.lammps = false;
       else if (a == "--lmp") o.lmp = value();
       else if (a == "--cache") o.cache = value();

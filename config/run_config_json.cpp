@@ -157,6 +157,7 @@ json default_run_json() {
       {"gravity_G", 1.0},
       {"dt_s", "auto"},
       {"force_dt", false},
+      {"max_overlap_ratio", 0.05},
       {"max_time_s", "auto"},
       {"seed", 1},
   };
@@ -337,6 +338,7 @@ engine::RunConfig to_run_config(const json& resolved) {
   if (c.gravity_G > 100) throw InputError("gravity_G", "must be <= 100 G");
   c.dt_s = r.positive_or_auto("dt_s");
   c.force_dt = r.boolean("force_dt");
+  c.max_overlap_ratio = r.in_range("max_overlap_ratio", 1e-6, 1.0);
   c.max_time_s = r.positive_or_auto("max_time_s");
   c.seed = static_cast<std::uint64_t>(r.integer("seed", 0, std::numeric_limits<long long>::max()));
 

@@ -80,6 +80,7 @@ struct RunConfig {
   double gravity_G = 1.0;   // gravity [G = 9.8 m/s^2], along -y
   double dt_s = 0.0;        // time step [s]; 0: auto (physics.md §3)
   bool force_dt = false;    // accept a dt above the stable bound
+  double max_overlap_ratio = 0.05;  // overlap / R_eff (wall: / R) that stops a run as unstable [1]
   double max_time_s = 0.0;  // simulated time after plug removal [s]; 0: 3 T_drain
   std::uint64_t seed = 1;
 };

@@ -40,6 +40,7 @@ SimulationSetup hopper_simulation_setup(const RunConfig& config, const Hopper& h
   setup.skin_m = std::max(0.1 * d_mean, 0.5 * d_min);
   setup.cell_size_m = d_mean + setup.skin_m;
   setup.capacity = static_cast<std::size_t>(config.particles.count);
+  setup.max_overlap_ratio = config.max_overlap_ratio;
   return setup;
 }
 

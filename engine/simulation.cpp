@@ -63,7 +63,13 @@ void Simulation::set_wall_active(std::size_t wall, bool active) {
   forces_valid_ = false;
 }
 
-void Simulation::flag_instability(const char* what, std::size_t particle, double value) {
+std::string Simulation::overlap_limit_text() const {
+  std::ostringstream out;
+  out << 100.0 * setup_.max_overlap_ratio << "% (max_overlap_ratio)";
+  return out.str();
+}
+
+void Simulation::flag_instability(const std::string& what, std::size_t particle, double value) {
   if (!instability_.empty()) return;
   std::ostringstream out;
   out << what << " at step " << steps_ << " (t = " << time_ << " s), particle id "
@@ -274,7 +280,7 @@ void Simulation::pair_forces() {
       }
     }
   }
-  if (worst_ratio > 0.05) flag_instability("overlap above 5% of R_eff", worst, worst_ratio);
+  if (worst_ratio > setup_.max_overlap_ratio) flag_instability("overlap above " + overlap_limit_text() + " of R_eff", worst, worst_ratio);
 }
 
 void Simulation::wall_forces() {
@@ -297,7 +303,7 @@ void Simulation::wall_forces() {
     p_.fx[i] += f.normal_N * prox.nx + f.tangential_N * tx;
     p_.fy[i] += f.normal_N * prox.ny + f.tangential_N * ty;
     p_.torque[i] -= arm * f.tangential_N;
-    if (overlap > 0.05 * ri) flag_instability("wall overlap above 5% of R", i, overlap / ri);
+    if (overlap > setup_.max_overlap_ratio * ri) flag_instability("wall overlap above " + overlap_limit_text() + " of R", i, overlap / ri);
   }
 }
 

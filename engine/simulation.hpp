@@ -33,6 +33,7 @@ struct SimulationSetup {
   double skin_m;       // Verlet skin; grows up to 4x when rebuilds come too often
   double cell_size_m;  // broad-phase cell, ~ mean diameter + skin
   std::size_t capacity = 0;  // particles expected, to reserve every buffer up front
+  double max_overlap_ratio = 0.05;  // overlap / R_eff (wall: / R) flagged as an instability
 };
 
 class Simulation {
@@ -43,6 +44,7 @@ class Simulation {
   // Marks a particle to leave at the next list rebuild (forced before the next step).
   void remove_particle(std::size_t index);
   void set_wall_active(std::size_t wall, bool active);
+  void set_gravity(double gravity_m_per_s2) { setup_.gravity_m_per_s2 = gravity_m_per_s2; }
 
   void step();
 
@@ -50,11 +52,12 @@ class Simulation {
   Particles& particles_mutable() { return p_; }
   const std::vector<Segment>& walls() const { return setup_.walls; }
   double dt() const { return setup_.dt_s; }
+  double gravity() const { return setup_.gravity_m_per_s2; }
   double time() const { return time_; }
   std::int64_t steps() const { return steps_; }
   std::uint64_t particle_steps() const { return particle_steps_; }
   int rebuilds() const { return rebuilds_; }
-  // First instability seen (NaN or overlap > 5% R_eff), empty if none.
+  // First instability seen (NaN or overlap > max_overlap_ratio R_eff), empty if none.
   const std::string& instability() const { return instability_; }
   bool unstable() const { return !instability_.empty(); }
 
@@ -79,7 +82,8 @@ class Simulation {
   void adapt_skin();
   void pair_forces();
   void wall_forces();
-  void flag_instability(const char* what, std::size_t particle, double value);
+  void flag_instability(const std::string& what, std::size_t particle, double value);
+  std::string overlap_limit_text() const;
 
   SimulationSetup setup_;
   std::vector<bool> wall_active_;

@@ -177,6 +177,21 @@ TEST_CASE("a pair's tangential spring is the same whichever disk is i: re-sortin
   }
 }
 
+TEST_CASE("an overlap above max_overlap_ratio of R_eff flags the simulation unstable, naming the limit") {
+  const RunConfig c = base_config();
+  for (const double limit : {0.02, 0.05}) {
+    SimulationSetup setup = bare_setup(c);
+    setup.max_overlap_ratio = limit;
+    Simulation sim(setup);
+    // Equal disks, R_eff = R / 2 = 5e-5 m, overlap 3% of R_eff.
+    sim.add_particle(0.0, 0.0, 1e-4);
+    sim.add_particle(2e-4 - 0.03 * 5e-5, 0.0, 1e-4);
+    sim.compute_forces();
+    CHECK(sim.unstable() == (limit < 0.03));
+    if (sim.unstable()) CHECK(sim.instability().rfind("overlap above 2% (max_overlap_ratio) of R_eff", 0) == 0);
+  }
+}
+
 TEST_CASE("a wall is a disk of infinite radius and mass") {
   RunConfig c = base_config();
   c.material.cohesion_N_per_m = 0.02;
