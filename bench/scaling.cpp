@@ -2,14 +2,17 @@
 // N = 1.5e3, 1.5e4, 1.5e5 in a hopper widened with sqrt(N / 1500) (every length of the default
 // hopper scaled, so the pile has the same shape), printed with its ratio to N = 1500.
 //
-// The pour of 1.5e5 disks would cost hours, so every N gets the same cheap protocol instead:
+// The pour of 1.5e5 disks would cost hours, so every N gets the same cheaper protocol instead:
 // disks (fast preset sizes) on a loose hexagonal lattice in the channel, settled with the plug
-// in for --settle steps under 20 G x sqrt(N / 1500) (the lattice compacts alike at every N),
-// carried over to 1 G, then the plug removed, --warmup steps, and --steps timed steps
-// (CPU time of this thread). What is compared is the per-particle cost of the same kind of
-// state at each N, which is what "linear in N" asks.
+// in under 20 G x sqrt(N / 1500) (up to --settle steps), gravity lowered to 1 G over --relax
+// steps in a viscous bath, the pile left to come to rest, then the plug removed, --warmup steps of discharge and
+// --steps timed steps (CPU time of this thread). The table prints the state at rest and while
+// flowing (contacts, speeds, overlaps) next to the cost, so that one can see the same kind of
+// state is compared at each N, which is what "linear in N" asks.
 //
-//   bench_scaling [--sizes 1500,15000,150000] [--settle 60000] [--warmup 2000] [--steps 20000]
+//   bench_scaling [--sizes 1500,15000,150000] [--settle 400000] [--relax 100000] [--warmup 50000] [--steps 10000]
+//                [--verbose 1]   (progress of the preparation on stderr)
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -40,9 +43,14 @@ struct Row {
   double ns_per_particle_step;
   std::size_t pairs;
   double steps_per_rebuild;
+  double touching_per_particle;
+  double max_speed_m_s;
+  double max_overlap_ratio;
+  int settle_steps, relax_steps;
+  double rest_mean_speed_m_s, rest_touching_per_particle, rest_overlap_ratio;
 };
 
-Row measure(int n, int settle, int warmup, int steps) {
+Row measure(int n, int settle, int relax_cap, int warmup, int steps, bool verbose) {
   engine::RunConfig config = config::to_run_config(config::resolve_run_json(config::json::object()));
   config.particles.count = n;
   const double scale = std::sqrt(n / 1500.0);
@@ -52,12 +60,16 @@ Row measure(int n, int settle, int warmup, int steps) {
   h.orifice_m *= scale;
   h.throat_length_m *= scale;
   const engine::Hopper hopper = engine::make_hopper(h);
-  // Settle under 20 G x scale: the lattice compacts in the same number of steps at every N
-  // (the time to fall the pile's height goes as sqrt(height / g)). Then carry positions and
-  // velocities over to the 1 G simulation that is measured.
-  engine::SimulationSetup settle_setup = engine::hopper_simulation_setup(config, hopper);
-  settle_setup.gravity_m_per_s2 *= 20.0 * scale;
-  engine::Simulation settling(settle_setup);
+  // Settle under 20 G x scale: the lattice compacts in about the same number of steps at
+  // every N (the time to fall the pile's height goes as sqrt(height / g)). Then gravity is
+  // lowered to 1 G geometrically over --relax steps, slowly enough that the squeezed pile
+  // unloads without rebounding, and the pile left to come to rest at 1 G (the fill's own
+  // criterion, mean speed < 1e-3 sqrt(g <d>), or --relax more steps): the measured flow
+  // starts from a pile at rest under its own weight at every N.
+  const double g_run = engine::kStandardGravity * config.gravity_G, g_settle = 20.0 * scale * g_run;
+  engine::SimulationSetup setup = engine::hopper_simulation_setup(config, hopper);
+  setup.gravity_m_per_s2 = g_settle;
+  engine::Simulation sim(setup);
   engine::Rng rng(1);
   const double spacing = engine::largest_diameter_m(config.particles.diameter) * 1.02;
   const double wall_clearance = 0.5 * spacing / std::cos(hopper.half_angle_rad);
@@ -69,20 +81,81 @@ Row measure(int n, int settle, int warmup, int steps) {
     const double offset = (row % 2) * 0.5 * spacing;
     const double first = std::ceil((-half - offset) / spacing) * spacing + offset;
     for (double x = first; x <= half && placed < n; x += spacing, ++placed)
-      settling.add_particle(x, y, 0.5 * engine::sample_diameter(config.particles.diameter, rng));
+      sim.add_particle(x, y, 0.5 * engine::sample_diameter(config.particles.diameter, rng));
   }
-  for (int s = 0; s < settle; ++s) settling.step();
-  engine::Simulation sim(engine::hopper_simulation_setup(config, hopper));
-  const engine::Particles& q = settling.particles();
-  for (std::size_t i = 0; i < q.size(); ++i) sim.add_particle(q.x[i], q.y[i], q.radius[i], q.vx[i], q.vy[i], q.omega[i]);
+  const double d_mean = engine::mean_diameter_m(config.particles.diameter);
+  auto report = [&](const char* phase, int step) {
+    if (!verbose) return;
+    std::size_t touching = 0;
+    sim.for_each_touching_pair([&](std::uint32_t, std::uint32_t, double) { ++touching; });
+    const engine::Particles& p = sim.particles();
+    std::size_t fastest = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (std::hypot(p.vx[i], p.vy[i]) > std::hypot(p.vx[fastest], p.vy[fastest])) fastest = i;
+    std::fprintf(stderr,
+                 "N=%d %s step %d: g = %.3g G, mean speed %.3g m/s, touching/N %.3f, top %.4g m; fastest %.3g m/s "
+                 "at (%.4g, %.4g) m, R %.3g m%s\n",
+                 n, phase, step, sim.gravity() / engine::kStandardGravity, engine::mean_speed(p),
+                 static_cast<double>(touching) / n, *std::max_element(p.y.begin(), p.y.end()),
+                 std::hypot(p.vx[fastest], p.vy[fastest]), p.x[fastest], p.y[fastest], p.radius[fastest],
+                 sim.unstable() ? (" UNSTABLE: " + sim.instability()).c_str() : "");
+  };
+  int settle_steps = 0;  // settled: mean speed < 1e-2 sqrt(g_settle <d>), checked every 1000 steps
+  while (settle_steps < settle && !(settle_steps > 0 && engine::mean_speed(sim.particles()) < 1e-2 * std::sqrt(g_settle * d_mean))) {
+    for (int s = 0; s < 1000; ++s) sim.step();
+    settle_steps += 1000;
+    if (settle_steps % 25000 == 0) report("settle", settle_steps);
+  }
+  // Unloading from the settling gravity leaves the pile ringing (a Hertzian pile at low
+  // pressure barely damps its own sound), so the preparation, and only it, adds a viscous
+  // bath: velocities shrink by 0.1 % per step while gravity ramps down and for --relax / 2
+  // steps after; then the pile is left alone until it is at rest (or --relax / 2 steps).
+  const double rest_speed = config.fill.settle_speed_factor * std::sqrt(g_run * d_mean);
+  auto bath = [&] {
+    engine::Particles& m = sim.particles_mutable();
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      m.vx[i] *= 0.999;
+      m.vy[i] *= 0.999;
+      m.omega[i] *= 0.999;
+    }
+  };
+  int relax_steps = 0;
+  for (; relax_steps < relax_cap; ++relax_steps) {
+    if (relax_steps % 25000 == 0) report("relax", relax_steps);
+    if (relax_steps % 100 == 0) sim.set_gravity(g_settle * std::pow(g_run / g_settle, relax_steps / (double)relax_cap));
+    sim.step();
+    bath();
+  }
+  sim.set_gravity(g_run);
+  for (; relax_steps < 3 * relax_cap / 2; ++relax_steps) {
+    if (relax_steps % 25000 == 0) report("bath", relax_steps);
+    sim.step();
+    bath();
+  }
+  for (; relax_steps < 2 * relax_cap; ++relax_steps) {
+    if (relax_steps % 25000 == 0) report("rest", relax_steps);
+    if (relax_steps % 100 == 0 && engine::mean_speed(sim.particles()) < rest_speed) break;
+    sim.step();
+  }
+  const double rest_mean_speed = engine::mean_speed(sim.particles());
+  double rest_overlap = 0;
+  std::size_t rest_touching = 0;
+  sim.for_each_touching_pair([&](std::uint32_t i, std::uint32_t j, double r_eff) {
+    const engine::Particles& p = sim.particles();
+    ++rest_touching;
+    rest_overlap = std::max(rest_overlap, (p.radius[i] + p.radius[j] - std::hypot(p.x[i] - p.x[j], p.y[i] - p.y[j])) / r_eff);
+  });
   sim.set_wall_active(static_cast<std::size_t>(hopper.plug_index), false);
-  for (int s = 0; s < warmup; ++s) sim.step();  // nothing reaches the removal line this early
   // Disks past the removal line leave, as in a run (checked every 10 steps, like its observer).
   auto drain = [&] {
     const engine::Particles& p = sim.particles();
     for (std::size_t i = 0; i < p.size(); ++i)
       if (p.y[i] < hopper.y_removal_m) sim.remove_particle(i);
   };
+  for (int s = 0; s < warmup; ++s) {
+    sim.step();
+    if (s % 10 == 9) drain();
+  }
   const std::uint64_t before = sim.particle_steps();
   const int rebuilds_before = sim.rebuilds();
   const double start = cpu_seconds();
@@ -91,15 +164,28 @@ Row measure(int n, int settle, int warmup, int steps) {
     if (s % 10 == 9) drain();
   }
   const double seconds = cpu_seconds() - start;
+  std::size_t touching = 0;
+  double max_overlap = 0;
+  sim.for_each_touching_pair([&](std::uint32_t i, std::uint32_t j, double r_eff) {
+    const engine::Particles& p = sim.particles();
+    ++touching;
+    max_overlap = std::max(max_overlap, (p.radius[i] + p.radius[j] - std::hypot(p.x[i] - p.x[j], p.y[i] - p.y[j])) / r_eff);
+  });
+  double vmax = 0;
+  const engine::Particles& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) vmax = std::max(vmax, std::hypot(p.vx[i], p.vy[i]));
   return {n, 1e9 * seconds / static_cast<double>(sim.particle_steps() - before), sim.pair_count(),
-          static_cast<double>(steps) / std::max(1, sim.rebuilds() - rebuilds_before)};
+          static_cast<double>(steps) / std::max(1, sim.rebuilds() - rebuilds_before),
+          static_cast<double>(touching) / static_cast<double>(p.size()), vmax, max_overlap,
+          settle_steps, relax_steps, rest_mean_speed, static_cast<double>(rest_touching) / n, rest_overlap};
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<int> sizes = {1500, 15000, 150000};
-  int settle = 60000, warmup = 2000, steps = 20000;
+  int settle = 400000, relax = 100000, warmup = 50000, steps = 10000;
+  bool verbose = false;
   for (int a = 1; a + 1 < argc; a += 2) {
     const std::string flag = argv[a], value = argv[a + 1];
     if (flag == "--sizes") {
@@ -108,6 +194,10 @@ int main(int argc, char** argv) {
       for (std::string item; std::getline(list, item, ',');) sizes.push_back(std::stoi(item));
     } else if (flag == "--settle") {
       settle = std::stoi(value);
+    } else if (flag == "--verbose") {
+      verbose = value != "0";
+    } else if (flag == "--relax") {
+      relax = std::stoi(value);
     } else if (flag == "--warmup") {
       warmup = std::stoi(value);
     } else if (flag == "--steps") {
@@ -117,13 +207,23 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("%9s %10s %14s %16s %10s\n", "N", "pairs/N", "steps/rebuild", "ns/particle-step", "vs first");
+  std::printf("%7s | %15s %10s %10s %12s | %8s %10s %8s %8s %10s %9s %8s\n", "", "at rest:", "", "", "",
+              "flowing:", "", "", "", "", "", "");
+  std::printf("%7s | %15s %10s %10s %12s | %8s %10s %8s %8s %10s %9s %8s\n", "N", "settle+relax", "v_mean/", "touch/N",
+              "overlap/Reff", "pairs/N", "touching/N", "steps/", "v_max", "overlap/", "ns/part.", "vs");
+  std::printf("%7s | %15s %10s %10s %12s | %8s %10s %8s %8s %10s %9s %8s\n", "", "steps", "rest", "", "", "", "",
+              "rebuild", "[m/s]", "Reff", "-step", "first");
   double first = 0;
+  const engine::RunConfig defaults = config::to_run_config(config::resolve_run_json(config::json::object()));
+  const double rest_speed_unit = defaults.fill.settle_speed_factor *
+                                 std::sqrt(engine::kStandardGravity * engine::mean_diameter_m(defaults.particles.diameter));
   for (const int n : sizes) {
-    const Row r = measure(n, settle, warmup, steps);
+    const Row r = measure(n, settle, relax, warmup, steps, verbose);
     if (first == 0) first = r.ns_per_particle_step;
-    std::printf("%9d %10.2f %14.0f %16.2f %10.2f\n", r.n, static_cast<double>(r.pairs) / r.n, r.steps_per_rebuild,
-                r.ns_per_particle_step, r.ns_per_particle_step / first);
+    std::printf("%7d | %7d+%-7d %10.2f %10.2f %12.4f | %8.2f %10.2f %8.0f %8.3f %10.4f %9.2f %8.2f\n", r.n, r.settle_steps, r.relax_steps,
+                r.rest_mean_speed_m_s / rest_speed_unit, r.rest_touching_per_particle, r.rest_overlap_ratio,
+                static_cast<double>(r.pairs) / r.n, r.touching_per_particle, r.steps_per_rebuild, r.max_speed_m_s,
+                r.max_overlap_ratio, r.ns_per_particle_step, r.ns_per_particle_step / first);
     std::fflush(stdout);
   }
   return 0;
