@@ -80,11 +80,13 @@ void Simulation::flag_instability(const std::string& what, std::size_t particle,
 void Simulation::adapt_skin() {
   // Fast disks (free fall below the throat) set the rebuild rate through the drift bound; a
   // wider skin then costs fewer extra pairs than the rebuilds it saves, up to 4x the base.
+  // A slow pile (the fill) rebuilds rarely: a narrower skin, down to a quarter of the base,
+  // lists fewer open pairs for the same cost in rebuilds.
   const std::int64_t interval = steps_ - steps_at_rebuild_;
   if (interval < kFewestStepsPerRebuild) {
     skin_m_ = std::min(skin_m_ * 1.25, 4.0 * setup_.skin_m);
   } else if (interval > 8 * kFewestStepsPerRebuild) {
-    skin_m_ = std::max(skin_m_ / 1.25, setup_.skin_m);
+    skin_m_ = std::max(skin_m_ / 1.25, 0.25 * setup_.skin_m);
   }
 }
 
