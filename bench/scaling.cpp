@@ -5,18 +5,23 @@
 // The pour of 1.5e5 disks would cost hours, so every N gets the same cheaper protocol instead:
 // disks (fast preset sizes) on a loose hexagonal lattice in the channel, settled with the plug
 // in under 20 G x sqrt(N / 1500) (up to --settle steps), gravity lowered to 1 G over --relax
-// steps in a viscous bath, the pile left to come to rest, then the plug removed, --warmup steps of discharge and
-// --steps timed steps (CPU time of this thread). The table prints the state at rest and while
+// steps in a viscous bath, the pile left to come to rest, then the plug removed, --warmup
+// steps of discharge and --steps timed steps (CPU time of this thread). The table prints the state at rest and while
 // flowing (contacts, speeds, overlaps) next to the cost, so that one can see the same kind of
 // state is compared at each N, which is what "linear in N" asks.
 //
-//   bench_scaling [--sizes 1500,15000,150000] [--settle 400000] [--relax 100000] [--warmup 50000] [--steps 10000]
-//                [--verbose 1]   (progress of the preparation on stderr)
+// --tiles K1,K2,...: a second table, K copies of the N = 1500 pile side by side, each in its
+// own hopper: the same local state at every N, which separates the code's scaling from the
+// physics of a taller pile (more contacts per disk) in the widened hopper.
+//
+//   bench_scaling [--sizes 1500,15000,150000] [--tiles 1,10,100] [--settle 400000] [--relax 100000]
+//                 [--warmup 50000] [--steps 10000] [--verbose 1]   (progress of the preparation on stderr)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -38,19 +43,70 @@ double cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-struct Row {
-  int n;
+// A pile at rest with the plug in, and how it was prepared.
+struct Pile {
+  engine::Hopper hopper;
+  std::unique_ptr<engine::Simulation> sim;
+  int settle_steps = 0, relax_steps = 0;
+  double rest_mean_speed_m_s = 0, rest_touching_per_particle = 0, rest_overlap_ratio = 0;
+};
+
+// The timed discharge.
+struct Flow {
   double ns_per_particle_step;
-  std::size_t pairs;
+  double pairs_per_particle;
   double steps_per_rebuild;
   double touching_per_particle;
   double max_speed_m_s;
   double max_overlap_ratio;
-  int settle_steps, relax_steps;
-  double rest_mean_speed_m_s, rest_touching_per_particle, rest_overlap_ratio;
 };
 
-Row measure(int n, int settle, int relax_cap, int warmup, int steps, bool verbose) {
+struct Contacts {
+  double per_particle, max_overlap_ratio;
+};
+
+Contacts contacts(const engine::Simulation& sim) {
+  std::size_t touching = 0;
+  double max_overlap = 0;
+  const engine::Particles& p = sim.particles();
+  sim.for_each_touching_pair([&](std::uint32_t i, std::uint32_t j, double r_eff) {
+    ++touching;
+    max_overlap = std::max(max_overlap, (p.radius[i] + p.radius[j] - std::hypot(p.x[i] - p.x[j], p.y[i] - p.y[j])) / r_eff);
+  });
+  return {static_cast<double>(touching) / static_cast<double>(std::max<std::size_t>(1, p.size())), max_overlap};
+}
+
+// --warmup steps then --steps timed ones (CPU time); disks past the removal line leave, as in a
+// run (checked every 10 steps, like its observer).
+Flow flow(engine::Simulation& sim, double y_removal_m, int warmup, int steps) {
+  auto drain = [&] {
+    const engine::Particles& p = sim.particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.y[i] < y_removal_m) sim.remove_particle(i);
+  };
+  for (int s = 0; s < warmup; ++s) {
+    sim.step();
+    if (s % 10 == 9) drain();
+  }
+  const std::uint64_t before = sim.particle_steps();
+  const int rebuilds_before = sim.rebuilds();
+  const double start = cpu_seconds();
+  for (int s = 0; s < steps; ++s) {
+    sim.step();
+    if (s % 10 == 9) drain();
+  }
+  const double seconds = cpu_seconds() - start;
+  const Contacts c = contacts(sim);
+  double vmax = 0;
+  const engine::Particles& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) vmax = std::max(vmax, std::hypot(p.vx[i], p.vy[i]));
+  return {1e9 * seconds / static_cast<double>(sim.particle_steps() - before),
+          static_cast<double>(sim.pair_count()) / static_cast<double>(p.size()),
+          static_cast<double>(steps) / std::max(1, sim.rebuilds() - rebuilds_before), c.per_particle, vmax,
+          c.max_overlap_ratio};
+}
+
+Pile prepare(int n, int settle, int relax_cap, bool verbose) {
   engine::RunConfig config = config::to_run_config(config::resolve_run_json(config::json::object()));
   config.particles.count = n;
   const double scale = std::sqrt(n / 1500.0);
@@ -69,7 +125,8 @@ Row measure(int n, int settle, int relax_cap, int warmup, int steps, bool verbos
   const double g_run = engine::kStandardGravity * config.gravity_G, g_settle = 20.0 * scale * g_run;
   engine::SimulationSetup setup = engine::hopper_simulation_setup(config, hopper);
   setup.gravity_m_per_s2 = g_settle;
-  engine::Simulation sim(setup);
+  Pile pile{hopper, std::make_unique<engine::Simulation>(setup)};
+  engine::Simulation& sim = *pile.sim;
   engine::Rng rng(1);
   const double spacing = engine::largest_diameter_m(config.particles.diameter) * 1.02;
   const double wall_clearance = 0.5 * spacing / std::cos(hopper.half_angle_rad);
@@ -137,61 +194,52 @@ Row measure(int n, int settle, int relax_cap, int warmup, int steps, bool verbos
     if (relax_steps % 100 == 0 && engine::mean_speed(sim.particles()) < rest_speed) break;
     sim.step();
   }
-  const double rest_mean_speed = engine::mean_speed(sim.particles());
-  double rest_overlap = 0;
-  std::size_t rest_touching = 0;
-  sim.for_each_touching_pair([&](std::uint32_t i, std::uint32_t j, double r_eff) {
-    const engine::Particles& p = sim.particles();
-    ++rest_touching;
-    rest_overlap = std::max(rest_overlap, (p.radius[i] + p.radius[j] - std::hypot(p.x[i] - p.x[j], p.y[i] - p.y[j])) / r_eff);
-  });
-  sim.set_wall_active(static_cast<std::size_t>(hopper.plug_index), false);
-  // Disks past the removal line leave, as in a run (checked every 10 steps, like its observer).
-  auto drain = [&] {
-    const engine::Particles& p = sim.particles();
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (p.y[i] < hopper.y_removal_m) sim.remove_particle(i);
-  };
-  for (int s = 0; s < warmup; ++s) {
-    sim.step();
-    if (s % 10 == 9) drain();
-  }
-  const std::uint64_t before = sim.particle_steps();
-  const int rebuilds_before = sim.rebuilds();
-  const double start = cpu_seconds();
-  for (int s = 0; s < steps; ++s) {
-    sim.step();
-    if (s % 10 == 9) drain();
-  }
-  const double seconds = cpu_seconds() - start;
-  std::size_t touching = 0;
-  double max_overlap = 0;
-  sim.for_each_touching_pair([&](std::uint32_t i, std::uint32_t j, double r_eff) {
-    const engine::Particles& p = sim.particles();
-    ++touching;
-    max_overlap = std::max(max_overlap, (p.radius[i] + p.radius[j] - std::hypot(p.x[i] - p.x[j], p.y[i] - p.y[j])) / r_eff);
-  });
-  double vmax = 0;
-  const engine::Particles& p = sim.particles();
-  for (std::size_t i = 0; i < p.size(); ++i) vmax = std::max(vmax, std::hypot(p.vx[i], p.vy[i]));
-  return {n, 1e9 * seconds / static_cast<double>(sim.particle_steps() - before), sim.pair_count(),
-          static_cast<double>(steps) / std::max(1, sim.rebuilds() - rebuilds_before),
-          static_cast<double>(touching) / static_cast<double>(p.size()), vmax, max_overlap,
-          settle_steps, relax_steps, rest_mean_speed, static_cast<double>(rest_touching) / n, rest_overlap};
+  const Contacts rest = contacts(sim);
+  pile.settle_steps = settle_steps;
+  pile.relax_steps = relax_steps;
+  pile.rest_mean_speed_m_s = engine::mean_speed(sim.particles());
+  pile.rest_touching_per_particle = rest.per_particle;
+  pile.rest_overlap_ratio = rest.max_overlap_ratio;
+  return pile;
+}
+
+// `tiles` copies of the N = 1500 pile side by side, each in its own hopper (plug out): the same
+// local state at every N, so what changes with N is only the code's (memory, grid, sort).
+Flow tiled(const Pile& pile, int tiles, int warmup, int steps) {
+  const engine::RunConfig config = config::to_run_config(config::resolve_run_json(config::json::object()));
+  const double pitch = pile.hopper.top_width_m + 1e-3;  // 1 mm of wall between neighbours
+  engine::SimulationSetup setup = engine::hopper_simulation_setup(config, pile.hopper);
+  setup.walls.clear();
+  for (int t = 0; t < tiles; ++t)
+    for (std::size_t w = 0; w < pile.hopper.walls.size(); ++w) {
+      if (static_cast<int>(w) == pile.hopper.plug_index) continue;
+      engine::Segment seg = pile.hopper.walls[w];
+      seg.ax += t * pitch;
+      seg.bx += t * pitch;
+      setup.walls.push_back(seg);
+    }
+  const engine::Particles& q = pile.sim->particles();
+  setup.capacity = q.size() * static_cast<std::size_t>(tiles);
+  engine::Simulation sim(setup);
+  for (int t = 0; t < tiles; ++t)
+    for (std::size_t i = 0; i < q.size(); ++i)
+      sim.add_particle(q.x[i] + t * pitch, q.y[i], q.radius[i], q.vx[i], q.vy[i], q.omega[i]);
+  return flow(sim, pile.hopper.y_removal_m, warmup, steps);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<int> sizes = {1500, 15000, 150000};
+  std::vector<int> sizes = {1500, 15000, 150000}, tiles;
   int settle = 400000, relax = 100000, warmup = 50000, steps = 10000;
   bool verbose = false;
   for (int a = 1; a + 1 < argc; a += 2) {
     const std::string flag = argv[a], value = argv[a + 1];
-    if (flag == "--sizes") {
-      sizes.clear();
-      std::stringstream list(value);
-      for (std::string item; std::getline(list, item, ',');) sizes.push_back(std::stoi(item));
+    if (flag == "--sizes" || flag == "--tiles") {
+      std::vector<int>& list = flag == "--sizes" ? sizes : tiles;
+      list.clear();
+      std::stringstream items(value);
+      for (std::string item; std::getline(items, item, ',');) list.push_back(std::stoi(item));
     } else if (flag == "--settle") {
       settle = std::stoi(value);
     } else if (flag == "--verbose") {
@@ -207,24 +255,49 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("%7s | %15s %10s %10s %12s | %8s %10s %8s %8s %10s %9s %8s\n", "", "at rest:", "", "", "",
-              "flowing:", "", "", "", "", "", "");
-  std::printf("%7s | %15s %10s %10s %12s | %8s %10s %8s %8s %10s %9s %8s\n", "N", "settle+relax", "v_mean/", "touch/N",
-              "overlap/Reff", "pairs/N", "touching/N", "steps/", "v_max", "overlap/", "ns/part.", "vs");
-  std::printf("%7s | %15s %10s %10s %12s | %8s %10s %8s %8s %10s %9s %8s\n", "", "steps", "rest", "", "", "", "",
-              "rebuild", "[m/s]", "Reff", "-step", "first");
-  double first = 0;
   const engine::RunConfig defaults = config::to_run_config(config::resolve_run_json(config::json::object()));
   const double rest_speed_unit = defaults.fill.settle_speed_factor *
                                  std::sqrt(engine::kStandardGravity * engine::mean_diameter_m(defaults.particles.diameter));
+  if (!sizes.empty()) {
+    std::printf("Widened hopper (every length x sqrt(N / 1500)):\n");
+    std::printf("%7s | %15s %10s %10s %12s | %8s %10s %8s %8s %10s %9s %8s %10s\n", "", "at rest:", "", "", "",
+                "flowing:", "", "", "", "", "", "", "");
+    std::printf("%7s | %15s %10s %10s %12s | %8s %10s %8s %8s %10s %9s %8s %10s\n", "N", "settle+relax", "v_mean/",
+                "touch/N", "overlap/Reff", "pairs/N", "touching/N", "steps/", "v_max", "overlap/", "ns/part.", "vs",
+                "ns/contact");
+    std::printf("%7s | %15s %10s %10s %12s | %8s %10s %8s %8s %10s %9s %8s %10s\n", "", "steps", "rest", "", "", "",
+                "", "rebuild", "[m/s]", "Reff", "-step", "first", "-step");
+  }
+  double first = 0;
   for (const int n : sizes) {
-    const Row r = measure(n, settle, relax, warmup, steps, verbose);
-    if (first == 0) first = r.ns_per_particle_step;
-    std::printf("%7d | %7d+%-7d %10.2f %10.2f %12.4f | %8.2f %10.2f %8.0f %8.3f %10.4f %9.2f %8.2f\n", r.n, r.settle_steps, r.relax_steps,
-                r.rest_mean_speed_m_s / rest_speed_unit, r.rest_touching_per_particle, r.rest_overlap_ratio,
-                static_cast<double>(r.pairs) / r.n, r.touching_per_particle, r.steps_per_rebuild, r.max_speed_m_s,
-                r.max_overlap_ratio, r.ns_per_particle_step, r.ns_per_particle_step / first);
+    Pile pile = prepare(n, settle, relax, verbose);
+    pile.sim->set_wall_active(static_cast<std::size_t>(pile.hopper.plug_index), false);
+    const Flow f = flow(*pile.sim, pile.hopper.y_removal_m, warmup, steps);
+    if (first == 0) first = f.ns_per_particle_step;
+    std::printf("%7d | %7d+%-7d %10.2f %10.2f %12.4f | %8.2f %10.2f %8.0f %8.3f %10.4f %9.2f %8.2f %10.2f\n", n,
+                pile.settle_steps, pile.relax_steps, pile.rest_mean_speed_m_s / rest_speed_unit,
+                pile.rest_touching_per_particle, pile.rest_overlap_ratio, f.pairs_per_particle,
+                f.touching_per_particle, f.steps_per_rebuild, f.max_speed_m_s, f.max_overlap_ratio,
+                f.ns_per_particle_step, f.ns_per_particle_step / first, f.ns_per_particle_step / f.touching_per_particle);
     std::fflush(stdout);
+  }
+  if (!tiles.empty()) {
+    const Pile pile = prepare(1500, settle, relax, verbose);
+    std::printf("Tiled: copies of the N = 1500 pile at rest, side by side, plugs out:\n");
+    std::printf("%7s %7s | %8s %10s %8s %8s %9s %8s %10s\n", "tiles", "N", "pairs/N", "touching/N", "steps/", "v_max",
+                "ns/part.", "vs", "ns/contact");
+    std::printf("%7s %7s | %8s %10s %8s %8s %9s %8s %10s\n", "", "", "", "", "rebuild", "[m/s]", "-step", "first",
+                "-step");
+    double first_tile = 0;
+    for (const int t : tiles) {
+      const Flow f = tiled(pile, t, warmup, steps);
+      if (first_tile == 0) first_tile = f.ns_per_particle_step;
+      std::printf("%7d %7zu | %8.2f %10.2f %8.0f %8.3f %9.2f %8.2f %10.2f\n", t, pile.sim->particles().size() * t,
+                  f.pairs_per_particle, f.touching_per_particle, f.steps_per_rebuild, f.max_speed_m_s,
+                  f.ns_per_particle_step, f.ns_per_particle_step / first_tile,
+                  f.ns_per_particle_step / f.touching_per_particle);
+      std::fflush(stdout);
+    }
   }
   return 0;
 }
