@@ -129,6 +129,49 @@ void Simulation::reorder(bool by_cell) {
   removed_.assign(n, 0);
 }
 
+void Simulation::bin_walls() {
+  // A disk can only touch a segment whose x-range, widened by the largest radius plus the
+  // skin, covers its centre: bin the active segments by those ranges (each bin lists them in
+  // ascending order, as the wall list wants), so that the rebuild tests a disk against the
+  // few walls near it, not against every wall.
+  double r_max = 0;
+  for (const double r : p_.radius) r_max = std::max(r_max, r);
+  const double reach = r_max + skin_m_;
+  double lo = 1e300, hi = -1e300;
+  std::size_t active = 0;
+  for (std::size_t w = 0; w < setup_.walls.size(); ++w) {
+    if (!wall_active_[w]) continue;
+    const Segment& s = setup_.walls[w];
+    lo = std::min(lo, std::min(s.ax, s.bx) - reach);
+    hi = std::max(hi, std::max(s.ax, s.bx) + reach);
+    ++active;
+  }
+  const std::size_t bins = active == 0 ? 0 : std::min<std::size_t>(4 * active, 4096);
+  wall_bin_start_.assign(bins + 1, 0);
+  if (bins == 0) return;
+  wall_bins_x0_m_ = lo;
+  wall_bins_inv_width_ = static_cast<double>(bins) / (hi - lo);
+  auto bin_range = [&](const Segment& s) {
+    const auto bin = [&](double x) {
+      return std::min(bins - 1, static_cast<std::size_t>(std::max(0.0, (x - lo) * wall_bins_inv_width_)));
+    };
+    return std::pair{bin(std::min(s.ax, s.bx) - reach), bin(std::max(s.ax, s.bx) + reach)};
+  };
+  for (std::size_t w = 0; w < setup_.walls.size(); ++w) {
+    if (!wall_active_[w]) continue;
+    const auto [b0, b1] = bin_range(setup_.walls[w]);
+    for (std::size_t b = b0; b <= b1; ++b) ++wall_bin_start_[b + 1];
+  }
+  for (std::size_t b = 0; b < bins; ++b) wall_bin_start_[b + 1] += wall_bin_start_[b];
+  wall_bin_items_.resize(wall_bin_start_[bins]);
+  wall_bin_fill_.assign(wall_bin_start_.begin(), wall_bin_start_.end() - 1);
+  for (std::uint32_t w = 0; w < setup_.walls.size(); ++w) {
+    if (!wall_active_[w]) continue;
+    const auto [b0, b1] = bin_range(setup_.walls[w]);
+    for (std::size_t b = b0; b <= b1; ++b) wall_bin_items_[wall_bin_fill_[b]++] = w;
+  }
+}
+
 void Simulation::rebuild() {
   ++rebuilds_;
   const std::size_t n_old = p_.size();
@@ -195,9 +238,13 @@ void Simulation::rebuild() {
   wall_const_.clear();
   wall_history_.clear();
   cursor = 0;
+  bin_walls();
   for (std::uint32_t i = 0; i < n; ++i) {
-    for (std::uint32_t w = 0; w < setup_.walls.size(); ++w) {
-      if (!wall_active_[w]) continue;
+    const double bin_position = (p_.x[i] - wall_bins_x0_m_) * wall_bins_inv_width_;
+    if (!(bin_position >= 0.0 && bin_position < static_cast<double>(wall_bin_start_.size() - 1))) continue;
+    const auto bin = static_cast<std::size_t>(bin_position);
+    for (std::uint32_t k = wall_bin_start_[bin]; k < wall_bin_start_[bin + 1]; ++k) {
+      const std::uint32_t w = wall_bin_items_[k];
       const WallProximity prox = wall_proximity(setup_.walls[w], p_.x[i], p_.y[i]);
       if (prox.distance_m >= p_.radius[i] + skin_m_) continue;
       const std::uint64_t key = static_cast<std::uint64_t>(i) << 32 | w;

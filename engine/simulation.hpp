@@ -78,6 +78,7 @@ class Simulation {
 
  private:
   void rebuild();
+  void bin_walls();
   void reorder(bool by_cell);
   void adapt_skin();
   void pair_forces();
@@ -108,6 +109,9 @@ class Simulation {
   std::vector<std::uint32_t> wall_i_, wall_w_;
   std::vector<PairConstants> wall_const_;
   std::vector<double> wall_history_;
+  // Active walls binned by x (bin_walls), rebuilt with the lists.
+  std::vector<std::uint32_t> wall_bin_start_, wall_bin_items_, wall_bin_fill_;
+  double wall_bins_x0_m_ = 0, wall_bins_inv_width_ = 0;
   // Springs of the previous lists, keyed (i << 32 | j or wall), carried across a rebuild.
   struct Carried {
     std::uint64_t key;
