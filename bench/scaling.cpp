@@ -120,7 +120,7 @@ Pile prepare(int n, int settle, int relax_cap, bool verbose) {
   // every N (the time to fall the pile's height goes as sqrt(height / g)). Then gravity is
   // lowered to 1 G geometrically over --relax steps, slowly enough that the squeezed pile
   // unloads without rebounding, and the pile left to come to rest at 1 G (the fill's own
-  // criterion, mean speed < 1e-3 sqrt(g <d>), or --relax more steps): the measured flow
+  // criterion, mean speed < 1e-3 sqrt(g <d>), or --relax / 2 more steps): the measured flow
   // starts from a pile at rest under its own weight at every N.
   const double g_run = engine::kStandardGravity * config.gravity_G, g_settle = 20.0 * scale * g_run;
   engine::SimulationSetup setup = engine::hopper_simulation_setup(config, hopper);
@@ -163,9 +163,8 @@ Pile prepare(int n, int settle, int relax_cap, bool verbose) {
     settle_steps += 1000;
     if (settle_steps % 25000 == 0) report("settle", settle_steps);
   }
-  // Unloading from the settling gravity leaves the pile ringing (a Hertzian pile at low
-  // pressure barely damps its own sound), so the preparation, and only it, adds a viscous
-  // bath: velocities shrink by 0.1 % per step while gravity ramps down and for --relax / 2
+  // Unloaded from the settling gravity, a tall pile keeps creeping and ringing for far longer
+  // than the bench can afford, so the preparation, and only it, adds a viscous bath: velocities shrink by 0.1 % per step while gravity ramps down and for --relax / 2
   // steps after; then the pile is left alone until it is at rest (or --relax / 2 steps).
   const double rest_speed = config.fill.settle_speed_factor * std::sqrt(g_run * d_mean);
   auto bath = [&] {
