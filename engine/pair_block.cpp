@@ -31,7 +31,8 @@ template <DampingMode kDamping, FrictionCap kCap>
   }
 }
 
-// One clone per instruction set, chosen at load time: 8 lanes with AVX-512, 2 with SSE2.
+// One clone per instruction set, chosen at load time: 8 lanes with AVX-512, 4 with AVX2,
+// 2 with the baseline SSE2.
 #define CLOGMAP_PAIR_BLOCK_CLONE(name, damping, cap)                                     \
   [[gnu::target_clones("avx512f", "avx2", "default")]] void name(const ContactLaw& law, \
                                                                    double dt_s, PairBlock& b) { \

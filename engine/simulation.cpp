@@ -329,7 +329,8 @@ void Simulation::pair_forces() {
       }
     }
   }
-  if (worst_ratio > setup_.max_overlap_ratio) flag_instability("overlap above " + overlap_limit_text() + " of R_eff", worst, worst_ratio);
+  // The message is built only for the first instability: the bench goes on past overlap flags.
+  if (worst_ratio > setup_.max_overlap_ratio && !unstable()) flag_instability("overlap above " + overlap_limit_text() + " of R_eff", worst, worst_ratio);
 }
 
 void Simulation::wall_forces() {
@@ -352,7 +353,7 @@ void Simulation::wall_forces() {
     p_.fx[i] += f.normal_N * prox.nx + f.tangential_N * tx;
     p_.fy[i] += f.normal_N * prox.ny + f.tangential_N * ty;
     p_.torque[i] -= arm * f.tangential_N;
-    if (overlap > setup_.max_overlap_ratio * ri) flag_instability("wall overlap above " + overlap_limit_text() + " of R", i, overlap / ri);
+    if (overlap > setup_.max_overlap_ratio * ri && !unstable()) flag_instability("wall overlap above " + overlap_limit_text() + " of R", i, overlap / ri);
   }
 }
 
