@@ -12,10 +12,12 @@
 //
 // --tiles K1,K2,...: a second table, K copies of the N = 1500 pile side by side, each in its
 // own hopper: the same local state at every N, which separates the code's scaling from the
-// physics of a taller pile (more contacts per disk) in the widened hopper.
+// physics of a taller pile (more contacts per disk) in the widened hopper. Its rows are timed
+// in --bursts rounds taken in turn (this machine is shared: a slow spell then hits every row).
+// --pile FILE keeps the prepared N = 1500 pile, so that two builds are timed on the same one.
 //
 //   bench_scaling [--sizes 1500,15000,150000] [--tiles 1,10,100] [--settle 400000] [--relax 100000]
-//                 [--warmup 50000] [--steps 10000] [--verbose 1]   (progress of the preparation on stderr)
+//                 [--warmup 50000] [--steps 10000] [--bursts 10] [--pile FILE] [--verbose 1]   (progress of the preparation on stderr)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -76,25 +78,28 @@ Contacts contacts(const engine::Simulation& sim) {
   return {static_cast<double>(touching) / static_cast<double>(std::max<std::size_t>(1, p.size())), max_overlap};
 }
 
-// --warmup steps then --steps timed ones (CPU time); disks past the removal line leave, as in a
-// run (checked every 10 steps, like its observer).
-Flow flow(engine::Simulation& sim, double y_removal_m, int warmup, int steps) {
-  auto drain = [&] {
-    const engine::Particles& p = sim.particles();
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (p.y[i] < y_removal_m) sim.remove_particle(i);
-  };
-  for (int s = 0; s < warmup; ++s) {
-    sim.step();
-    if (s % 10 == 9) drain();
+// `steps` steps; disks past the removal line leave, as in a run (checked every 10 steps, like
+// its observer).
+void advance(engine::Simulation& sim, double y_removal_m, int steps) {
+  for (int s = 0; s < steps;) {
+    const int chunk = std::min(10 - static_cast<int>(sim.steps() % 10), steps - s);
+    sim.step(chunk);
+    s += chunk;
+    if (sim.steps() % 10 == 0) {
+      const engine::Particles& p = sim.particles();
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.y[i] < y_removal_m) sim.remove_particle(i);
+    }
   }
+}
+
+// --warmup steps, then --steps timed ones (CPU time of this thread).
+Flow flow(engine::Simulation& sim, double y_removal_m, int warmup, int steps) {
+  advance(sim, y_removal_m, warmup);
   const std::uint64_t before = sim.particle_steps();
   const int rebuilds_before = sim.rebuilds();
   const double start = cpu_seconds();
-  for (int s = 0; s < steps; ++s) {
-    sim.step();
-    if (s % 10 == 9) drain();
-  }
+  advance(sim, y_removal_m, steps);
   const double seconds = cpu_seconds() - start;
   const Contacts c = contacts(sim);
   double vmax = 0;
@@ -106,7 +111,8 @@ Flow flow(engine::Simulation& sim, double y_removal_m, int warmup, int steps) {
           c.max_overlap_ratio};
 }
 
-Pile prepare(int n, int settle, int relax_cap, bool verbose) {
+// The default run config and hopper for N disks, every length x sqrt(N / 1500).
+std::pair<engine::RunConfig, engine::Hopper> widened(int n) {
   engine::RunConfig config = config::to_run_config(config::resolve_run_json(config::json::object()));
   config.particles.count = n;
   const double scale = std::sqrt(n / 1500.0);
@@ -115,7 +121,12 @@ Pile prepare(int n, int settle, int relax_cap, bool verbose) {
   h.height_m *= scale;
   h.orifice_m *= scale;
   h.throat_length_m *= scale;
-  const engine::Hopper hopper = engine::make_hopper(h);
+  return {config, engine::make_hopper(h)};
+}
+
+Pile prepare(int n, int settle, int relax_cap, bool verbose) {
+  const auto [config, hopper] = widened(n);
+  const double scale = std::sqrt(n / 1500.0);
   // Settle under 20 G x scale: the lattice compacts in about the same number of steps at
   // every N (the time to fall the pile's height goes as sqrt(height / g)). Then gravity is
   // lowered to 1 G geometrically over --relax steps, slowly enough that the squeezed pile
@@ -159,7 +170,7 @@ Pile prepare(int n, int settle, int relax_cap, bool verbose) {
   };
   int settle_steps = 0;  // settled: mean speed < 1e-2 sqrt(g_settle <d>), checked every 1000 steps
   while (settle_steps < settle && !(settle_steps > 0 && engine::mean_speed(sim.particles()) < 1e-2 * std::sqrt(g_settle * d_mean))) {
-    for (int s = 0; s < 1000; ++s) sim.step();
+    sim.step(1000);
     settle_steps += 1000;
     if (settle_steps % 25000 == 0) report("settle", settle_steps);
   }
@@ -202,9 +213,39 @@ Pile prepare(int n, int settle, int relax_cap, bool verbose) {
   return pile;
 }
 
+// The N = 1500 pile for the tiled rows, kept in `path` (hex floats: x y radius vx vy omega per
+// disk) so that versions of the code are timed on the very same pile: preparing it runs the
+// engine, whose arithmetic the versions may change. Prepared and written if `path` is absent.
+Pile tile_pile(const std::string& path, int settle, int relax, bool verbose) {
+  if (!path.empty()) {
+    if (std::FILE* in = std::fopen(path.c_str(), "r")) {
+      const auto [config, hopper] = widened(1500);
+      Pile pile{hopper, std::make_unique<engine::Simulation>(engine::hopper_simulation_setup(config, hopper))};
+      double x, y, r, vx, vy, w;
+      while (std::fscanf(in, "%la %la %la %la %la %la", &x, &y, &r, &vx, &vy, &w) == 6) pile.sim->add_particle(x, y, r, vx, vy, w);
+      std::fclose(in);
+      std::fprintf(stderr, "bench_scaling: tiled pile read from %s (%zu disks)\n", path.c_str(), pile.sim->particles().size());
+      return pile;
+    }
+  }
+  Pile pile = prepare(1500, settle, relax, verbose);
+  if (!path.empty()) {
+    std::FILE* out = std::fopen(path.c_str(), "w");
+    if (!out) {
+      std::fprintf(stderr, "bench_scaling: cannot write %s\n", path.c_str());
+      std::exit(2);
+    }
+    const engine::Particles& p = pile.sim->particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      std::fprintf(out, "%a %a %a %a %a %a\n", p.x[i], p.y[i], p.radius[i], p.vx[i], p.vy[i], p.omega[i]);
+    std::fclose(out);
+  }
+  return pile;
+}
+
 // `tiles` copies of the N = 1500 pile side by side, each in its own hopper (plug out): the same
 // local state at every N, so what changes with N is only the code's (memory, grid, sort).
-Flow tiled(const Pile& pile, int tiles, int warmup, int steps) {
+std::unique_ptr<engine::Simulation> tiled(const Pile& pile, int tiles) {
   const engine::RunConfig config = config::to_run_config(config::resolve_run_json(config::json::object()));
   const double pitch = pile.hopper.top_width_m + 1e-3;  // 1 mm of wall between neighbours
   engine::SimulationSetup setup = engine::hopper_simulation_setup(config, pile.hopper);
@@ -219,19 +260,75 @@ Flow tiled(const Pile& pile, int tiles, int warmup, int steps) {
     }
   const engine::Particles& q = pile.sim->particles();
   setup.capacity = q.size() * static_cast<std::size_t>(tiles);
-  engine::Simulation sim(setup);
+  auto sim = std::make_unique<engine::Simulation>(setup);
   for (int t = 0; t < tiles; ++t)
     for (std::size_t i = 0; i < q.size(); ++i)
-      sim.add_particle(q.x[i] + t * pitch, q.y[i], q.radius[i], q.vx[i], q.vy[i], q.omega[i]);
-  return flow(sim, pile.hopper.y_removal_m, warmup, steps);
+      sim->add_particle(q.x[i] + t * pitch, q.y[i], q.radius[i], q.vx[i], q.vy[i], q.omega[i]);
+  return sim;
+}
+
+// The tiled rows are timed in `bursts` rounds, each row `steps / bursts` steps per round in
+// turn, so that a slow spell of this shared machine hits every row alike; the table gives the
+// cost over all rounds and in the fastest round (the machine's quiet figure).
+struct TiledRow {
+  int tiles;
+  std::unique_ptr<engine::Simulation> sim;
+  std::uint64_t particle_steps = 0;
+  int rebuilds = 0;
+  double seconds = 0, best_ns = 1e300;
+};
+
+void print_tiled(const Pile& pile, const std::vector<int>& tiles, int warmup, int steps, int bursts) {
+  const double y_removal = pile.hopper.y_removal_m;
+  std::vector<TiledRow> rows;
+  for (const int t : tiles) {
+    rows.push_back({t, tiled(pile, t)});
+    advance(*rows.back().sim, y_removal, warmup);
+  }
+  const int per_burst = std::max(1, steps / std::max(1, bursts));
+  for (int b = 0; b < bursts; ++b)
+    for (TiledRow& row : rows) {
+      const std::uint64_t before = row.sim->particle_steps();
+      const int rebuilds_before = row.sim->rebuilds();
+      const double start = cpu_seconds();
+      advance(*row.sim, y_removal, per_burst);
+      const double seconds = cpu_seconds() - start;
+      const std::uint64_t done = row.sim->particle_steps() - before;
+      row.particle_steps += done;
+      row.rebuilds += row.sim->rebuilds() - rebuilds_before;
+      row.seconds += seconds;
+      row.best_ns = std::min(row.best_ns, 1e9 * seconds / static_cast<double>(done));
+    }
+  std::printf("Tiled: copies of the N = 1500 pile at rest, side by side, plugs out (%d rounds of %d steps):\n", bursts,
+              per_burst);
+  std::printf("%7s %7s | %8s %10s %8s %8s | %9s %8s %10s | %9s %8s\n", "tiles", "N", "pairs/N", "touching/N", "steps/",
+              "v_max", "ns/part.", "vs", "ns/contact", "fastest", "vs");
+  std::printf("%7s %7s | %8s %10s %8s %8s | %9s %8s %10s | %9s %8s\n", "", "", "", "", "rebuild", "[m/s]", "-step",
+              "first", "-step", "round", "first");
+  const double first = 1e9 * rows.front().seconds / static_cast<double>(rows.front().particle_steps);
+  const double first_best = rows.front().best_ns;
+  for (const TiledRow& row : rows) {
+    const engine::Simulation& sim = *row.sim;
+    const Contacts c = contacts(sim);
+    double vmax = 0;
+    const engine::Particles& p = sim.particles();
+    for (std::size_t i = 0; i < p.size(); ++i) vmax = std::max(vmax, std::hypot(p.vx[i], p.vy[i]));
+    const double ns = 1e9 * row.seconds / static_cast<double>(row.particle_steps);
+    std::printf("%7d %7zu | %8.2f %10.2f %8.0f %8.3f | %9.2f %8.2f %10.2f | %9.2f %8.2f\n", row.tiles,
+                pile.sim->particles().size() * row.tiles,
+                static_cast<double>(sim.pair_count()) / static_cast<double>(p.size()), c.per_particle,
+                static_cast<double>(per_burst * bursts) / std::max(1, row.rebuilds), vmax, ns, ns / first,
+                ns / c.per_particle, row.best_ns, row.best_ns / first_best);
+  }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<int> sizes = {1500, 15000, 150000}, tiles;
-  int settle = 400000, relax = 100000, warmup = 50000, steps = 10000;
+  int settle = 400000, relax = 100000, warmup = 50000, steps = 10000, bursts = 10;
   bool verbose = false;
+  std::string pile_path;
   for (int a = 1; a + 1 < argc; a += 2) {
     const std::string flag = argv[a], value = argv[a + 1];
     if (flag == "--sizes" || flag == "--tiles") {
@@ -249,6 +346,10 @@ int main(int argc, char** argv) {
       warmup = std::stoi(value);
     } else if (flag == "--steps") {
       steps = std::stoi(value);
+    } else if (flag == "--pile") {
+      pile_path = value;
+    } else if (flag == "--bursts") {
+      bursts = std::stoi(value);
     } else {
       std::fprintf(stderr, "bench_scaling: unknown option %s\n", flag.c_str());
       return 2;
@@ -280,23 +381,6 @@ int main(int argc, char** argv) {
                 f.ns_per_particle_step, f.ns_per_particle_step / first, f.ns_per_particle_step / f.touching_per_particle);
     std::fflush(stdout);
   }
-  if (!tiles.empty()) {
-    const Pile pile = prepare(1500, settle, relax, verbose);
-    std::printf("Tiled: copies of the N = 1500 pile at rest, side by side, plugs out:\n");
-    std::printf("%7s %7s | %8s %10s %8s %8s %9s %8s %10s\n", "tiles", "N", "pairs/N", "touching/N", "steps/", "v_max",
-                "ns/part.", "vs", "ns/contact");
-    std::printf("%7s %7s | %8s %10s %8s %8s %9s %8s %10s\n", "", "", "", "", "rebuild", "[m/s]", "-step", "first",
-                "-step");
-    double first_tile = 0;
-    for (const int t : tiles) {
-      const Flow f = tiled(pile, t, warmup, steps);
-      if (first_tile == 0) first_tile = f.ns_per_particle_step;
-      std::printf("%7d %7zu | %8.2f %10.2f %8.0f %8.3f %9.2f %8.2f %10.2f\n", t, pile.sim->particles().size() * t,
-                  f.pairs_per_particle, f.touching_per_particle, f.steps_per_rebuild, f.max_speed_m_s,
-                  f.ns_per_particle_step, f.ns_per_particle_step / first_tile,
-                  f.ns_per_particle_step / f.touching_per_particle);
-      std::fflush(stdout);
-    }
-  }
+  if (!tiles.empty()) print_tiled(tile_pile(pile_path, settle, relax, verbose), tiles, warmup, steps, bursts);
   return 0;
 }

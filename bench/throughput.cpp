@@ -230,9 +230,11 @@ std::unique_ptr<engine::Simulation> build(const engine::RunConfig& cfg, const en
 // Steps with exits removed as engine::run does (every ~1 us of simulated time).
 void advance(engine::Simulation& sim, const engine::Hopper& hopper, std::int64_t steps) {
   const std::int64_t check_every = std::max<std::int64_t>(1, static_cast<std::int64_t>(1e-6 / sim.dt()));
-  for (std::int64_t k = 0; k < steps; ++k) {
-    sim.step();
-    if ((k + 1) % check_every == 0) {
+  for (std::int64_t k = 0; k < steps;) {
+    const std::int64_t chunk = std::min(check_every - k % check_every, steps - k);
+    sim.step(static_cast<int>(chunk));
+    k += chunk;
+    if (k % check_every == 0) {
       const engine::Particles& p = sim.particles();
       for (std::size_t i = 0; i < p.size(); ++i)
         if (p.y[i] < hopper.y_removal_m) sim.remove_particle(i);

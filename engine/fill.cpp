@@ -139,7 +139,7 @@ FillOutcome fill_hopper(Simulation& sim, const RunConfig& config, const Hopper& 
         inserted += static_cast<int>(radii.size());
       }
     }
-    for (int s = 0; s < check_every; ++s) sim.step();
+    sim.step(check_every);
     out.steps += check_every;
     check(sim.time() - t_start);
     if (sim.unstable()) break;

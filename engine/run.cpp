@@ -134,7 +134,7 @@ RunResult run(const RunConfig& config, const RunHooks& hooks) {
     double last_exit = 0, first_exit = -1;
     result.status = RunStatus::timeout;
     while (true) {
-      for (int s = 0; s < check_every; ++s) sim.step();
+      sim.step(check_every);
       const double t = sim.time() - t0;
       if (sim.unstable()) {
         result.status = RunStatus::unstable;

@@ -13,13 +13,15 @@ void Particles::reserve(std::size_t n) {
 }
 
 Simulation::Simulation(SimulationSetup setup)
-    : setup_(std::move(setup)), wall_active_(setup_.walls.size(), true), skin_m_(setup_.skin_m) {
+    : setup_(std::move(setup)),
+      wall_active_(setup_.walls.size(), true),
+      pair_material_(pair_block_material(setup_.material)),
+      skin_m_(setup_.skin_m) {
   const std::size_t n = setup_.capacity;
   p_.reserve(n);
   removed_.reserve(n);
   // ~3 neighbours per disk in a dense 2D packing, plus the skin's: reserve generously.
   for (auto* v : {&pair_i_, &pair_j_}) v->reserve(8 * n);
-  for (auto* v : {&pair_r_eff_, &pair_cohesion_, &pair_damping_}) v->reserve(8 * n);
   pair_history_.reserve(8 * n);
   found_.reserve(8 * n);
   for (auto* v : {&wall_i_, &wall_w_}) v->reserve(n);
@@ -204,23 +206,14 @@ void Simulation::rebuild() {
   finder_.find_pairs(p_.x.data(), p_.y.data(), p_.radius.data(), n, skin_m_, setup_.cell_size_m, found_);
   pair_i_.clear();
   pair_j_.clear();
-  pair_r_eff_.clear();
-  pair_cohesion_.clear();
-  pair_damping_.clear();
   pair_history_.clear();
   std::size_t cursor = 0;
   for (const PairIndex& pair : found_) {
     const std::uint64_t key = static_cast<std::uint64_t>(pair.i) << 32 | pair.j;
     while (cursor < carry_.size() && carry_[cursor].key < key) ++cursor;
     const bool carried = cursor < carry_.size() && carry_[cursor].key == key;
-    const double ri = p_.radius[pair.i], rj = p_.radius[pair.j];
-    const double r_eff = ri * rj / (ri + rj);
-    const double m_eff = p_.mass[pair.i] * p_.mass[pair.j] / (p_.mass[pair.i] + p_.mass[pair.j]);
     pair_i_.push_back(pair.i);
     pair_j_.push_back(pair.j);
-    pair_r_eff_.push_back(r_eff);
-    pair_cohesion_.push_back(2.0 * std::numbers::pi * mat.cohesion_N_per_m * r_eff);
-    pair_damping_.push_back(damping_coefficient(mat, m_eff));
     pair_history_.push_back(carried ? carry_[cursor].history_m : 0.0);
   }
 
@@ -265,13 +258,16 @@ void Simulation::rebuild() {
 void Simulation::pair_forces() {
   // Three passes per chunk of the list: find the touching pairs (branch-free compaction),
   // gather their inputs, evaluate the law in vector lanes; then scatter the forces in list
-  // order, so the sums are those of a plain loop over the pairs.
+  // order, so the sums are those of a plain loop over the pairs. The pair constants are
+  // formed in the lanes from the two disks' radii and masses rather than read from arrays
+  // filled at the rebuild: the same bits, and 24 B per listed pair less to stream each step.
   const double* __restrict x = p_.x.data();
   const double* __restrict y = p_.y.data();
   const double* __restrict vx = p_.vx.data();
   const double* __restrict vy = p_.vy.data();
   const double* __restrict w = p_.omega.data();
   const double* __restrict r = p_.radius.data();
+  const double* __restrict mass = p_.mass.data();
   double* __restrict fx = p_.fx.data();
   double* __restrict fy = p_.fy.data();
   double* __restrict tq = p_.torque.data();
@@ -308,12 +304,11 @@ void Simulation::pair_forces() {
       b.rvy[l] = vy[i] - vy[j];
       b.omega_i[l] = w[i];
       b.omega_j[l] = w[j];
-      b.effective_radius[l] = pair_r_eff_[k];
-      b.cohesion[l] = pair_cohesion_[k];
-      b.damping[l] = pair_damping_[k];
+      b.mass_i[l] = mass[i];
+      b.mass_j[l] = mass[j];
       b.history[l] = history[k];
     }
-    evaluate_pair_block(setup_.material.law, setup_.dt_s, b);
+    evaluate_pair_block(pair_material_, setup_.dt_s, b);
     for (std::size_t l = 0; l < m; ++l) {
       const std::uint32_t k = b.pair[l], i = pi[k], j = pj[k];
       history[k] = b.history[l];
@@ -357,22 +352,73 @@ void Simulation::wall_forces() {
   }
 }
 
-void Simulation::compute_forces() {
+void Simulation::accumulate_forces() {
   if (needs_rebuild_) rebuild();
-  std::fill(p_.fx.begin(), p_.fx.end(), 0.0);
-  std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
-  std::fill(p_.torque.begin(), p_.torque.end(), 0.0);
   pair_forces();
   wall_forces();
   forces_valid_ = true;
 }
 
-void Simulation::step() {
+void Simulation::compute_forces() {
+  std::fill(p_.fx.begin(), p_.fx.end(), 0.0);
+  std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
+  std::fill(p_.torque.begin(), p_.torque.end(), 0.0);
+  accumulate_forces();
+}
+
+
+void Simulation::step(int count) {
+  if (count <= 0) return;
+
   if (!forces_valid_) compute_forces();
-  const std::size_t n = p_.size();
   const double dt = setup_.dt_s, half = 0.5 * dt, g = setup_.gravity_m_per_s2;
-  double* __restrict x = p_.x.data();
-  double* __restrict y = p_.y.data();
+  // Velocity Verlet, with each step's closing half-kick done in the same pass as the next
+  // step's opening one (both use the same forces, added one after the other as two steps
+  // would), and the forces zeroed there too: one sweep over the particle arrays per step.
+  for (int s = 0; s < count; ++s) {
+    const std::size_t n = p_.size();
+    double* __restrict x = p_.x.data();
+    double* __restrict y = p_.y.data();
+    double* __restrict vx = p_.vx.data();
+    double* __restrict vy = p_.vy.data();
+    double* __restrict w = p_.omega.data();
+    double* __restrict fx = p_.fx.data();
+    double* __restrict fy = p_.fy.data();
+    double* __restrict tq = p_.torque.data();
+    const double* __restrict im = p_.inv_mass.data();
+    const double* __restrict ii = p_.inv_inertia.data();
+    const int kicks = s == 0 ? 1 : 2;
+    double vmax_sq = 0;
+#pragma omp simd reduction(max : vmax_sq)
+    for (std::size_t i = 0; i < n; ++i) {
+      double u = vx[i], v = vy[i], o = w[i];
+      for (int k = 0; k < kicks; ++k) {
+        u += half * fx[i] * im[i];
+        v += half * (fy[i] * im[i] - g);
+        o += half * tq[i] * ii[i];
+      }
+      vx[i] = u;
+      vy[i] = v;
+      w[i] = o;
+      x[i] += dt * u;
+      y[i] += dt * v;
+      fx[i] = 0;
+      fy[i] = 0;
+      tq[i] = 0;
+      const double v_sq = u * u + v * v;
+      vmax_sq = v_sq > vmax_sq ? v_sq : vmax_sq;
+    }
+    time_ += dt;
+    drift_since_rebuild_m_ += std::sqrt(vmax_sq) * dt;
+    if (!(2.0 * drift_since_rebuild_m_ < skin_m_)) {  // also catches NaN
+      needs_rebuild_ = true;
+      adapt_skin();
+    }
+    accumulate_forces();  // a rebuild may remove disks: sizes and pointers are taken afresh
+    ++steps_;
+    particle_steps_ += p_.size();
+  }
+  const std::size_t n = p_.size();
   double* __restrict vx = p_.vx.data();
   double* __restrict vy = p_.vy.data();
   double* __restrict w = p_.omega.data();
@@ -381,41 +427,12 @@ void Simulation::step() {
   const double* __restrict tq = p_.torque.data();
   const double* __restrict im = p_.inv_mass.data();
   const double* __restrict ii = p_.inv_inertia.data();
-  double vmax_sq = 0;
-#pragma omp simd reduction(max : vmax_sq)
+#pragma omp simd
   for (std::size_t i = 0; i < n; ++i) {
     vx[i] += half * fx[i] * im[i];
     vy[i] += half * (fy[i] * im[i] - g);
     w[i] += half * tq[i] * ii[i];
-    x[i] += dt * vx[i];
-    y[i] += dt * vy[i];
-    const double v_sq = vx[i] * vx[i] + vy[i] * vy[i];
-    vmax_sq = v_sq > vmax_sq ? v_sq : vmax_sq;
   }
-  time_ += dt;
-  drift_since_rebuild_m_ += std::sqrt(vmax_sq) * dt;
-  if (!(2.0 * drift_since_rebuild_m_ < skin_m_)) {  // also catches NaN
-    needs_rebuild_ = true;
-    adapt_skin();
-  }
-  compute_forces();
-  const std::size_t m = p_.size();  // a rebuild may have removed disks
-  vx = p_.vx.data();
-  vy = p_.vy.data();
-  w = p_.omega.data();
-  fx = p_.fx.data();
-  fy = p_.fy.data();
-  tq = p_.torque.data();
-  im = p_.inv_mass.data();
-  ii = p_.inv_inertia.data();
-#pragma omp simd
-  for (std::size_t i = 0; i < m; ++i) {
-    vx[i] += half * fx[i] * im[i];
-    vy[i] += half * (fy[i] * im[i] - g);
-    w[i] += half * tq[i] * ii[i];
-  }
-  ++steps_;
-  particle_steps_ += m;
 }
 
 }  // namespace clogmap::engine

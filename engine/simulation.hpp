@@ -46,7 +46,9 @@ class Simulation {
   void set_wall_active(std::size_t wall, bool active);
   void set_gravity(double gravity_m_per_s2) { setup_.gravity_m_per_s2 = gravity_m_per_s2; }
 
-  void step();
+  // Advances `count` steps of velocity Verlet; the state is synchronised (positions and
+  // velocities at the same time) only on return, so callers step in chunks between looks.
+  void step(int count = 1);
 
   const Particles& particles() const { return p_; }
   Particles& particles_mutable() { return p_; }
@@ -66,8 +68,9 @@ class Simulation {
   void for_each_touching_pair(F&& f) const {
     for (std::size_t k = 0; k < pair_i_.size(); ++k) {
       const std::uint32_t i = pair_i_[k], j = pair_j_[k];
-      const double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j], rs = p_.radius[i] + p_.radius[j];
-      if (dx * dx + dy * dy < rs * rs) f(i, j, pair_r_eff_[k]);
+      const double ri = p_.radius[i], rj = p_.radius[j];
+      const double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j], rs = ri + rj;
+      if (dx * dx + dy * dy < rs * rs) f(i, j, ri * rj / rs);
     }
   }
   std::size_t pair_count() const { return pair_i_.size(); }
@@ -77,6 +80,7 @@ class Simulation {
   void compute_forces();
 
  private:
+  void accumulate_forces();  // onto the force arrays as they are (zeroed by the caller)
   void rebuild();
   void bin_walls();
   void reorder(bool by_cell);
@@ -88,6 +92,7 @@ class Simulation {
 
   SimulationSetup setup_;
   std::vector<bool> wall_active_;
+  PairBlockMaterial pair_material_;
   Particles p_;
   std::vector<std::uint8_t> removed_;
   std::uint32_t next_id_ = 0;
@@ -100,9 +105,8 @@ class Simulation {
 
   NeighborFinder finder_;
   std::vector<PairIndex> found_;
-  // Pair list (sorted by i, j) with per-pair constants and tangential springs.
+  // Pair list (sorted by i, j) with tangential springs.
   std::vector<std::uint32_t> pair_i_, pair_j_;
-  std::vector<double> pair_r_eff_, pair_cohesion_, pair_damping_;  // PairConstants, by field
   std::vector<double> pair_history_;
   std::unique_ptr<PairBlock> block_ = std::make_unique<PairBlock>();  // scratch of pair_forces
   // Particle-wall contacts (sorted by particle, wall).
