@@ -366,10 +366,8 @@ void Simulation::compute_forces() {
   accumulate_forces();
 }
 
-
 void Simulation::step(int count) {
   if (count <= 0) return;
-
   if (!forces_valid_) compute_forces();
   const double dt = setup_.dt_s, half = 0.5 * dt, g = setup_.gravity_m_per_s2;
   // Velocity Verlet, with each step's closing half-kick done in the same pass as the next
