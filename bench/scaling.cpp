@@ -15,9 +15,12 @@
 // physics of a taller pile (more contacts per disk) in the widened hopper. Its rows are timed
 // in --bursts rounds taken in turn (this machine is shared: a slow spell then hits every row).
 // --pile FILE keeps the prepared N = 1500 pile, so that two builds are timed on the same one.
+// --steps-per-sweep K1,K2,...: each tiled row once per value of the engine's steps_per_sweep
+// (0: the engine's choice; 1: one step per pass over the arrays), timed in the same rounds.
 //
 //   bench_scaling [--sizes 1500,15000,150000] [--tiles 1,10,100] [--settle 400000] [--relax 100000]
-//                 [--warmup 50000] [--steps 10000] [--bursts 10] [--pile FILE] [--verbose 1]   (progress of the preparation on stderr)
+//                 [--warmup 50000] [--steps 10000] [--bursts 10] [--pile FILE] [--steps-per-sweep 0]
+//                 [--verbose 1]   (progress of the preparation on stderr)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -245,7 +248,7 @@ Pile tile_pile(const std::string& path, int settle, int relax, bool verbose) {
 
 // `tiles` copies of the N = 1500 pile side by side, each in its own hopper (plug out): the same
 // local state at every N, so what changes with N is only the code's (memory, grid, sort).
-std::unique_ptr<engine::Simulation> tiled(const Pile& pile, int tiles) {
+std::unique_ptr<engine::Simulation> tiled(const Pile& pile, int tiles, int steps_per_sweep) {
   const engine::RunConfig config = config::to_run_config(config::resolve_run_json(config::json::object()));
   const double pitch = pile.hopper.top_width_m + 1e-3;  // 1 mm of wall between neighbours
   engine::SimulationSetup setup = engine::hopper_simulation_setup(config, pile.hopper);
@@ -260,6 +263,7 @@ std::unique_ptr<engine::Simulation> tiled(const Pile& pile, int tiles) {
     }
   const engine::Particles& q = pile.sim->particles();
   setup.capacity = q.size() * static_cast<std::size_t>(tiles);
+  setup.steps_per_sweep = steps_per_sweep;
   auto sim = std::make_unique<engine::Simulation>(setup);
   for (int t = 0; t < tiles; ++t)
     for (std::size_t i = 0; i < q.size(); ++i)
@@ -271,20 +275,22 @@ std::unique_ptr<engine::Simulation> tiled(const Pile& pile, int tiles) {
 // turn, so that a slow spell of this shared machine hits every row alike; the table gives the
 // cost over all rounds and in the fastest round (the machine's quiet figure).
 struct TiledRow {
-  int tiles;
+  int tiles, steps_per_sweep;
   std::unique_ptr<engine::Simulation> sim;
   std::uint64_t particle_steps = 0;
   int rebuilds = 0;
   double seconds = 0, best_ns = 1e300;
 };
 
-void print_tiled(const Pile& pile, const std::vector<int>& tiles, int warmup, int steps, int bursts) {
+void print_tiled(const Pile& pile, const std::vector<int>& tiles, const std::vector<int>& steps_per_sweep, int warmup,
+                 int steps, int bursts) {
   const double y_removal = pile.hopper.y_removal_m;
   std::vector<TiledRow> rows;
-  for (const int t : tiles) {
-    rows.push_back({t, tiled(pile, t)});
-    advance(*rows.back().sim, y_removal, warmup);
-  }
+  for (const int t : tiles)
+    for (const int k : steps_per_sweep) {
+      rows.push_back({t, k, tiled(pile, t, k)});
+      advance(*rows.back().sim, y_removal, warmup);
+    }
   const int per_burst = std::max(1, steps / std::max(1, bursts));
   for (int b = 0; b < bursts; ++b)
     for (TiledRow& row : rows) {
@@ -301,10 +307,10 @@ void print_tiled(const Pile& pile, const std::vector<int>& tiles, int warmup, in
     }
   std::printf("Tiled: copies of the N = 1500 pile at rest, side by side, plugs out (%d rounds of %d steps):\n", bursts,
               per_burst);
-  std::printf("%7s %7s | %8s %10s %8s %8s | %9s %8s %10s | %9s %8s\n", "tiles", "N", "pairs/N", "touching/N", "steps/",
-              "v_max", "ns/part.", "vs", "ns/contact", "fastest", "vs");
-  std::printf("%7s %7s | %8s %10s %8s %8s | %9s %8s %10s | %9s %8s\n", "", "", "", "", "rebuild", "[m/s]", "-step",
-              "first", "-step", "round", "first");
+  std::printf("%7s %7s %6s | %8s %10s %8s %8s | %9s %8s %10s | %9s %8s\n", "tiles", "N", "steps/", "pairs/N",
+              "touching/N", "steps/", "v_max", "ns/part.", "vs", "ns/contact", "fastest", "vs");
+  std::printf("%7s %7s %6s | %8s %10s %8s %8s | %9s %8s %10s | %9s %8s\n", "", "", "sweep", "", "", "rebuild", "[m/s]",
+              "-step", "first", "-step", "round", "first");
   const double first = 1e9 * rows.front().seconds / static_cast<double>(rows.front().particle_steps);
   const double first_best = rows.front().best_ns;
   for (const TiledRow& row : rows) {
@@ -314,8 +320,9 @@ void print_tiled(const Pile& pile, const std::vector<int>& tiles, int warmup, in
     const engine::Particles& p = sim.particles();
     for (std::size_t i = 0; i < p.size(); ++i) vmax = std::max(vmax, std::hypot(p.vx[i], p.vy[i]));
     const double ns = 1e9 * row.seconds / static_cast<double>(row.particle_steps);
-    std::printf("%7d %7zu | %8.2f %10.2f %8.0f %8.3f | %9.2f %8.2f %10.2f | %9.2f %8.2f\n", row.tiles,
-                pile.sim->particles().size() * row.tiles,
+    const std::string sweep = row.steps_per_sweep == 0 ? "auto" : std::to_string(row.steps_per_sweep);
+    std::printf("%7d %7zu %6s | %8.2f %10.2f %8.0f %8.3f | %9.2f %8.2f %10.2f | %9.2f %8.2f\n", row.tiles,
+                pile.sim->particles().size() * row.tiles, sweep.c_str(),
                 static_cast<double>(sim.pair_count()) / static_cast<double>(p.size()), c.per_particle,
                 static_cast<double>(per_burst * bursts) / std::max(1, row.rebuilds), vmax, ns, ns / first,
                 ns / c.per_particle, row.best_ns, row.best_ns / first_best);
@@ -325,14 +332,14 @@ void print_tiled(const Pile& pile, const std::vector<int>& tiles, int warmup, in
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<int> sizes = {1500, 15000, 150000}, tiles;
+  std::vector<int> sizes = {1500, 15000, 150000}, tiles, steps_per_sweep = {0};
   int settle = 400000, relax = 100000, warmup = 50000, steps = 10000, bursts = 10;
   bool verbose = false;
   std::string pile_path;
   for (int a = 1; a + 1 < argc; a += 2) {
     const std::string flag = argv[a], value = argv[a + 1];
-    if (flag == "--sizes" || flag == "--tiles") {
-      std::vector<int>& list = flag == "--sizes" ? sizes : tiles;
+    if (flag == "--sizes" || flag == "--tiles" || flag == "--steps-per-sweep") {
+      std::vector<int>& list = flag == "--sizes" ? sizes : flag == "--tiles" ? tiles : steps_per_sweep;
       list.clear();
       std::stringstream items(value);
       for (std::string item; std::getline(items, item, ',');) list.push_back(std::stoi(item));
@@ -381,6 +388,6 @@ int main(int argc, char** argv) {
                 f.ns_per_particle_step, f.ns_per_particle_step / first, f.ns_per_particle_step / f.touching_per_particle);
     std::fflush(stdout);
   }
-  if (!tiles.empty()) print_tiled(tile_pile(pile_path, settle, relax, verbose), tiles, warmup, steps, bursts);
+  if (!tiles.empty()) print_tiled(tile_pile(pile_path, settle, relax, verbose), tiles, steps_per_sweep, warmup, steps, bursts);
   return 0;
 }

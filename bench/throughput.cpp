@@ -116,7 +116,8 @@ std::uint64_t fnv1a(const std::string& s) {
 
 State state_of(const engine::Simulation& sim) {
   const engine::Particles& p = sim.particles();
-  return {p.x, p.y, p.radius, p.vx, p.vy, p.omega, ""};
+  const auto copy = [](const engine::HugePageVector<double>& v) { return std::vector<double>(v.begin(), v.end()); };
+  return {copy(p.x), copy(p.y), copy(p.radius), copy(p.vx), copy(p.vy), copy(p.omega), ""};
 }
 
 // The engine flags "unstable" on NaN or on an overlap above 5% of R_eff. With the paper sizes

@@ -32,6 +32,11 @@ Simulation::Simulation(SimulationSetup setup)
   scratch_.reserve(n);
   id_scratch_.reserve(n);
   carry_.reserve(8 * n);
+  chunk_need_.reserve(8 * n / PairBlock::kCapacity + 1);
+  fronts_.reserve(kMaxStepsPerSweep);
+  for (auto& v : saved_.arrays) v.reserve(n);
+  saved_.wall_history.reserve(n);
+  saved_.pair_history.reserve(8 * n);
 }
 
 void Simulation::add_particle(double x, double y, double radius, double vx, double vy, double omega) {
@@ -216,6 +221,12 @@ void Simulation::rebuild() {
     pair_j_.push_back(pair.j);
     pair_history_.push_back(carried ? carry_[cursor].history_m : 0.0);
   }
+  chunk_need_.clear();
+  std::uint32_t need = 0;
+  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+    need = std::max(need, std::max(pair_i_[k], pair_j_[k]) + 1);
+    if ((k + 1) % PairBlock::kCapacity == 0 || k + 1 == pair_i_.size()) chunk_need_.push_back(need);
+  }
 
   // --- particle-wall contacts ---
   carry_.clear();
@@ -255,12 +266,12 @@ void Simulation::rebuild() {
   needs_rebuild_ = false;
 }
 
-void Simulation::pair_forces() {
-  // Three passes per chunk of the list: find the touching pairs (branch-free compaction),
-  // gather their inputs, evaluate the law in vector lanes; then scatter the forces in list
-  // order, so the sums are those of a plain loop over the pairs. The pair constants are
-  // formed in the lanes from the two disks' radii and masses rather than read from arrays
-  // filled at the rebuild: the same bits, and 24 B per listed pair less to stream each step.
+void Simulation::pair_chunk(std::size_t chunk, StepFront& front, double* saved_history) {
+  // Three passes over the chunk: find the touching pairs (branch-free compaction), gather their
+  // inputs, evaluate the law in vector lanes; then scatter the forces in list order, so the
+  // sums are those of a plain loop over the pairs. The pair constants are formed in the lanes
+  // from the two disks' radii and masses rather than read from arrays filled at the rebuild:
+  // the same bits, and 24 B per listed pair less to stream each step.
   const double* __restrict x = p_.x.data();
   const double* __restrict y = p_.y.data();
   const double* __restrict vx = p_.vx.data();
@@ -275,64 +286,61 @@ void Simulation::pair_forces() {
   const std::uint32_t* __restrict pj = pair_j_.data();
   double* __restrict history = pair_history_.data();
   PairBlock& b = *block_;
-  double worst_ratio = 0;
-  std::size_t worst = 0;
-  const std::size_t count = pair_i_.size();
-  for (std::size_t begin = 0; begin < count; begin += PairBlock::kCapacity) {
-    const std::size_t end = std::min(count, begin + PairBlock::kCapacity);
-    std::size_t m = 0;
-    for (std::size_t k = begin; k < end; ++k) {
-      const std::uint32_t i = pi[k], j = pj[k];
-      const double dx = x[i] - x[j], dy = y[i] - y[j];
-      const double dist_sq = dx * dx + dy * dy;
-      const double radius_sum = r[i] + r[j];
-      const bool touching = dist_sq < radius_sum * radius_sum;
-      b.dx[m] = dx;
-      b.dy[m] = dy;
-      b.dist_sq[m] = dist_sq;
-      b.radius_sum[m] = radius_sum;
-      b.pair[m] = static_cast<std::uint32_t>(k);
-      history[k] = touching ? history[k] : 0.0;  // contact open: the spring is forgotten
-      m += touching;
-    }
-    b.count = m;
-    for (std::size_t l = 0; l < m; ++l) {
-      const std::uint32_t k = b.pair[l], i = pi[k], j = pj[k];
-      b.radius_i[l] = r[i];
-      b.radius_j[l] = r[j];
-      b.rvx[l] = vx[i] - vx[j];
-      b.rvy[l] = vy[i] - vy[j];
-      b.omega_i[l] = w[i];
-      b.omega_j[l] = w[j];
-      b.mass_i[l] = mass[i];
-      b.mass_j[l] = mass[j];
-      b.history[l] = history[k];
-    }
-    evaluate_pair_block(pair_material_, setup_.dt_s, b);
-    for (std::size_t l = 0; l < m; ++l) {
-      const std::uint32_t k = b.pair[l], i = pi[k], j = pj[k];
-      history[k] = b.history[l];
-      fx[i] += b.force_x[l];
-      fy[i] += b.force_y[l];
-      fx[j] -= b.force_x[l];
-      fy[j] -= b.force_y[l];
-      tq[i] -= b.torque_i[l];
-      tq[j] -= b.torque_j[l];
-      if (b.overlap_ratio[l] > worst_ratio) {
-        worst_ratio = b.overlap_ratio[l];
-        worst = i;
-      }
+  const std::size_t begin = chunk * PairBlock::kCapacity;
+  const std::size_t end = std::min(pair_i_.size(), begin + PairBlock::kCapacity);
+  if (saved_history) std::copy(history + begin, history + end, saved_history + begin);
+  std::size_t m = 0;
+  for (std::size_t k = begin; k < end; ++k) {
+    const std::uint32_t i = pi[k], j = pj[k];
+    const double dx = x[i] - x[j], dy = y[i] - y[j];
+    const double dist_sq = dx * dx + dy * dy;
+    const double radius_sum = r[i] + r[j];
+    const bool touching = dist_sq < radius_sum * radius_sum;
+    b.dx[m] = dx;
+    b.dy[m] = dy;
+    b.dist_sq[m] = dist_sq;
+    b.radius_sum[m] = radius_sum;
+    b.pair[m] = static_cast<std::uint32_t>(k);
+    history[k] = touching ? history[k] : 0.0;  // contact open: the spring is forgotten
+    m += touching;
+  }
+  b.count = m;
+  for (std::size_t l = 0; l < m; ++l) {
+    const std::uint32_t k = b.pair[l], i = pi[k], j = pj[k];
+    b.radius_i[l] = r[i];
+    b.radius_j[l] = r[j];
+    b.rvx[l] = vx[i] - vx[j];
+    b.rvy[l] = vy[i] - vy[j];
+    b.omega_i[l] = w[i];
+    b.omega_j[l] = w[j];
+    b.mass_i[l] = mass[i];
+    b.mass_j[l] = mass[j];
+    b.history[l] = history[k];
+  }
+  evaluate_pair_block(pair_material_, setup_.dt_s, b);
+  for (std::size_t l = 0; l < m; ++l) {
+    const std::uint32_t k = b.pair[l], i = pi[k], j = pj[k];
+    history[k] = b.history[l];
+    fx[i] += b.force_x[l];
+    fy[i] += b.force_y[l];
+    fx[j] -= b.force_x[l];
+    fy[j] -= b.force_y[l];
+    tq[i] -= b.torque_i[l];
+    tq[j] -= b.torque_j[l];
+    if (b.overlap_ratio[l] > front.worst_ratio) {
+      front.worst_ratio = b.overlap_ratio[l];
+      front.worst = i;
     }
   }
-  // The message is built only for the first instability: the bench goes on past overlap flags.
-  if (worst_ratio > setup_.max_overlap_ratio && !unstable()) flag_instability("overlap above " + overlap_limit_text() + " of R_eff", worst, worst_ratio);
 }
 
-void Simulation::wall_forces() {
+void Simulation::wall_contacts(std::size_t disk_end, StepFront& front, double* saved_history) {
   const ContactLaw law = setup_.material.law;
   const double dt = setup_.dt_s;
-  for (std::size_t k = 0; k < wall_i_.size(); ++k) {
+  std::size_t k = front.wall;
+  for (; k < wall_i_.size() && wall_i_[k] < disk_end; ++k) {
     const std::uint32_t i = wall_i_[k];
+    if (saved_history) saved_history[k] = wall_history_[k];
     const WallProximity prox = wall_proximity(setup_.walls[wall_w_[k]], p_.x[i], p_.y[i]);
     const double ri = p_.radius[i];
     if (!prox.valid || prox.distance_m >= ri) {
@@ -348,89 +356,238 @@ void Simulation::wall_forces() {
     p_.fx[i] += f.normal_N * prox.nx + f.tangential_N * tx;
     p_.fy[i] += f.normal_N * prox.ny + f.tangential_N * ty;
     p_.torque[i] -= arm * f.tangential_N;
-    if (overlap > setup_.max_overlap_ratio * ri && !unstable()) flag_instability("wall overlap above " + overlap_limit_text() + " of R", i, overlap / ri);
+    if (overlap > setup_.max_overlap_ratio * ri && !front.wall_flagged) {
+      front.wall_flagged = true;
+      front.wall_flag_particle = i;
+      front.wall_flag_ratio = overlap / ri;
+    }
   }
+  front.wall = k;
 }
 
-void Simulation::accumulate_forces() {
-  if (needs_rebuild_) rebuild();
-  pair_forces();
-  wall_forces();
-  forces_valid_ = true;
+void Simulation::flag_step(const StepFront& front) {
+  // The order of the plain step: the worst pair overlap first, then the first wall in the list.
+  // The message is built only for the first instability: the bench goes on past overlap flags.
+  if (front.worst_ratio > setup_.max_overlap_ratio && !unstable())
+    flag_instability("overlap above " + overlap_limit_text() + " of R_eff", front.worst, front.worst_ratio);
+  if (front.wall_flagged && !unstable())
+    flag_instability("wall overlap above " + overlap_limit_text() + " of R", front.wall_flag_particle,
+                     front.wall_flag_ratio);
 }
 
 void Simulation::compute_forces() {
   std::fill(p_.fx.begin(), p_.fx.end(), 0.0);
   std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
   std::fill(p_.torque.begin(), p_.torque.end(), 0.0);
-  accumulate_forces();
+  if (needs_rebuild_) rebuild();
+  StepFront front;
+  for (std::size_t c = 0; c < chunk_need_.size(); ++c) pair_chunk(c, front, nullptr);
+  wall_contacts(p_.size(), front, nullptr);
+  flag_step(front);
+  forces_valid_ = true;
+}
+
+double Simulation::kick(Kick kind, std::size_t begin, std::size_t end) {
+  const double dt = setup_.dt_s, half = 0.5 * dt, g = setup_.gravity_m_per_s2;
+  double* __restrict x = p_.x.data();
+  double* __restrict y = p_.y.data();
+  double* __restrict vx = p_.vx.data();
+  double* __restrict vy = p_.vy.data();
+  double* __restrict w = p_.omega.data();
+  double* __restrict fx = p_.fx.data();
+  double* __restrict fy = p_.fy.data();
+  double* __restrict tq = p_.torque.data();
+  const double* __restrict im = p_.inv_mass.data();
+  const double* __restrict ii = p_.inv_inertia.data();
+  // open: a step's first half-kick, the drift, and the forces zeroed for the step's sum.
+  // close: the step's second half-kick. close_and_open: one step's closing half-kick and the
+  // next step's opening one in the same pass, added one after the other as two passes would.
+  const int kicks = kind == Kick::close_and_open ? 2 : 1;
+  if (kind == Kick::close) {
+#pragma omp simd
+    for (std::size_t i = begin; i < end; ++i) {
+      vx[i] += half * fx[i] * im[i];
+      vy[i] += half * (fy[i] * im[i] - g);
+      w[i] += half * tq[i] * ii[i];
+    }
+    return 0;
+  }
+  double vmax_sq = 0;
+#pragma omp simd reduction(max : vmax_sq)
+  for (std::size_t i = begin; i < end; ++i) {
+    double u = vx[i], v = vy[i], o = w[i];
+    for (int k = 0; k < kicks; ++k) {
+      u += half * fx[i] * im[i];
+      v += half * (fy[i] * im[i] - g);
+      o += half * tq[i] * ii[i];
+    }
+    vx[i] = u;
+    vy[i] = v;
+    w[i] = o;
+    x[i] += dt * u;
+    y[i] += dt * v;
+    fx[i] = 0;
+    fy[i] = 0;
+    tq[i] = 0;
+    const double v_sq = u * u + v * v;
+    vmax_sq = v_sq > vmax_sq ? v_sq : vmax_sq;
+  }
+  return vmax_sq;
+}
+
+bool Simulation::end_of_drift(double vmax_sq) {
+  time_ += setup_.dt_s;
+  last_vmax_sq_ = vmax_sq;
+  drift_since_rebuild_m_ += std::sqrt(vmax_sq) * setup_.dt_s;
+  if (2.0 * drift_since_rebuild_m_ < skin_m_) return false;  // NaN: rebuild, which flags it
+  needs_rebuild_ = true;
+  adapt_skin();
+  return true;
+}
+
+int Simulation::steps_for_next_sweep(int remaining, bool opens) const {
+  // Once the arrays outgrow the caches every step streams them from memory; a sweep that does
+  // several steps streams them once. A rebuild must fall at a sweep's end: the drift bound at
+  // the fastest disk's present speed (2% margin) says how many drifts are sure to need none;
+  // a sweep that is wrong is undone and redone shorter (sweep()).
+  constexpr std::size_t kSweepFromDisks = 8192;
+  constexpr int kStepsPerSweep = 16;
+  if (needs_rebuild_) return opens ? 0 : 1;  // the rebuild failed (non-finite): as the plain step, retry each step
+  int steps = setup_.steps_per_sweep > 0 ? setup_.steps_per_sweep : p_.size() >= kSweepFromDisks ? kStepsPerSweep : 1;
+  if (steps == 1) return opens ? 0 : 1;  // one step per pass, the opening kick a pass of its own
+  steps = std::min({steps, remaining, kMaxStepsPerSweep});
+  const double step_drift = 1.02 * std::sqrt(last_vmax_sq_) * setup_.dt_s;
+  const double room = 0.5 * skin_m_ - drift_since_rebuild_m_;
+  // Drifts before the sweep's last one that must not reach the rebuild: the opening one and
+  // those of all steps but the last.
+  if (step_drift > 0 && room < steps * step_drift) {
+    const int quiet = static_cast<int>(std::max(0.0, room / step_drift));
+    steps = std::max(opens ? 0 : 1, std::min(steps, quiet + (opens ? 0 : 1)));
+  }
+  return steps;
+}
+
+void Simulation::save(bool with_forces) {
+  // The arrays themselves are kept by the sweep's leading fronts, range by range as they first
+  // change them, while the data is in cache: here only their room and the counters.
+  const std::size_t n = p_.size();
+  for (auto& a : saved_.arrays)
+    if (a.size() < n) a.resize(n);
+  if (saved_.pair_history.size() < pair_history_.size()) saved_.pair_history.resize(pair_history_.size());
+  if (saved_.wall_history.size() < wall_history_.size()) saved_.wall_history.resize(wall_history_.size());
+  saved_.with_forces = with_forces;
+  saved_.time = time_;
+  saved_.drift = drift_since_rebuild_m_;
+  saved_.skin = skin_m_;
+  saved_.last_vmax_sq = last_vmax_sq_;
+  saved_.steps = steps_;
+  saved_.particle_steps = particle_steps_;
+  saved_.instability = instability_;
+  saved_.needs_rebuild = needs_rebuild_;
+}
+
+void Simulation::save_disks(std::size_t begin, std::size_t end) {
+  const HugePageVector<double>* const kept[] = {&p_.x, &p_.y, &p_.vx, &p_.vy, &p_.omega, &p_.fx, &p_.fy, &p_.torque};
+  const std::size_t count = saved_.with_forces ? std::size(kept) : 5;
+  for (std::size_t a = 0; a < count; ++a)
+    std::copy(kept[a]->begin() + begin, kept[a]->begin() + end, saved_.arrays[a].begin() + begin);
+}
+
+void Simulation::restore() {
+  const std::size_t n = p_.size();
+  HugePageVector<double>* const kept[] = {&p_.x, &p_.y, &p_.vx, &p_.vy, &p_.omega, &p_.fx, &p_.fy, &p_.torque};
+  for (std::size_t a = 0; a < std::size(kept); ++a) {
+    if (a < 5 || saved_.with_forces)
+      std::copy(saved_.arrays[a].begin(), saved_.arrays[a].begin() + n, kept[a]->begin());
+    else  // a sweep that does not open starts with the forces zeroed (every opening kick zeroes them)
+      std::fill(kept[a]->begin(), kept[a]->end(), 0.0);
+  }
+  std::copy(saved_.pair_history.begin(), saved_.pair_history.begin() + pair_history_.size(), pair_history_.begin());
+  std::copy(saved_.wall_history.begin(), saved_.wall_history.begin() + wall_history_.size(), wall_history_.begin());
+  time_ = saved_.time;
+  drift_since_rebuild_m_ = saved_.drift;
+  skin_m_ = saved_.skin;
+  last_vmax_sq_ = saved_.last_vmax_sq;
+  steps_ = saved_.steps;
+  particle_steps_ = saved_.particle_steps;
+  instability_ = saved_.instability;
+  needs_rebuild_ = saved_.needs_rebuild;
+}
+
+int Simulation::sweep(int steps, bool opens, bool last_closes) {
+  // `steps` steps (after the opening half-kick and drift of the call's first, if `opens`) in
+  // one pass over the pair list and the disks (temporal blocking): a step does a chunk of pairs
+  // once the step before it has moved every disk the chunk reads (chunk_need_), and kicks a
+  // disk once its forces are complete, so that between the leading and the trailing step lie
+  // only steps x (highest j - i) disks, which stay in cache. Each disk sees exactly the
+  // operations of separate steps, in the same order: the same bits as steps of one.
+  const std::size_t n = p_.size();
+  const std::size_t chunks = chunk_need_.size();
+  const int first = opens ? 0 : 1;  // front 0: the opening kick, no forces
+  const int fronts = steps + 1;
+  const bool speculative = steps > 1 || (opens && steps > 0);
+  if (speculative) save(opens);
+  fronts_.assign(static_cast<std::size_t>(fronts), StepFront{});
+  const auto complete_below = [&](std::size_t chunk) { return chunk < chunks ? pair_i_[chunk * PairBlock::kCapacity] : n; };
+  // The leading front's stride between the others' turns.
+  constexpr std::size_t kLeadChunks = 8, kLeadDisks = 512;
+  while (fronts_.back().disk < n) {
+    for (int s = first; s < fronts; ++s) {
+      StepFront& front = fronts_[static_cast<std::size_t>(s)];
+      if (front.disk == n) continue;
+      const std::size_t moved = s == first ? n : fronts_[static_cast<std::size_t>(s) - 1].disk;
+      std::size_t ready = std::min(n, front.disk + kLeadDisks);
+      if (s > 0) {
+        // The first step with forces is the first to change the springs: it keeps them.
+        double* const pair_saved = speculative && s == 1 ? saved_.pair_history.data() : nullptr;
+        double* const wall_saved = speculative && s == 1 ? saved_.wall_history.data() : nullptr;
+        for (std::size_t budget = s == first ? kLeadChunks : chunks;
+             budget > 0 && front.chunk < chunks && chunk_need_[front.chunk] <= moved; --budget)
+          pair_chunk(front.chunk++, front, pair_saved);
+        ready = std::min(complete_below(front.chunk), moved);
+        if (ready <= front.disk) continue;
+        wall_contacts(ready, front, wall_saved);
+      }
+      if (speculative && s == first) save_disks(front.disk, ready);
+      const Kick kind = s == 0 ? Kick::open : last_closes && s == steps ? Kick::close : Kick::close_and_open;
+      front.vmax_sq = std::max(front.vmax_sq, kick(kind, front.disk, ready));
+      front.disk = ready;
+    }
+  }
+  // The bookkeeping of separate steps, in their order; a drift that calls for a rebuild before
+  // the sweep's last means the steps after it used a stale list: they are undone and redone.
+  if (opens && end_of_drift(fronts_[0].vmax_sq) && steps > 0) {
+    restore();
+    ++sweep_rollbacks_;
+    return sweep(0, true, false);
+  }
+  for (int s = 1; s <= steps; ++s) {
+    const StepFront& front = fronts_[static_cast<std::size_t>(s)];
+    flag_step(front);
+    ++steps_;
+    particle_steps_ += n;
+    if (last_closes && s == steps) break;
+    if (end_of_drift(front.vmax_sq) && s < steps) {
+      restore();
+      ++sweep_rollbacks_;
+      return sweep(s, opens, false);
+    }
+  }
+  return steps;
 }
 
 void Simulation::step(int count) {
   if (count <= 0) return;
   if (!forces_valid_) compute_forces();
-  const double dt = setup_.dt_s, half = 0.5 * dt, g = setup_.gravity_m_per_s2;
-  // Velocity Verlet, with each step's closing half-kick done in the same pass as the next
-  // step's opening one (both use the same forces, added one after the other as two steps
-  // would), and the forces zeroed there too: one sweep over the particle arrays per step.
-  for (int s = 0; s < count; ++s) {
-    const std::size_t n = p_.size();
-    double* __restrict x = p_.x.data();
-    double* __restrict y = p_.y.data();
-    double* __restrict vx = p_.vx.data();
-    double* __restrict vy = p_.vy.data();
-    double* __restrict w = p_.omega.data();
-    double* __restrict fx = p_.fx.data();
-    double* __restrict fy = p_.fy.data();
-    double* __restrict tq = p_.torque.data();
-    const double* __restrict im = p_.inv_mass.data();
-    const double* __restrict ii = p_.inv_inertia.data();
-    const int kicks = s == 0 ? 1 : 2;
-    double vmax_sq = 0;
-#pragma omp simd reduction(max : vmax_sq)
-    for (std::size_t i = 0; i < n; ++i) {
-      double u = vx[i], v = vy[i], o = w[i];
-      for (int k = 0; k < kicks; ++k) {
-        u += half * fx[i] * im[i];
-        v += half * (fy[i] * im[i] - g);
-        o += half * tq[i] * ii[i];
-      }
-      vx[i] = u;
-      vy[i] = v;
-      w[i] = o;
-      x[i] += dt * u;
-      y[i] += dt * v;
-      fx[i] = 0;
-      fy[i] = 0;
-      tq[i] = 0;
-      const double v_sq = u * u + v * v;
-      vmax_sq = v_sq > vmax_sq ? v_sq : vmax_sq;
-    }
-    time_ += dt;
-    drift_since_rebuild_m_ += std::sqrt(vmax_sq) * dt;
-    if (!(2.0 * drift_since_rebuild_m_ < skin_m_)) {  // also catches NaN
-      needs_rebuild_ = true;
-      adapt_skin();
-    }
-    accumulate_forces();  // a rebuild may remove disks: sizes and pointers are taken afresh
-    ++steps_;
-    particle_steps_ += p_.size();
+  // The call's first step opens with a half-kick and a drift on the forces at hand; a list
+  // marked for a rebuild (removals) is rebuilt after that drift, as every rebuild is.
+  bool opened = false;
+  for (int done = 0; done < count; opened = true) {
+    if (opened && needs_rebuild_) rebuild();  // a rebuild may remove disks: sizes and pointers are taken afresh
+    const int steps = !opened && needs_rebuild_ ? 0 : steps_for_next_sweep(count - done, !opened);
+    done += sweep(steps, !opened, done + steps == count);
   }
-  const std::size_t n = p_.size();
-  double* __restrict vx = p_.vx.data();
-  double* __restrict vy = p_.vy.data();
-  double* __restrict w = p_.omega.data();
-  const double* __restrict fx = p_.fx.data();
-  const double* __restrict fy = p_.fy.data();
-  const double* __restrict tq = p_.torque.data();
-  const double* __restrict im = p_.inv_mass.data();
-  const double* __restrict ii = p_.inv_inertia.data();
-#pragma omp simd
-  for (std::size_t i = 0; i < n; ++i) {
-    vx[i] += half * fx[i] * im[i];
-    vy[i] += half * (fy[i] * im[i] - g);
-    w[i] += half * tq[i] * ii[i];
-  }
+  forces_valid_ = true;
 }
 
 }  // namespace clogmap::engine

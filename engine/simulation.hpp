@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/contact.hpp"
+#include "engine/huge_pages.hpp"
 #include "engine/material.hpp"
 #include "engine/neighbors.hpp"
 #include "engine/pair_block.hpp"
@@ -17,10 +18,10 @@
 namespace clogmap::engine {
 
 struct Particles {
-  std::vector<double> x, y, vx, vy, omega;   // [m], [m/s], [rad/s]
-  std::vector<double> fx, fy, torque;        // [N], [N m]
-  std::vector<double> radius, mass, inv_mass, inv_inertia;
-  std::vector<std::uint32_t> id;             // insertion order, stable across removals
+  HugePageVector<double> x, y, vx, vy, omega;   // [m], [m/s], [rad/s]
+  HugePageVector<double> fx, fy, torque;        // [N], [N m]
+  HugePageVector<double> radius, mass, inv_mass, inv_inertia;
+  std::vector<std::uint32_t> id;                // insertion order, stable across removals
   std::size_t size() const { return x.size(); }
   void reserve(std::size_t n);
 };
@@ -34,6 +35,9 @@ struct SimulationSetup {
   double cell_size_m;  // broad-phase cell, ~ mean diameter + skin
   std::size_t capacity = 0;  // particles expected, to reserve every buffer up front
   double max_overlap_ratio = 0.05;  // overlap / R_eff (wall: / R) flagged as an instability
+  // Steps advanced per sweep over the particle arrays (temporal blocking, same bits at any
+  // value); 0: chosen from N, several once the arrays outgrow the caches.
+  int steps_per_sweep = 0;
 };
 
 class Simulation {
@@ -59,6 +63,8 @@ class Simulation {
   std::int64_t steps() const { return steps_; }
   std::uint64_t particle_steps() const { return particle_steps_; }
   int rebuilds() const { return rebuilds_; }
+  // Multi-step sweeps undone and redone shorter because the list had to be rebuilt inside.
+  int sweep_rollbacks() const { return sweep_rollbacks_; }
   // First instability seen (NaN or overlap > max_overlap_ratio R_eff), empty if none.
   const std::string& instability() const { return instability_; }
   bool unstable() const { return !instability_.empty(); }
@@ -80,13 +86,45 @@ class Simulation {
   void compute_forces();
 
  private:
-  void accumulate_forces();  // onto the force arrays as they are (zeroed by the caller)
+  // One step's progress through the pair list and the disks within a sweep: pair chunks done,
+  // disks whose forces are complete and that have been kicked (and drifted), wall contacts done,
+  // and what the step saw (fastest disk, worst overlaps) for its end-of-step bookkeeping.
+  struct StepFront {
+    std::size_t chunk = 0, disk = 0, wall = 0;
+    double vmax_sq = 0, worst_ratio = 0, wall_flag_ratio = 0;
+    std::size_t worst = 0, wall_flag_particle = 0;
+    bool wall_flagged = false;
+  };
+  enum class Kick { open, close_and_open, close };
+  // What a sweep that has to be undone restores.
+  struct Saved {
+    HugePageVector<double> arrays[8];  // x, y, vx, vy, omega, then the forces fx, fy, torque
+    // sized for the largest state seen, so that keeping a sweep's start allocates nothing
+    HugePageVector<double> pair_history;
+    std::vector<double> wall_history;
+    bool with_forces = false;
+    double time = 0, drift = 0, skin = 0, last_vmax_sq = 0;
+    std::int64_t steps = 0;
+    std::uint64_t particle_steps = 0;
+    std::string instability;
+    bool needs_rebuild = false;
+  };
+
   void rebuild();
   void bin_walls();
   void reorder(bool by_cell);
   void adapt_skin();
-  void pair_forces();
-  void wall_forces();
+  int steps_for_next_sweep(int remaining, bool opens) const;
+  int sweep(int steps, bool opens, bool last_closes);
+  // `saved_history`: where to keep the springs before changing them (nullptr: not kept).
+  void pair_chunk(std::size_t chunk, StepFront& front, double* saved_history);
+  void wall_contacts(std::size_t disk_end, StepFront& front, double* saved_history);
+  double kick(Kick kind, std::size_t begin, std::size_t end);
+  bool end_of_drift(double vmax_sq);
+  void flag_step(const StepFront& front);
+  void save(bool with_forces);
+  void save_disks(std::size_t begin, std::size_t end);
+  void restore();
   void flag_instability(const std::string& what, std::size_t particle, double value);
   std::string overlap_limit_text() const;
 
@@ -100,15 +138,23 @@ class Simulation {
   bool forces_valid_ = false;
   double skin_m_;
   double drift_since_rebuild_m_ = 0;  // bound on any particle's displacement since the rebuild
+  double last_vmax_sq_ = 0;           // fastest disk of the last step [m^2/s^2]
   std::int64_t steps_at_rebuild_ = 0;
   static constexpr std::int64_t kFewestStepsPerRebuild = 64;
 
   NeighborFinder finder_;
   std::vector<PairIndex> found_;
   // Pair list (sorted by i, j) with tangential springs.
-  std::vector<std::uint32_t> pair_i_, pair_j_;
-  std::vector<double> pair_history_;
-  std::unique_ptr<PairBlock> block_ = std::make_unique<PairBlock>();  // scratch of pair_forces
+  HugePageVector<std::uint32_t> pair_i_, pair_j_;
+  HugePageVector<double> pair_history_;
+  std::unique_ptr<PairBlock> block_ = std::make_unique<PairBlock>();  // scratch of pair_chunk
+  // Per chunk of PairBlock::kCapacity listed pairs: 1 + the highest disk index in it or before
+  // it. A later step of a sweep may do the chunk once the earlier step has moved those disks.
+  std::vector<std::uint32_t> chunk_need_;
+  static constexpr int kMaxStepsPerSweep = 16;
+  std::vector<StepFront> fronts_;
+  Saved saved_;
+  int sweep_rollbacks_ = 0;
   // Particle-wall contacts (sorted by particle, wall).
   std::vector<std::uint32_t> wall_i_, wall_w_;
   std::vector<PairConstants> wall_const_;
@@ -127,7 +173,7 @@ class Simulation {
   static constexpr int kSortEveryRebuilds = 20;
   std::vector<std::uint64_t> order_;  // new index -> old index
   std::vector<std::int64_t> remap_;   // old index -> new index, -1: removed
-  std::vector<double> scratch_;
+  HugePageVector<double> scratch_;
   std::vector<std::uint32_t> id_scratch_;
 
   double time_ = 0;

@@ -201,16 +201,20 @@ TEST_CASE("a pair's tangential spring is the same whichever disk is i: re-sortin
   }
 }
 
-TEST_CASE("stepping in chunks is bit-identical to stepping one step at a time") {
+TEST_CASE("stepping in chunks and several steps per sweep is bit-identical to stepping one step at a time") {
   // step(k) does each step's closing half-kick in the same pass as the next step's opening
-  // one; the arithmetic must be exactly that of k single steps, across list rebuilds, removals
-  // (which re-index the disks) and wall contacts.
+  // one, and with steps_per_sweep > 1 several steps in one pass over the arrays, undoing a
+  // sweep that a rebuild falls inside; the arithmetic must be exactly that of k single steps,
+  // across list rebuilds, removals (which re-index the disks) and wall contacts.
   RunConfig c = base_config();
   c.material.cohesion_N_per_m = 0.05;
   SimulationSetup setup = bare_setup(c);
   setup.gravity_m_per_s2 = 2e4;
   setup.walls = {{-2e-3, 0.0, 2e-3, 0.0}};
+  setup.steps_per_sweep = 1;
   Simulation single(setup), chunked(setup);
+  setup.steps_per_sweep = 8;
+  Simulation swept(setup);
   std::uint64_t state = 12345;
   auto uniform = [&] {
     state = state * 6364136223846793005ull + 1442695040888963407ull;
@@ -219,32 +223,40 @@ TEST_CASE("stepping in chunks is bit-identical to stepping one step at a time") 
   for (int k = 0; k < 80; ++k) {
     const double x = -8e-4 + 2.1e-4 * (k % 8), y = 1.1e-4 + 2.1e-4 * (k / 8);
     const double r = 1e-4 * (0.9 + 0.2 * (uniform() + 0.5)), vx = uniform(), vy = uniform(), w = 1e3 * uniform();
-    single.add_particle(x, y, r, vx, vy, w);
-    chunked.add_particle(x, y, r, vx, vy, w);
+    for (Simulation* sim : {&single, &chunked, &swept}) sim->add_particle(x, y, r, vx, vy, w);
   }
   for (int round = 0; round < 20; ++round) {
     for (int s = 0; s < 700; ++s) single.step();
     for (int s = 0; s < 100; ++s) chunked.step(7);
-    single.remove_particle(static_cast<std::size_t>(round * 3));
-    chunked.remove_particle(static_cast<std::size_t>(round * 3));
+    for (int s = 0; s < 14; ++s) swept.step(50);
+    for (Simulation* sim : {&single, &chunked, &swept}) sim->remove_particle(static_cast<std::size_t>(round * 3));
   }
-  single.step();
-  chunked.step();
-  CHECK(single.rebuilds() > 40);  // the chunks crossed rebuilds, not only the removals'
   CHECK(single.wall_contact_count() > 0);
-  CHECK(single.rebuilds() == chunked.rebuilds());
-  CHECK(single.steps() == chunked.steps());
-  const Particles& a = single.particles();
-  const Particles& b = chunked.particles();
-  REQUIRE(a.size() == b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    CHECK(a.id[i] == b.id[i]);
-    CHECK(a.x[i] == b.x[i]);
-    CHECK(a.y[i] == b.y[i]);
-    CHECK(a.vx[i] == b.vx[i]);
-    CHECK(a.vy[i] == b.vy[i]);
-    CHECK(a.omega[i] == b.omega[i]);
-    CHECK(a.fx[i] == b.fx[i]);
+  // Lifted from rest by a huge upward gravity, the fastest disk gains several % of its speed
+  // per step, faster than the sweep plan's margin: sweeps get undone and redone shorter.
+  for (Simulation* sim : {&single, &chunked, &swept}) sim->set_gravity(-1e8);
+  for (int s = 0; s < 200; ++s) single.step();
+  for (int s = 0; s < 40; ++s) chunked.step(5);
+  for (int s = 0; s < 4; ++s) swept.step(50);
+  for (Simulation* sim : {&single, &chunked, &swept}) sim->step();
+  CHECK(single.rebuilds() > 40);  // the chunks crossed rebuilds, not only the removals'
+  CHECK(swept.sweep_rollbacks() > 0);  // some sweeps were undone: the redo is checked too
+  for (const Simulation* other : {&chunked, &swept}) {
+    CHECK(single.rebuilds() == other->rebuilds());
+    CHECK(single.steps() == other->steps());
+    CHECK(single.time() == other->time());
+    const Particles& a = single.particles();
+    const Particles& b = other->particles();
+    REQUIRE(a.size() == b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      CHECK(a.id[i] == b.id[i]);
+      CHECK(a.x[i] == b.x[i]);
+      CHECK(a.y[i] == b.y[i]);
+      CHECK(a.vx[i] == b.vx[i]);
+      CHECK(a.vy[i] == b.vy[i]);
+      CHECK(a.omega[i] == b.omega[i]);
+      CHECK(a.fx[i] == b.fx[i]);
+    }
   }
 }
 
