@@ -447,10 +447,12 @@ bool Simulation::end_of_drift(double vmax_sq) {
 
 int Simulation::steps_for_next_sweep(int remaining, bool opens) const {
   // Once the arrays outgrow the caches every step streams them from memory; a sweep that does
-  // several steps streams them once. A rebuild must fall at a sweep's end: the drift bound at
+  // several steps streams them once (bench/RESULTS.md section 8: 5-18 % less time at
+  // N = 150000, most with both cores busy; at N = 15000, whose ~3 MB stay in L3, keeping the
+  // sweep's start costs more than it saves). A rebuild must fall at a sweep's end: the drift bound at
   // the fastest disk's present speed (2% margin) says how many drifts are sure to need none;
   // a sweep that is wrong is undone and redone shorter (sweep()).
-  constexpr std::size_t kSweepFromDisks = 8192;
+  constexpr std::size_t kSweepFromDisks = 32768;
   constexpr int kStepsPerSweep = 16;
   if (needs_rebuild_) return opens ? 0 : 1;  // the rebuild failed (non-finite): as the plain step, retry each step
   int steps = setup_.steps_per_sweep > 0 ? setup_.steps_per_sweep : p_.size() >= kSweepFromDisks ? kStepsPerSweep : 1;
