@@ -387,7 +387,8 @@ void Simulation::compute_forces() {
   forces_valid_ = true;
 }
 
-double Simulation::kick(Kick kind, std::size_t begin, std::size_t end) {
+template <Simulation::Kick kKind>
+double Simulation::kick(std::size_t begin, std::size_t end) {
   const double dt = setup_.dt_s, half = 0.5 * dt, g = setup_.gravity_m_per_s2;
   double* __restrict x = p_.x.data();
   double* __restrict y = p_.y.data();
@@ -402,16 +403,8 @@ double Simulation::kick(Kick kind, std::size_t begin, std::size_t end) {
   // open: a step's first half-kick, the drift, and the forces zeroed for the step's sum.
   // close: the step's second half-kick. close_and_open: one step's closing half-kick and the
   // next step's opening one in the same pass, added one after the other as two passes would.
-  const int kicks = kind == Kick::close_and_open ? 2 : 1;
-  if (kind == Kick::close) {
-#pragma omp simd
-    for (std::size_t i = begin; i < end; ++i) {
-      vx[i] += half * fx[i] * im[i];
-      vy[i] += half * (fy[i] * im[i] - g);
-      w[i] += half * tq[i] * ii[i];
-    }
-    return 0;
-  }
+  constexpr int kicks = kKind == Kick::close_and_open ? 2 : 1;
+  constexpr bool drift = kKind != Kick::close;
   double vmax_sq = 0;
 #pragma omp simd reduction(max : vmax_sq)
   for (std::size_t i = begin; i < end; ++i) {
@@ -424,15 +417,26 @@ double Simulation::kick(Kick kind, std::size_t begin, std::size_t end) {
     vx[i] = u;
     vy[i] = v;
     w[i] = o;
-    x[i] += dt * u;
-    y[i] += dt * v;
-    fx[i] = 0;
-    fy[i] = 0;
-    tq[i] = 0;
-    const double v_sq = u * u + v * v;
-    vmax_sq = v_sq > vmax_sq ? v_sq : vmax_sq;
+    if constexpr (drift) {
+      x[i] += dt * u;
+      y[i] += dt * v;
+      fx[i] = 0;
+      fy[i] = 0;
+      tq[i] = 0;
+      const double v_sq = u * u + v * v;
+      vmax_sq = v_sq > vmax_sq ? v_sq : vmax_sq;
+    }
   }
   return vmax_sq;
+}
+
+double Simulation::kick(Kick kind, std::size_t begin, std::size_t end) {
+  switch (kind) {
+    case Kick::open: return kick<Kick::open>(begin, end);
+    case Kick::close_and_open: return kick<Kick::close_and_open>(begin, end);
+    case Kick::close: return kick<Kick::close>(begin, end);
+  }
+  return 0;
 }
 
 bool Simulation::end_of_drift(double vmax_sq) {

@@ -119,7 +119,10 @@ class Simulation {
   // `saved_history`: where to keep the springs before changing them (nullptr: not kept).
   void pair_chunk(std::size_t chunk, StepFront& front, double* saved_history);
   void wall_contacts(std::size_t disk_end, StepFront& front, double* saved_history);
+  // Kicks (and drifts) disks [begin, end); returns the fastest |v|^2 after the drift (0: none).
   double kick(Kick kind, std::size_t begin, std::size_t end);
+  template <Kick kKind>
+  double kick(std::size_t begin, std::size_t end);
   bool end_of_drift(double vmax_sq);
   void flag_step(const StepFront& front);
   void save(bool with_forces);
