@@ -1,6 +1,7 @@
 #include "engine/simulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -33,7 +34,7 @@ Simulation::Simulation(SimulationSetup setup)
   id_scratch_.reserve(n);
   carry_.reserve(8 * n);
   chunk_need_.reserve(8 * n / PairBlock::kCapacity + 1);
-  fronts_.reserve(kMaxStepsPerSweep);
+  fronts_.reserve(kMaxStepsPerSweep + 1);
   for (auto& v : saved_.arrays) v.reserve(n);
   saved_.wall_history.reserve(n);
   saved_.pair_history.reserve(8 * n);
@@ -451,15 +452,14 @@ bool Simulation::end_of_drift(double vmax_sq) {
 
 int Simulation::steps_for_next_sweep(int remaining, bool opens) const {
   // Once the arrays outgrow the caches every step streams them from memory; a sweep that does
-  // several steps streams them once (bench/RESULTS.md section 8: 5-18 % less time at
+  // several steps streams them once (bench/RESULTS.md section 8: 5-20 % less time at
   // N = 150000, most with both cores busy; at N = 15000, whose ~3 MB stay in L3, keeping the
-  // sweep's start costs more than it saves). A rebuild must fall at a sweep's end: the drift bound at
-  // the fastest disk's present speed (2% margin) says how many drifts are sure to need none;
-  // a sweep that is wrong is undone and redone shorter (sweep()).
+  // sweep's start costs more than it saves). A rebuild must fall at a sweep's end: the drift
+  // bound at the fastest disk's present speed (2% margin) says how many drifts are sure to
+  // need none; a sweep that is wrong is undone and redone shorter (sweep()).
   constexpr std::size_t kSweepFromDisks = 32768;
-  constexpr int kStepsPerSweep = 16;
   if (needs_rebuild_) return opens ? 0 : 1;  // the rebuild failed (non-finite): as the plain step, retry each step
-  int steps = setup_.steps_per_sweep > 0 ? setup_.steps_per_sweep : p_.size() >= kSweepFromDisks ? kStepsPerSweep : 1;
+  int steps = setup_.steps_per_sweep > 0 ? setup_.steps_per_sweep : p_.size() >= kSweepFromDisks ? kMaxStepsPerSweep : 1;
   if (steps == 1) return opens ? 0 : 1;  // one step per pass, the opening kick a pass of its own
   steps = std::min({steps, remaining, kMaxStepsPerSweep});
   const double step_drift = 1.02 * std::sqrt(last_vmax_sq_) * setup_.dt_s;
@@ -492,17 +492,21 @@ void Simulation::save(bool with_forces) {
   saved_.needs_rebuild = needs_rebuild_;
 }
 
+std::array<HugePageVector<double>*, 8> Simulation::kept_arrays() {
+  return {&p_.x, &p_.y, &p_.vx, &p_.vy, &p_.omega, &p_.fx, &p_.fy, &p_.torque};
+}
+
 void Simulation::save_disks(std::size_t begin, std::size_t end) {
-  const HugePageVector<double>* const kept[] = {&p_.x, &p_.y, &p_.vx, &p_.vy, &p_.omega, &p_.fx, &p_.fy, &p_.torque};
-  const std::size_t count = saved_.with_forces ? std::size(kept) : 5;
+  const auto kept = kept_arrays();
+  const std::size_t count = saved_.with_forces ? kept.size() : 5;
   for (std::size_t a = 0; a < count; ++a)
     std::copy(kept[a]->begin() + begin, kept[a]->begin() + end, saved_.arrays[a].begin() + begin);
 }
 
 void Simulation::restore() {
   const std::size_t n = p_.size();
-  HugePageVector<double>* const kept[] = {&p_.x, &p_.y, &p_.vx, &p_.vy, &p_.omega, &p_.fx, &p_.fy, &p_.torque};
-  for (std::size_t a = 0; a < std::size(kept); ++a) {
+  const auto kept = kept_arrays();
+  for (std::size_t a = 0; a < kept.size(); ++a) {
     if (a < 5 || saved_.with_forces)
       std::copy(saved_.arrays[a].begin(), saved_.arrays[a].begin() + n, kept[a]->begin());
     else  // a sweep that does not open starts with the forces zeroed (every opening kick zeroes them)

@@ -3,6 +3,7 @@
 // (as LAMMPS fix nve/sphere, 2D). Knows no hopper protocol: fill and run drive it.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -127,6 +128,7 @@ class Simulation {
   void flag_step(const StepFront& front);
   void save(bool with_forces);
   void save_disks(std::size_t begin, std::size_t end);
+  std::array<HugePageVector<double>*, 8> kept_arrays();  // as Saved::arrays
   void restore();
   void flag_instability(const std::string& what, std::size_t particle, double value);
   std::string overlap_limit_text() const;
@@ -154,7 +156,7 @@ class Simulation {
   // Per chunk of PairBlock::kCapacity listed pairs: 1 + the highest disk index in it or before
   // it. A later step of a sweep may do the chunk once the earlier step has moved those disks.
   std::vector<std::uint32_t> chunk_need_;
-  static constexpr int kMaxStepsPerSweep = 16;
+  static constexpr int kMaxStepsPerSweep = 16;  // also the choice for large states
   std::vector<StepFront> fronts_;
   Saved saved_;
   int sweep_rollbacks_ = 0;
