@@ -327,6 +327,21 @@ void print_tiled(const Pile& pile, const std::vector<int>& tiles, const std::vec
                 static_cast<double>(per_burst * bursts) / std::max(1, row.rebuilds), vmax, ns, ns / first,
                 ns / c.per_particle, row.best_ns, row.best_ns / first_best);
   }
+  // Rows of one tile count differ only in steps per sweep, which must not change a bit.
+  for (std::size_t a = 0; a < rows.size(); ++a)
+    for (std::size_t b = a + 1; b < rows.size(); ++b) {
+      if (rows[a].tiles != rows[b].tiles) continue;
+      const engine::Particles& p = rows[a].sim->particles();
+      const engine::Particles& q = rows[b].sim->particles();
+      bool same = p.size() == q.size() && rows[a].sim->steps() == rows[b].sim->steps();
+      for (std::size_t i = 0; same && i < p.size(); ++i)
+        same = p.id[i] == q.id[i] && p.x[i] == q.x[i] && p.y[i] == q.y[i] && p.vx[i] == q.vx[i] &&
+               p.vy[i] == q.vy[i] && p.omega[i] == q.omega[i];
+      std::printf("%d tiles, steps/sweep %d vs %d: states after %lld steps %s (%zu disks left; sweeps undone: %d, %d)\n",
+                  rows[a].tiles, rows[a].steps_per_sweep, rows[b].steps_per_sweep,
+                  static_cast<long long>(rows[a].sim->steps()), same ? "bit-identical" : "DIFFER", p.size(),
+                  rows[a].sim->sweep_rollbacks(), rows[b].sim->sweep_rollbacks());
+    }
 }
 
 }  // namespace
