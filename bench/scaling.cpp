@@ -16,7 +16,8 @@
 // in --bursts rounds taken in turn (this machine is shared: a slow spell then hits every row).
 // --pile FILE keeps the prepared N = 1500 pile, so that two builds are timed on the same one.
 // --steps-per-sweep K1,K2,...: each tiled row once per value of the engine's steps_per_sweep
-// (0: the engine's choice; 1: one step per pass over the arrays), timed in the same rounds.
+// (0: the engine's choice; 1: one step per pass over the arrays), timed in the same rounds;
+// at the end the states of the rows of one tile count are compared bit for bit.
 //
 //   bench_scaling [--sizes 1500,15000,150000] [--tiles 1,10,100] [--settle 400000] [--relax 100000]
 //                 [--warmup 50000] [--steps 10000] [--bursts 10] [--pile FILE] [--steps-per-sweep 0]
