@@ -458,7 +458,10 @@ int Simulation::steps_for_next_sweep(int remaining, bool opens) const {
   // bound at the fastest disk's present speed (2% margin) says how many drifts are sure to
   // need none; a sweep that is wrong is undone and redone shorter (sweep()).
   constexpr std::size_t kSweepFromDisks = 32768;
-  if (needs_rebuild_) return opens ? 0 : 1;  // the rebuild failed (non-finite): as the plain step, retry each step
+  // A rebuild pending before the forces: at the call's start (removals) the opening drift goes
+  // alone and the rebuild follows it; after a failed rebuild (non-finite state) one step at a
+  // time, each retrying it, as plain steps do.
+  if (needs_rebuild_) return opens ? 0 : 1;
   int steps = setup_.steps_per_sweep > 0 ? setup_.steps_per_sweep : p_.size() >= kSweepFromDisks ? kMaxStepsPerSweep : 1;
   if (steps == 1) return opens ? 0 : 1;  // one step per pass, the opening kick a pass of its own
   steps = std::min({steps, remaining, kMaxStepsPerSweep});
@@ -594,7 +597,7 @@ void Simulation::step(int count) {
   bool opened = false;
   for (int done = 0; done < count; opened = true) {
     if (opened && needs_rebuild_) rebuild();  // a rebuild may remove disks: sizes and pointers are taken afresh
-    const int steps = !opened && needs_rebuild_ ? 0 : steps_for_next_sweep(count - done, !opened);
+    const int steps = steps_for_next_sweep(count - done, !opened);
     done += sweep(steps, !opened, done + steps == count);
   }
   forces_valid_ = true;
