@@ -102,19 +102,27 @@ void Simulation::reorder(bool by_cell) {
   const std::size_t n_old = p_.size();
   order_.clear();
   if (by_cell) {
-    double xmin = 1e300, ymin = 1e300, xmax = -1e300;
+    // Cells in rows across the shorter side of the box, rows along the longer: a disk's
+    // partners then lie within about one row of it in memory, the fewest disks any such
+    // order allows. That window is what the pair loop's gathers keep in cache, and what lies
+    // between the steps of a sweep (chunk_need_): a wide pile sorted across its width would
+    // put a whole width of disks between vertical neighbours.
+    double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
     for (std::size_t i = 0; i < n_old; ++i) {
       xmin = std::min(xmin, p_.x[i]);
       xmax = std::max(xmax, p_.x[i]);
       ymin = std::min(ymin, p_.y[i]);
+      ymax = std::max(ymax, p_.y[i]);
     }
     const double inv_cell = 1.0 / setup_.cell_size_m;
-    const auto nx = static_cast<std::uint64_t>((xmax - xmin) * inv_cell) + 1;
+    const bool rows_across_x = ymax - ymin >= xmax - xmin;
+    const auto row_cells = static_cast<std::uint64_t>((rows_across_x ? xmax - xmin : ymax - ymin) * inv_cell) + 1;
     for (std::size_t i = 0; i < n_old; ++i) {
       if (removed_[i]) continue;
       const auto cx = static_cast<std::uint64_t>((p_.x[i] - xmin) * inv_cell);
       const auto cy = static_cast<std::uint64_t>((p_.y[i] - ymin) * inv_cell);
-      order_.push_back((cy * nx + cx) << 24 | i);  // row-major cell, then old index
+      const std::uint64_t cell = rows_across_x ? cy * row_cells + cx : cx * row_cells + cy;
+      order_.push_back(cell << 24 | i);  // cell, then old index
     }
     std::sort(order_.begin(), order_.end());
     for (auto& entry : order_) entry &= (1u << 24) - 1;
@@ -451,13 +459,13 @@ bool Simulation::end_of_drift(double vmax_sq) {
 }
 
 int Simulation::steps_for_next_sweep(int remaining, bool opens) const {
-  // Once the arrays outgrow the caches every step streams them from memory; a sweep that does
-  // several steps streams them once (bench/RESULTS.md section 8: 5-20 % less time at
-  // N = 150000, most with both cores busy; at N = 15000, whose ~3 MB stay in L3, keeping the
-  // sweep's start costs more than it saves). A rebuild must fall at a sweep's end: the drift
+  // Once the arrays outgrow the inner caches every step streams them from further out; a sweep
+  // that does several steps streams them once (bench/RESULTS.md section 9: -6 % at 4500 disks,
+  // -17 % at 15000 and -13 % at 150000; at 1500 keeping the sweep's start costs 1-3 % more
+  // than it saves). A rebuild must fall at a sweep's end: the drift
   // bound at the fastest disk's present speed (2% margin) says how many drifts are sure to
   // need none; a sweep that is wrong is undone and redone shorter (sweep()).
-  constexpr std::size_t kSweepFromDisks = 32768;
+  constexpr std::size_t kSweepFromDisks = 4096;
   // A rebuild pending before the forces: at the call's start (removals) the opening drift goes
   // alone and the rebuild follows it; after a failed rebuild (non-finite state) one step at a
   // time, each retrying it, as plain steps do.

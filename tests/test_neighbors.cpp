@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <vector>
 
+#include "engine/material.hpp"
 #include "engine/neighbors.hpp"
 #include "engine/rng.hpp"
+#include "engine/simulation.hpp"
 
 using namespace clogmap::engine;
 
@@ -65,4 +67,37 @@ TEST_CASE("broad phase copes with a far outlier (grid stays O(n))") {
   std::vector<PairIndex> pairs;
   finder.find_pairs(c.x.data(), c.y.data(), c.r.data(), c.x.size(), 1e-6, 2e-4, pairs);
   CHECK(pairs == brute_force_pairs(c.x.data(), c.y.data(), c.r.data(), c.x.size(), 1e-6));
+}
+
+TEST_CASE("the re-sort puts a disk's partners within about one row across the pile's shorter side") {
+  // A 60 x 6 lattice of touching disks, entered in a scrambled order, lying and standing. The
+  // first list build sorts the disks by cell; a disk's partners must then lie within a few
+  // rows of cells across the short side of it in memory (here <= 24 places), not a row across
+  // the long side (>= 60): that window is what the pair loop keeps in cache and what lies
+  // between the steps of a sweep, and the sweeps lose their gain if it spans a wide pile.
+  constexpr int kLong = 60, kShort = 6;
+  constexpr double kRadius = 1e-4, kSpacing = 1.99e-4;  // 2 % of R_eff overlap: every neighbour touches
+  RunConfig config;
+  SimulationSetup setup{derive_material(config), 1e-8, 0.0, {}, 1e-5, 2.2e-4, kLong * kShort};
+  for (const bool wide : {true, false}) {
+    CAPTURE(wide);
+    Simulation sim(setup);
+    Rng rng(7);
+    std::vector<int> order(kLong * kShort);
+    for (int k = 0; k < kLong * kShort; ++k) order[k] = k;
+    for (std::size_t k = order.size() - 1; k > 0; --k)
+      std::swap(order[k], order[static_cast<std::size_t>(rng.uniform() * static_cast<double>(k + 1))]);
+    for (const int k : order) {
+      const int along = k % kLong, across = k / kLong;
+      sim.add_particle(kSpacing * (wide ? along : across), kSpacing * (wide ? across : along), kRadius);
+    }
+    sim.compute_forces();
+    std::size_t touching = 0, widest = 0;
+    sim.for_each_touching_pair([&](std::uint32_t i, std::uint32_t j, double) {
+      ++touching;
+      widest = std::max<std::size_t>(widest, i > j ? i - j : j - i);
+    });
+    CHECK(touching == static_cast<std::size_t>((kLong - 1) * kShort + kLong * (kShort - 1)));
+    CHECK(widest <= 4 * kShort);
+  }
 }
