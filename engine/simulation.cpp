@@ -493,14 +493,7 @@ void Simulation::save(bool with_forces) {
   if (saved_.pair_history.size() < pair_history_.size()) saved_.pair_history.resize(pair_history_.size());
   if (saved_.wall_history.size() < wall_history_.size()) saved_.wall_history.resize(wall_history_.size());
   saved_.with_forces = with_forces;
-  saved_.time = time_;
-  saved_.drift = drift_since_rebuild_m_;
-  saved_.skin = skin_m_;
-  saved_.last_vmax_sq = last_vmax_sq_;
-  saved_.steps = steps_;
-  saved_.particle_steps = particle_steps_;
-  saved_.instability = instability_;
-  saved_.needs_rebuild = needs_rebuild_;
+  saved_.counters = counters();
 }
 
 std::array<HugePageVector<double>*, 8> Simulation::kept_arrays() {
@@ -525,14 +518,7 @@ void Simulation::restore() {
   }
   std::copy(saved_.pair_history.begin(), saved_.pair_history.begin() + pair_history_.size(), pair_history_.begin());
   std::copy(saved_.wall_history.begin(), saved_.wall_history.begin() + wall_history_.size(), wall_history_.begin());
-  time_ = saved_.time;
-  drift_since_rebuild_m_ = saved_.drift;
-  skin_m_ = saved_.skin;
-  last_vmax_sq_ = saved_.last_vmax_sq;
-  steps_ = saved_.steps;
-  particle_steps_ = saved_.particle_steps;
-  instability_ = saved_.instability;
-  needs_rebuild_ = saved_.needs_rebuild;
+  counters() = saved_.counters;
 }
 
 int Simulation::sweep(int steps, bool opens, bool last_closes) {

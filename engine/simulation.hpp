@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "engine/contact.hpp"
@@ -97,6 +98,14 @@ class Simulation {
     bool wall_flagged = false;
   };
   enum class Kick { open, close_and_open, close };
+  // Everything besides the arrays that a step changes, in one list, so that undoing a sweep
+  // cannot miss one: time, drift bound, skin, fastest disk, steps, particle-steps, instability,
+  // pending rebuild.
+  using Counters = std::tuple<double, double, double, double, std::int64_t, std::uint64_t, std::string, bool>;
+  auto counters() {
+    return std::tie(time_, drift_since_rebuild_m_, skin_m_, last_vmax_sq_, steps_, particle_steps_, instability_,
+                    needs_rebuild_);
+  }
   // What a sweep that has to be undone restores.
   struct Saved {
     HugePageVector<double> arrays[8];  // x, y, vx, vy, omega, then the forces fx, fy, torque
@@ -104,11 +113,7 @@ class Simulation {
     HugePageVector<double> pair_history;
     std::vector<double> wall_history;
     bool with_forces = false;
-    double time = 0, drift = 0, skin = 0, last_vmax_sq = 0;
-    std::int64_t steps = 0;
-    std::uint64_t particle_steps = 0;
-    std::string instability;
-    bool needs_rebuild = false;
+    Counters counters;
   };
 
   void rebuild();
