@@ -461,7 +461,7 @@ bool Simulation::end_of_drift(double vmax_sq) {
 int Simulation::steps_for_next_sweep(int remaining, bool opens) const {
   // Once the arrays outgrow the inner caches every step streams them from further out; a sweep
   // that does several steps streams them once (bench/RESULTS.md section 9: -6 % at 4500 disks,
-  // -17 % at 15000 and -13 % at 150000; at 1500 keeping the sweep's start costs 1-3 % more
+  // -17 % at 15000 and -13 % at 150000; at 1500 keeping the sweep's start costs 0-4 % more
   // than it saves). A rebuild must fall at a sweep's end: the drift
   // bound at the fastest disk's present speed (2% margin) says how many drifts are sure to
   // need none; a sweep that is wrong is undone and redone shorter (sweep()).

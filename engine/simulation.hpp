@@ -98,7 +98,7 @@ class Simulation {
     bool wall_flagged = false;
   };
   enum class Kick { open, close_and_open, close };
-  // Everything besides the arrays that a step changes, in one list, so that undoing a sweep
+  // Everything besides the arrays that a sweep changes, in one list, so that undoing a sweep
   // cannot miss one: time, drift bound, skin, fastest disk, steps, particle-steps, instability,
   // pending rebuild.
   using Counters = std::tuple<double, double, double, double, std::int64_t, std::uint64_t, std::string, bool>;
