@@ -58,7 +58,7 @@ struct Options {
   std::string cache = "/tmp/clogmap_bench_cache";
   std::string keep;
   int count = 1500;
-  double fill_max_overlap = 0.25;  // max_overlap_ratio of the fill (paper sizes exceed 5% statically)
+  double fill_max_overlap = 0.3;  // max_overlap_ratio of the fill (paper sizes exceed 5% statically)
 };
 
 struct Row {
@@ -143,7 +143,8 @@ double coordination(const engine::Simulation& sim) {
 
 // fill_only with the run's own protocol. With the paper sizes a smallest disk wedged in a
 // force chain exceeds the 5% overlap flag statically, which stops a fill early (seen: 300 of
-// 1500 disks in); the bench fills with max_overlap_ratio = --fill-max-overlap (default 0.25)
+// 1500 disks in); the bench fills with max_overlap_ratio = --fill-max-overlap (default 0.3:
+// model 4's paper fill reached 0.25002 R_eff, which stopped it at 0.25)
 // and records the flag like every other. Both codes then integrate the same state.
 State fill_state(const engine::RunConfig& run_cfg, double fill_max_overlap, std::string& log) {
   const auto t0 = std::chrono::steady_clock::now();
