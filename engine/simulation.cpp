@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <tuple>
+#include <type_traits>
 
 namespace clogmap::engine {
 
@@ -493,6 +495,9 @@ void Simulation::save(bool with_forces) {
   if (saved_.pair_history.size() < pair_history_.size()) saved_.pair_history.resize(pair_history_.size());
   if (saved_.wall_history.size() < wall_history_.size()) saved_.wall_history.resize(wall_history_.size());
   saved_.with_forces = with_forces;
+  // Counters must hold exactly the types counters() ties, or a copy would convert silently.
+  static_assert(std::is_same_v<Counters, decltype(std::apply(
+                                             [](auto&... c) { return std::tuple{c...}; }, counters()))>);
   saved_.counters = counters();
 }
 
