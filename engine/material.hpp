@@ -22,6 +22,10 @@ DerivedMaterial derive_material(const RunConfig& config);
 // Damping coefficient of PairConstants for a pair of effective mass m_eff.
 double damping_coefficient(const DerivedMaterial& material, double effective_mass_kg);
 
+// The constants of a pair of disks (r_i, m_i) and (r_j, m_j): R_eff, F_c = 2 pi phi R_eff and the
+// damping coefficient at m_eff (physics.md §2).
+PairConstants pair_constants(const DerivedMaterial& material, double r_i, double r_j, double m_i, double m_j);
+
 double sphere_mass(double radius_m, double density_kg_m3);  // disks carry sphere mass
 
 // Size statistics of the configured diameter distribution.

@@ -18,13 +18,13 @@ void Particles::reserve(std::size_t n) {
 Simulation::Simulation(SimulationSetup setup)
     : setup_(std::move(setup)),
       wall_active_(setup_.walls.size(), true),
-      pair_material_(pair_block_material(setup_.material)),
       skin_m_(setup_.skin_m) {
   const std::size_t n = setup_.capacity;
   p_.reserve(n);
   removed_.reserve(n);
   // ~3 neighbours per disk in a dense 2D packing, plus the skin's: reserve generously.
   for (auto* v : {&pair_i_, &pair_j_}) v->reserve(8 * n);
+  pair_const_.reserve(8 * n);
   pair_history_.reserve(8 * n);
   found_.reserve(8 * n);
   for (auto* v : {&wall_i_, &wall_w_}) v->reserve(n);
@@ -222,6 +222,7 @@ void Simulation::rebuild() {
   finder_.find_pairs(p_.x.data(), p_.y.data(), p_.radius.data(), n, skin_m_, setup_.cell_size_m, found_);
   pair_i_.clear();
   pair_j_.clear();
+  pair_const_.clear();
   pair_history_.clear();
   std::size_t cursor = 0;
   for (const PairIndex& pair : found_) {
@@ -230,6 +231,7 @@ void Simulation::rebuild() {
     const bool carried = cursor < carry_.size() && carry_[cursor].key == key;
     pair_i_.push_back(pair.i);
     pair_j_.push_back(pair.j);
+    pair_const_.push_back(pair_constants(mat, p_.radius[pair.i], p_.radius[pair.j], p_.mass[pair.i], p_.mass[pair.j]));
     pair_history_.push_back(carried ? carry_[cursor].history_m : 0.0);
   }
   chunk_need_.clear();
@@ -280,21 +282,21 @@ void Simulation::rebuild() {
 void Simulation::pair_chunk(std::size_t chunk, StepFront& front, double* saved_history) {
   // Three passes over the chunk: find the touching pairs (branch-free compaction), gather their
   // inputs, evaluate the law in vector lanes; then scatter the forces in list order, so the
-  // sums are those of a plain loop over the pairs. The pair constants are formed in the lanes
-  // from the two disks' radii and masses rather than read from arrays filled at the rebuild:
-  // the same bits, and 24 B per listed pair less to stream each step.
+  // sums are those of a plain loop over the pairs. The pair constants come from the rebuild:
+  // formed in the lanes they cost three of the nine square roots and divisions there, and the
+  // divider is what the lanes wait on.
   const double* __restrict x = p_.x.data();
   const double* __restrict y = p_.y.data();
   const double* __restrict vx = p_.vx.data();
   const double* __restrict vy = p_.vy.data();
   const double* __restrict w = p_.omega.data();
   const double* __restrict r = p_.radius.data();
-  const double* __restrict mass = p_.mass.data();
   double* __restrict fx = p_.fx.data();
   double* __restrict fy = p_.fy.data();
   double* __restrict tq = p_.torque.data();
   const std::uint32_t* __restrict pi = pair_i_.data();
   const std::uint32_t* __restrict pj = pair_j_.data();
+  const PairConstants* __restrict constants = pair_const_.data();
   double* __restrict history = pair_history_.data();
   PairBlock& b = *block_;
   const std::size_t begin = chunk * PairBlock::kCapacity;
@@ -320,15 +322,17 @@ void Simulation::pair_chunk(std::size_t chunk, StepFront& front, double* saved_h
     const std::uint32_t k = b.pair[l], i = pi[k], j = pj[k];
     b.radius_i[l] = r[i];
     b.radius_j[l] = r[j];
+    b.effective_radius[l] = constants[k].effective_radius_m;
+    b.cohesion[l] = constants[k].cohesion_force_N;
+    b.damping[l] = constants[k].damping_coefficient;
     b.rvx[l] = vx[i] - vx[j];
     b.rvy[l] = vy[i] - vy[j];
     b.omega_i[l] = w[i];
     b.omega_j[l] = w[j];
-    b.mass_i[l] = mass[i];
-    b.mass_j[l] = mass[j];
     b.history[l] = history[k];
   }
-  evaluate_pair_block(pair_material_, setup_.dt_s, b);
+  evaluate_pair_block(setup_.material.law, setup_.dt_s, b);
+  const double limit = setup_.max_overlap_ratio;
   for (std::size_t l = 0; l < m; ++l) {
     const std::uint32_t k = b.pair[l], i = pi[k], j = pj[k];
     history[k] = b.history[l];
@@ -338,9 +342,14 @@ void Simulation::pair_chunk(std::size_t chunk, StepFront& front, double* saved_h
     fy[j] -= b.force_y[l];
     tq[i] -= b.torque_i[l];
     tq[j] -= b.torque_j[l];
-    if (b.overlap_ratio[l] > front.worst_ratio) {
-      front.worst_ratio = b.overlap_ratio[l];
-      front.worst = i;
+    // The ratio only where it may be the step's flag: a division per pair costs as much as a
+    // square root in the lanes.
+    if (b.overlap[l] > limit * b.effective_radius[l]) {
+      const double ratio = b.overlap[l] / b.effective_radius[l];
+      if (ratio > front.worst_ratio) {
+        front.worst_ratio = ratio;
+        front.worst = i;
+      }
     }
   }
 }

@@ -140,7 +140,6 @@ class Simulation {
 
   SimulationSetup setup_;
   std::vector<bool> wall_active_;
-  PairBlockMaterial pair_material_;
   Particles p_;
   std::vector<std::uint8_t> removed_;
   std::uint32_t next_id_ = 0;
@@ -154,8 +153,9 @@ class Simulation {
 
   NeighborFinder finder_;
   std::vector<PairIndex> found_;
-  // Pair list (sorted by i, j) with tangential springs.
+  // Pair list (sorted by i, j) with the pairs' constants and tangential springs.
   HugePageVector<std::uint32_t> pair_i_, pair_j_;
+  HugePageVector<PairConstants> pair_const_;
   HugePageVector<double> pair_history_;
   std::unique_ptr<PairBlock> block_ = std::make_unique<PairBlock>();  // scratch of pair_chunk
   // Per chunk of PairBlock::kCapacity listed pairs: 1 + the highest disk index in it or before

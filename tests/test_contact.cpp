@@ -7,7 +7,6 @@
 
 #include "engine/contact.hpp"
 #include "engine/material.hpp"
-#include "engine/pair_block.hpp"
 #include "engine/simulation.hpp"
 
 using namespace clogmap::engine;
@@ -119,21 +118,18 @@ SimulationSetup bare_setup(const RunConfig& c) {
 
 }  // namespace
 
-TEST_CASE("pair constants formed in the vector lanes are bit for bit those of the definitions") {
-  // The pair loop forms R_eff, F_c and the damping coefficient from the two disks each step;
-  // they must be exactly physics.md's definitions as material.cpp forms them, in both modes.
+TEST_CASE("pair constants formed at the list's rebuild are bit for bit those of the definitions") {
+  // The rebuild forms R_eff, F_c and the damping coefficient of every listed pair from its two
+  // disks; they must be exactly physics.md's definitions, in both modes.
   for (const DampingMode mode : {DampingMode::restitution, DampingMode::lammps_hertz_history}) {
     RunConfig c = base_config();
     c.material.cohesion_N_per_m = 0.037;
     c.damping.mode = mode;
     const DerivedMaterial m = derive_material(c);
-    const PairBlockMaterial lanes = pair_block_material(m);
     for (const auto& [r1, r2] : {std::pair{1e-4, 1e-4}, std::pair{5.3e-5, 1.49e-4}, std::pair{1e-3, 1e-5}}) {
       const PairConstants expected = pair_for(m, r1, r2, c.material.cohesion_N_per_m);
       const double m1 = sphere_mass(r1, m.density_kg_m3), m2 = sphere_mass(r2, m.density_kg_m3);
-      const PairConstants got = mode == DampingMode::restitution
-                                    ? pair_constants<DampingMode::restitution>(lanes, r1, r2, m1, m2)
-                                    : pair_constants<DampingMode::lammps_hertz_history>(lanes, r1, r2, m1, m2);
+      const PairConstants got = pair_constants(m, r1, r2, m1, m2);
       CHECK(got.effective_radius_m == expected.effective_radius_m);
       CHECK(got.cohesion_force_N == expected.cohesion_force_N);
       CHECK(expected.damping_coefficient > 0);
