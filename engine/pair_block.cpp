@@ -1,6 +1,9 @@
 #include "engine/pair_block.hpp"
 
+#include <bit>
 #include <cmath>
+
+#include <immintrin.h>
 
 namespace clogmap::engine {
 
@@ -56,6 +59,106 @@ void evaluate_pair_block(const ContactLaw& law, double dt_s, PairBlock& block) {
     law.cap == elastic_plus_cohesive ? evaluate_lammps_elastic(law, dt_s, block)
                                      : evaluate_lammps_total(law, dt_s, block);
   }
+}
+
+namespace detail {
+
+void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t end, PairBlock& b) {
+  std::size_t m = 0;
+  for (std::size_t k = begin; k < end; ++k) {
+    const std::uint32_t i = s.pair_i[k], j = s.pair_j[k];
+    const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+    const double dist_sq = dx * dx + dy * dy;
+    const double radius_sum = s.radius_sum[k];
+    const bool touching = dist_sq < radius_sum * radius_sum;
+    // Branch-free compaction: every pair is written at m, which moves on past the touching ones.
+    b.dx[m] = dx;
+    b.dy[m] = dy;
+    b.dist_sq[m] = dist_sq;
+    b.radius_sum[m] = radius_sum;
+    b.pair[m] = static_cast<std::uint32_t>(k);
+    s.history[k] = touching ? s.history[k] : 0.0;  // contact open: the spring is forgotten
+    m += touching;
+  }
+  b.count = m;
+  for (std::size_t l = 0; l < m; ++l) {
+    const std::uint32_t k = b.pair[l], i = s.pair_i[k], j = s.pair_j[k];
+    b.radius_i[l] = s.radius[i];
+    b.radius_j[l] = s.radius[j];
+    b.effective_radius[l] = s.constants[k].effective_radius_m;
+    b.cohesion[l] = s.constants[k].cohesion_force_N;
+    b.damping[l] = s.constants[k].damping_coefficient;
+    b.rvx[l] = s.vx[i] - s.vx[j];
+    b.rvy[l] = s.vy[i] - s.vy[j];
+    b.omega_i[l] = s.omega[i];
+    b.omega_j[l] = s.omega[j];
+    b.history[l] = s.history[k];
+  }
+}
+
+// The same operations eight pairs at a time: the disks' values by gathers, the touching pairs
+// packed by compress. Indices are taken as signed 32-bit (the gathers' form): lists and disk
+// counts stay below 2^31.
+[[gnu::target("avx512f,avx512vl")]] void fill_pair_block_avx512(const PairSources& s, std::size_t begin,
+                                                                  std::size_t end, PairBlock& b) {
+  static_assert(PairBlock::kCapacity % 8 == 0 && sizeof(PairConstants) == 3 * sizeof(double));
+  const __m512d zero = _mm512_setzero_pd();
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  std::size_t m = 0;
+  for (std::size_t k = begin; k < end; k += 8) {
+    // The last group may be partial: its missing lanes are masked off (never touching).
+    const auto valid = static_cast<__mmask8>(end - k >= 8 ? 0xff : (1u << (end - k)) - 1);
+    const __m256i i = _mm256_maskz_loadu_epi32(valid, s.pair_i + k);
+    const __m256i j = _mm256_maskz_loadu_epi32(valid, s.pair_j + k);
+    const __m512d dx = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, valid, i, s.x, 8),
+                                     _mm512_mask_i32gather_pd(zero, valid, j, s.x, 8));
+    const __m512d dy = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, valid, i, s.y, 8),
+                                     _mm512_mask_i32gather_pd(zero, valid, j, s.y, 8));
+    const __m512d dist_sq = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+    const __m512d radius_sum = _mm512_maskz_loadu_pd(valid, s.radius_sum + k);
+    const __mmask8 touching =
+        _mm512_mask_cmp_pd_mask(valid, dist_sq, _mm512_mul_pd(radius_sum, radius_sum), _CMP_LT_OQ);
+    _mm512_mask_storeu_pd(s.history + k, valid & static_cast<__mmask8>(~touching), zero);
+    // m + 8 <= kCapacity: m counts touching pairs of the earlier groups only.
+    _mm512_storeu_pd(b.dx + m, _mm512_maskz_compress_pd(touching, dx));
+    _mm512_storeu_pd(b.dy + m, _mm512_maskz_compress_pd(touching, dy));
+    _mm512_storeu_pd(b.dist_sq + m, _mm512_maskz_compress_pd(touching, dist_sq));
+    _mm512_storeu_pd(b.radius_sum + m, _mm512_maskz_compress_pd(touching, radius_sum));
+    const __m256i pair = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lanes);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.pair + m), _mm256_maskz_compress_epi32(touching, pair));
+    m += static_cast<std::size_t>(std::popcount(static_cast<unsigned>(touching)));
+  }
+  b.count = m;
+  const auto* constants = reinterpret_cast<const double*>(s.constants);
+  for (std::size_t l = 0; l < m; l += 8) {
+    const auto valid = static_cast<__mmask8>(m - l >= 8 ? 0xff : (1u << (m - l)) - 1);
+    const __m256i k = _mm256_maskz_loadu_epi32(valid, b.pair + l);
+    const __m256i i = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), valid, k, s.pair_i, 4);
+    const __m256i j = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), valid, k, s.pair_j, 4);
+    const __m256i k3 = _mm256_add_epi32(k, _mm256_add_epi32(k, k));
+#define CLOGMAP_GATHER(index, base) _mm512_mask_i32gather_pd(zero, valid, index, base, 8)
+    _mm512_storeu_pd(b.radius_i + l, CLOGMAP_GATHER(i, s.radius));
+    _mm512_storeu_pd(b.radius_j + l, CLOGMAP_GATHER(j, s.radius));
+    _mm512_storeu_pd(b.effective_radius + l, CLOGMAP_GATHER(k3, constants));
+    _mm512_storeu_pd(b.cohesion + l, CLOGMAP_GATHER(k3, constants + 1));
+    _mm512_storeu_pd(b.damping + l, CLOGMAP_GATHER(k3, constants + 2));
+    _mm512_storeu_pd(b.rvx + l, _mm512_sub_pd(CLOGMAP_GATHER(i, s.vx), CLOGMAP_GATHER(j, s.vx)));
+    _mm512_storeu_pd(b.rvy + l, _mm512_sub_pd(CLOGMAP_GATHER(i, s.vy), CLOGMAP_GATHER(j, s.vy)));
+    _mm512_storeu_pd(b.omega_i + l, CLOGMAP_GATHER(i, s.omega));
+    _mm512_storeu_pd(b.omega_j + l, CLOGMAP_GATHER(j, s.omega));
+    _mm512_storeu_pd(b.history + l, CLOGMAP_GATHER(k, s.history));
+#undef CLOGMAP_GATHER
+  }
+}
+
+bool cpu_has_avx512() { return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl"); }
+
+}  // namespace detail
+
+void fill_pair_block(const PairSources& sources, std::size_t begin, std::size_t end, PairBlock& block) {
+  static const bool avx512 = detail::cpu_has_avx512();
+  avx512 ? detail::fill_pair_block_avx512(sources, begin, end, block)
+         : detail::fill_pair_block_scalar(sources, begin, end, block);
 }
 
 }  // namespace clogmap::engine

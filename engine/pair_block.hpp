@@ -13,7 +13,7 @@
 namespace clogmap::engine {
 
 struct PairBlock {
-  static constexpr std::size_t kCapacity = 128;
+  static constexpr std::size_t kCapacity = 128;  // a multiple of 8: the AVX-512 passes store whole vectors
   std::size_t count = 0;
   // Inputs, one lane per touching pair: separation i - j, its square and the radius sum,
   // radii, the pair's constants (formed at the list's rebuild), relative velocity v_i - v_j,
@@ -26,10 +26,31 @@ struct PairBlock {
   // Outputs: force on i, torque lost by i and by j (arm x tangential force), overlap.
   alignas(64) double force_x[kCapacity], force_y[kCapacity], torque_i[kCapacity], torque_j[kCapacity];
   alignas(64) double overlap[kCapacity];
-  std::uint32_t pair[kCapacity];  // index in the pair list
+  alignas(64) std::uint32_t pair[kCapacity];  // index in the pair list
 };
+
+// Where a block's inputs come from: the disks' arrays and the pair list.
+struct PairSources {
+  const double *x, *y, *vx, *vy, *omega, *radius;
+  const std::uint32_t *pair_i, *pair_j;
+  const double* radius_sum;  // per pair, R_i + R_j
+  const PairConstants* constants;
+  double* history;  // the filter forgets the springs of open pairs
+};
+
+// Fills the block with the touching pairs among list entries [begin, end), at most kCapacity:
+// every lane's inputs, in list order; sets the history of the open ones to zero.
+void fill_pair_block(const PairSources& sources, std::size_t begin, std::size_t end, PairBlock& block);
 
 // Evaluates lanes [0, block.count): outputs written, `history` advanced.
 void evaluate_pair_block(const ContactLaw& law, double dt_s, PairBlock& block);
+
+namespace detail {
+// The two ways fill_pair_block works, for the test that they agree bit for bit: AVX-512
+// gathers and compress (used where the CPU has AVX-512 F and VL), and plain scalar code.
+void fill_pair_block_scalar(const PairSources& sources, std::size_t begin, std::size_t end, PairBlock& block);
+void fill_pair_block_avx512(const PairSources& sources, std::size_t begin, std::size_t end, PairBlock& block);
+bool cpu_has_avx512();
+}  // namespace detail
 
 }  // namespace clogmap::engine

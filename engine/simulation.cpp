@@ -24,6 +24,7 @@ Simulation::Simulation(SimulationSetup setup)
   removed_.reserve(n);
   // ~3 neighbours per disk in a dense 2D packing, plus the skin's: reserve generously.
   for (auto* v : {&pair_i_, &pair_j_}) v->reserve(8 * n);
+  pair_radius_sum_.reserve(8 * n);
   pair_const_.reserve(8 * n);
   pair_history_.reserve(8 * n);
   found_.reserve(8 * n);
@@ -222,6 +223,7 @@ void Simulation::rebuild() {
   finder_.find_pairs(p_.x.data(), p_.y.data(), p_.radius.data(), n, skin_m_, setup_.cell_size_m, found_);
   pair_i_.clear();
   pair_j_.clear();
+  pair_radius_sum_.clear();
   pair_const_.clear();
   pair_history_.clear();
   std::size_t cursor = 0;
@@ -231,6 +233,7 @@ void Simulation::rebuild() {
     const bool carried = cursor < carry_.size() && carry_[cursor].key == key;
     pair_i_.push_back(pair.i);
     pair_j_.push_back(pair.j);
+    pair_radius_sum_.push_back(p_.radius[pair.i] + p_.radius[pair.j]);
     pair_const_.push_back(pair_constants(mat, p_.radius[pair.i], p_.radius[pair.j], p_.mass[pair.i], p_.mass[pair.j]));
     pair_history_.push_back(carried ? carry_[cursor].history_m : 0.0);
   }
@@ -296,44 +299,15 @@ void Simulation::pair_chunk(std::size_t chunk, StepFront& front, double* saved_h
   double* __restrict tq = p_.torque.data();
   const std::uint32_t* __restrict pi = pair_i_.data();
   const std::uint32_t* __restrict pj = pair_j_.data();
-  const PairConstants* __restrict constants = pair_const_.data();
   double* __restrict history = pair_history_.data();
   PairBlock& b = *block_;
   const std::size_t begin = chunk * PairBlock::kCapacity;
   const std::size_t end = std::min(pair_i_.size(), begin + PairBlock::kCapacity);
   if (saved_history) std::copy(history + begin, history + end, saved_history + begin);
-  std::size_t m = 0;
-  for (std::size_t k = begin; k < end; ++k) {
-    const std::uint32_t i = pi[k], j = pj[k];
-    const double dx = x[i] - x[j], dy = y[i] - y[j];
-    const double dist_sq = dx * dx + dy * dy;
-    const double radius_sum = r[i] + r[j];
-    const bool touching = dist_sq < radius_sum * radius_sum;
-    b.dx[m] = dx;
-    b.dy[m] = dy;
-    b.dist_sq[m] = dist_sq;
-    b.radius_sum[m] = radius_sum;
-    b.pair[m] = static_cast<std::uint32_t>(k);
-    history[k] = touching ? history[k] : 0.0;  // contact open: the spring is forgotten
-    m += touching;
-  }
-  b.count = m;
-  for (std::size_t l = 0; l < m; ++l) {
-    const std::uint32_t k = b.pair[l], i = pi[k], j = pj[k];
-    b.radius_i[l] = r[i];
-    b.radius_j[l] = r[j];
-    b.effective_radius[l] = constants[k].effective_radius_m;
-    b.cohesion[l] = constants[k].cohesion_force_N;
-    b.damping[l] = constants[k].damping_coefficient;
-    b.rvx[l] = vx[i] - vx[j];
-    b.rvy[l] = vy[i] - vy[j];
-    b.omega_i[l] = w[i];
-    b.omega_j[l] = w[j];
-    b.history[l] = history[k];
-  }
+  fill_pair_block({x, y, vx, vy, w, r, pi, pj, pair_radius_sum_.data(), pair_const_.data(), history}, begin, end, b);
   evaluate_pair_block(setup_.material.law, setup_.dt_s, b);
   const double limit = setup_.max_overlap_ratio;
-  for (std::size_t l = 0; l < m; ++l) {
+  for (std::size_t l = 0; l < b.count; ++l) {
     const std::uint32_t k = b.pair[l], i = pi[k], j = pj[k];
     history[k] = b.history[l];
     fx[i] += b.force_x[l];

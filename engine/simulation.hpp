@@ -155,6 +155,7 @@ class Simulation {
   std::vector<PairIndex> found_;
   // Pair list (sorted by i, j) with the pairs' constants and tangential springs.
   HugePageVector<std::uint32_t> pair_i_, pair_j_;
+  HugePageVector<double> pair_radius_sum_;  // R_i + R_j, the filter's touching test
   HugePageVector<PairConstants> pair_const_;
   HugePageVector<double> pair_history_;
   std::unique_ptr<PairBlock> block_ = std::make_unique<PairBlock>();  // scratch of pair_chunk
