@@ -39,11 +39,23 @@ struct ContactForce {
   double tangential_N;  // along t, on i
 };
 
-// Advances the tangential spring `history_m` (s, Eq. 4) by one step of length dt_s.
-// Damping and cap are template arguments so that the hot loop has no branch on them.
+// Where the friction cap binds, LAMMPS rescales the spring so that spring + dashpot equal the
+// cap: s = numerator / stiffness. Kept apart because that division is needed only where the cap
+// binds (a cohesive pile, whose cap includes F_c, has hardly any such contact) and the pair
+// loop's lanes wait on the divider.
+struct SpringRescale {
+  bool capped;
+  double numerator_N;        // -(capped force + tangential dashpot force)
+  double stiffness_N_per_m;  // k_t
+};
+
+// Advances the tangential spring `history_m` (s, Eq. 4) by one step of length dt_s, up to the
+// cap's rescale, which `rescale` describes. Damping and cap are template arguments so that the
+// hot loop has no branch on them.
 template <DampingMode kDamping, FrictionCap kCap>
-inline ContactForce contact_force(const ContactLaw& law, const PairConstants& pair, const ContactInput& in,
-                                  double& history_m, double dt_s) noexcept {
+inline ContactForce contact_force_before_rescale(const ContactLaw& law, const PairConstants& pair,
+                                                 const ContactInput& in, double& history_m, double dt_s,
+                                                 SpringRescale& rescale) noexcept {
   const double a = std::sqrt(pair.effective_radius_m * in.overlap_m);  // contact radius
   const double eta_n = kDamping == DampingMode::restitution ? pair.damping_coefficient * std::sqrt(a)
                                                              : pair.damping_coefficient * a;
@@ -59,14 +71,22 @@ inline ContactForce contact_force(const ContactLaw& law, const PairConstants& pa
   const double cap_base =
       kCap == FrictionCap::elastic_plus_cohesive ? elastic + pair.cohesion_force_N : std::fabs(normal);
   const double limit = law.friction * cap_base;
-  // LAMMPS rule: when capped, rescale the spring so that spring + dashpot equal the cap.
   // Written as selects, not branches, so the pair loop vectorises.
   const bool capped = std::fabs(tangential) > limit;
   const double scaled = std::copysign(limit, tangential);
-  const double rescaled_history = -(scaled + eta_t * in.tangential_speed_m_per_s) / k_t;
-  history_m = capped ? rescaled_history : history_m;
+  rescale = {capped, -(scaled + eta_t * in.tangential_speed_m_per_s), k_t};
   tangential = capped ? scaled : tangential;
   return {normal, tangential};
+}
+
+// The whole law: contact_force_before_rescale with the rescale applied.
+template <DampingMode kDamping, FrictionCap kCap>
+inline ContactForce contact_force(const ContactLaw& law, const PairConstants& pair, const ContactInput& in,
+                                  double& history_m, double dt_s) noexcept {
+  SpringRescale rescale;
+  const ContactForce f = contact_force_before_rescale<kDamping, kCap>(law, pair, in, history_m, dt_s, rescale);
+  if (rescale.capped) history_m = rescale.numerator_N / rescale.stiffness_N_per_m;
+  return f;
 }
 
 // The same law with damping and cap taken from `law` at run time.

@@ -12,7 +12,8 @@ namespace {
 template <DampingMode kDamping, FrictionCap kCap>
 [[gnu::always_inline]] inline void evaluate(const ContactLaw& law, double dt_s, PairBlock& b) {
   const std::size_t count = b.count;
-#pragma omp simd
+  double capped_lanes = 0;
+#pragma omp simd reduction(+ : capped_lanes)
   for (std::size_t l = 0; l < count; ++l) {
     const double dist = std::sqrt(b.dist_sq[l]);
     const double overlap = b.radius_sum[l] - dist;
@@ -24,14 +25,24 @@ template <DampingMode kDamping, FrictionCap kCap>
                           b.rvx[l] * tx + b.rvy[l] * ty - (b.omega_i[l] * arm_i + b.omega_j[l] * arm_j)};
     const PairConstants constants{b.effective_radius[l], b.cohesion[l], b.damping[l]};
     double history = b.history[l];
-    const ContactForce f = contact_force<kDamping, kCap>(law, constants, in, history, dt_s);
+    SpringRescale rescale;
+    const ContactForce f = contact_force_before_rescale<kDamping, kCap>(law, constants, in, history, dt_s, rescale);
     b.history[l] = history;
+    // Flags as doubles: a byte array would set the loop's vector length to 64 lanes.
+    b.capped[l] = rescale.capped ? 1.0 : 0.0;
+    b.rescale_numerator[l] = rescale.numerator_N;
+    b.rescale_stiffness[l] = rescale.stiffness_N_per_m;
+    capped_lanes += b.capped[l];
     b.force_x[l] = f.normal_N * nx + f.tangential_N * tx;
     b.force_y[l] = f.normal_N * ny + f.tangential_N * ty;
     b.torque_i[l] = arm_i * f.tangential_N;
     b.torque_j[l] = arm_j * f.tangential_N;
     b.overlap[l] = overlap;
   }
+  if (capped_lanes == 0) return;
+#pragma omp simd
+  for (std::size_t l = 0; l < count; ++l)
+    b.history[l] = b.capped[l] != 0 ? b.rescale_numerator[l] / b.rescale_stiffness[l] : b.history[l];
 }
 
 // One clone per instruction set, chosen at load time: 8 lanes with AVX-512, 4 with AVX2,

@@ -26,6 +26,8 @@ struct PairBlock {
   // Outputs: force on i, torque lost by i and by j (arm x tangential force), overlap.
   alignas(64) double force_x[kCapacity], force_y[kCapacity], torque_i[kCapacity], torque_j[kCapacity];
   alignas(64) double overlap[kCapacity];
+  // The evaluation's scratch: the friction cap's spring rescale (SpringRescale), lane by lane.
+  alignas(64) double capped[kCapacity], rescale_numerator[kCapacity], rescale_stiffness[kCapacity];
   alignas(64) std::uint32_t pair[kCapacity];  // index in the pair list
 };
 
