@@ -90,8 +90,10 @@ std::string AB_SIDE(fingerprint_)(void* side) {
       std::memcpy(&bits, &d, sizeof bits);
       for (int b = 0; b < 8; ++b) h = (h ^ ((bits >> (8 * b)) & 0xff)) * 1099511628211ull;
     }
+  std::size_t touching = 0;
+  s.sim->for_each_touching_pair([&](std::uint32_t, std::uint32_t, double) { ++touching; });
   std::ostringstream o;
-  o << "disks " << p.size() << ", listed pairs " << s.sim->pair_count() << ", wall entries "
+  o << "disks " << p.size() << ", listed pairs " << s.sim->pair_count() << " (touching " << touching << "), wall entries "
     << s.sim->wall_contact_count() << ", steps " << s.sim->steps() << ", state hash " << std::hex << h
     << (s.sim->unstable() ? ", unstable: " + s.sim->instability() : "");
   return o.str();
