@@ -1,11 +1,14 @@
-// The pair loop's filter and gather: the AVX-512 path (gathers, compress) fills the block with
-// exactly the scalar path's bits, for every chunk length, and both forget the same springs.
+// The pair block: the AVX-512 filter and gather (gathers, compress) fill it with
+// exactly the scalar path's bits, for every chunk length, and both forget the same springs; the
+// law in its lanes is contact.hpp's, bit for bit, capped lanes included.
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <numbers>
 #include <vector>
 
 #include "engine/pair_block.hpp"
@@ -98,4 +101,63 @@ TEST_CASE("the AVX-512 filter and gather give the scalar path's block bit for bi
   }
   CHECK(touching_total > 1000);  // both kinds well represented
   CHECK(open_total > 1000);
+}
+
+TEST_CASE("the block's lanes give contact_force's forces and springs bit for bit, capped lanes included") {
+  // The lanes form n, t, the lever arms and the contact-point speed from the block's inputs and
+  // leave the capped springs' division to a second pass; every lane must still be exactly the
+  // scalar law of contact.hpp, in every damping mode and friction cap.
+  for (const DampingMode damping : {DampingMode::restitution, DampingMode::lammps_hertz_history})
+    for (const FrictionCap cap : {FrictionCap::elastic_plus_cohesive, FrictionCap::total_normal})
+      for (const double phi : {0.0, 0.02}) {
+        ContactLaw law{43.6e6, 50e6, 0.5, cap, damping};
+        Rng rng(11);
+        auto block = std::make_unique<PairBlock>();
+        PairBlock& b = *block;
+        b.count = 61;  // a partial last vector
+        for (std::size_t l = 0; l < b.count; ++l) {
+          b.radius_i[l] = rng.uniform(0.5e-4, 1.5e-4);
+          b.radius_j[l] = rng.uniform(0.5e-4, 1.5e-4);
+          b.radius_sum[l] = b.radius_i[l] + b.radius_j[l];
+          const double dist = b.radius_sum[l] * (1.0 - rng.uniform(1e-4, 2e-2));
+          const double angle = rng.uniform(0, 6.283);
+          b.dx[l] = dist * std::cos(angle);
+          b.dy[l] = dist * std::sin(angle);
+          b.dist_sq[l] = b.dx[l] * b.dx[l] + b.dy[l] * b.dy[l];
+          b.effective_radius[l] = b.radius_i[l] * b.radius_j[l] / b.radius_sum[l];
+          b.cohesion[l] = 2.0 * std::numbers::pi * phi * b.effective_radius[l];
+          b.damping[l] = rng.uniform(1e-4, 1e-3);
+          b.rvx[l] = rng.uniform(-0.2, 0.2);
+          b.rvy[l] = rng.uniform(-0.2, 0.2);
+          b.omega_i[l] = rng.uniform(-500, 500);
+          b.omega_j[l] = rng.uniform(-500, 500);
+          b.history[l] = rng.uniform(-3e-6, 3e-6);  // about half beyond the cap
+        }
+        const PairBlock before = b;
+        const double dt = 1e-7;
+        evaluate_pair_block(law, dt, b);
+        int capped = 0;
+        for (std::size_t l = 0; l < b.count; ++l) {
+          const double dist = std::sqrt(before.dist_sq[l]);
+          const double overlap = before.radius_sum[l] - dist;
+          const double nx = before.dx[l] * (1.0 / dist), ny = before.dy[l] * (1.0 / dist);
+          const double arm_i = before.radius_i[l] - 0.5 * overlap, arm_j = before.radius_j[l] - 0.5 * overlap;
+          const ContactInput in{overlap, before.rvx[l] * nx + before.rvy[l] * ny,
+                                before.rvx[l] * -ny + before.rvy[l] * nx -
+                                    (before.omega_i[l] * arm_i + before.omega_j[l] * arm_j)};
+          double spring = before.history[l];
+          const double uncapped = spring + in.tangential_speed_m_per_s * dt;
+          const ContactForce f = contact_force(
+              law, {before.effective_radius[l], before.cohesion[l], before.damping[l]}, in, spring, dt);
+          capped += spring != uncapped;
+          CHECK(b.history[l] == spring);
+          CHECK(b.force_x[l] == f.normal_N * nx + f.tangential_N * -ny);
+          CHECK(b.force_y[l] == f.normal_N * ny + f.tangential_N * nx);
+          CHECK(b.torque_i[l] == arm_i * f.tangential_N);
+          CHECK(b.torque_j[l] == arm_j * f.tangential_N);
+          CHECK(b.overlap[l] == overlap);
+        }
+        CHECK(capped > 5);  // both kinds of lane present
+        CHECK(capped < static_cast<int>(b.count) - 5);
+      }
 }
