@@ -5,6 +5,8 @@
 
 #include <immintrin.h>
 
+#include "engine/walls.hpp"
+
 namespace clogmap::engine {
 
 namespace {
@@ -162,9 +164,109 @@ void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t
   }
 }
 
+void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t end, PairBlock& b) {
+  std::size_t m = 0;
+  for (std::size_t k = begin; k < end; ++k) {
+    const std::uint32_t i = s.disk[k];
+    const WallOffset offset = wall_offset(s.ax[k], s.ay[k], s.ex[k], s.ey[k], s.length_sq[k], (s.owns[k] & 1u) != 0,
+                                          (s.owns[k] & 2u) != 0, s.x[i], s.y[i]);
+    const double dx = offset.dx_m, dy = offset.dy_m;
+    const double dist_sq = dx * dx + dy * dy;
+    const double r = s.radius[i];
+    const bool touching = offset.valid && std::sqrt(dist_sq) < r;  // as the lanes' overlap > 0
+    b.dx[m] = dx;
+    b.dy[m] = dy;
+    b.dist_sq[m] = dist_sq;
+    b.radius_sum[m] = r;
+    b.pair[m] = static_cast<std::uint32_t>(k);
+    s.history[k] = touching ? s.history[k] : 0.0;
+    m += touching;
+  }
+  b.count = m;
+  for (std::size_t l = 0; l < m; ++l) {
+    const std::uint32_t k = b.pair[l], i = s.disk[k];
+    b.radius_i[l] = b.radius_sum[l];
+    b.radius_j[l] = 0.0;
+    b.effective_radius[l] = s.constants[k].effective_radius_m;
+    b.cohesion[l] = s.constants[k].cohesion_force_N;
+    b.damping[l] = s.constants[k].damping_coefficient;
+    b.rvx[l] = s.vx[i];
+    b.rvy[l] = s.vy[i];
+    b.omega_i[l] = s.omega[i];
+    b.omega_j[l] = 0.0;
+    b.history[l] = s.history[k];
+  }
+}
+
+// wall_offset's operations eight entries at a time.
+[[gnu::target("avx512f,avx512vl")]] void fill_wall_block_avx512(const WallSources& s, std::size_t begin,
+                                                                  std::size_t end, PairBlock& b) {
+  const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  std::size_t m = 0;
+  for (std::size_t k = begin; k < end; k += 8) {
+    const auto valid = static_cast<__mmask8>(end - k >= 8 ? 0xff : (1u << (end - k)) - 1);
+    const __m256i i = _mm256_maskz_loadu_epi32(valid, s.disk + k);
+    const __m512d px = _mm512_mask_i32gather_pd(zero, valid, i, s.x, 8);
+    const __m512d py = _mm512_mask_i32gather_pd(zero, valid, i, s.y, 8);
+    const __m512d r = _mm512_mask_i32gather_pd(zero, valid, i, s.radius, 8);
+    const __m512d ax = _mm512_maskz_loadu_pd(valid, s.ax + k), ay = _mm512_maskz_loadu_pd(valid, s.ay + k);
+    const __m512d ex = _mm512_maskz_loadu_pd(valid, s.ex + k), ey = _mm512_maskz_loadu_pd(valid, s.ey + k);
+    const __m512d length_sq = _mm512_mask_loadu_pd(one, valid, s.length_sq + k);
+    const __m512d t_line = _mm512_div_pd(
+        _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(px, ax), ex), _mm512_mul_pd(_mm512_sub_pd(py, ay), ey)), length_sq);
+    const __mmask8 before = _mm512_cmp_pd_mask(t_line, zero, _CMP_LE_OQ);
+    const __mmask8 after = static_cast<__mmask8>(_mm512_cmp_pd_mask(t_line, one, _CMP_GE_OQ) & ~before);
+    const __m512d t = _mm512_mask_mov_pd(_mm512_mask_mov_pd(t_line, before, zero), after, one);
+    const __m256i owns = _mm256_maskz_loadu_epi32(valid, s.owns + k);
+    const __mmask8 owns_a = _mm256_test_epi32_mask(owns, _mm256_set1_epi32(1));
+    const __mmask8 owns_b = _mm256_test_epi32_mask(owns, _mm256_set1_epi32(2));
+    const auto inside = static_cast<__mmask8>(~(before | after));
+    const auto counted = static_cast<__mmask8>(valid & ((before & owns_a) | (after & owns_b) | inside));
+    const __m512d dx = _mm512_sub_pd(px, _mm512_add_pd(ax, _mm512_mul_pd(t, ex)));
+    const __m512d dy = _mm512_sub_pd(py, _mm512_add_pd(ay, _mm512_mul_pd(t, ey)));
+    const __m512d dist_sq = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+    const __mmask8 touching = _mm512_mask_cmp_pd_mask(counted, _mm512_maskz_sqrt_pd(counted, dist_sq), r, _CMP_LT_OQ);
+    _mm512_mask_storeu_pd(s.history + k, valid & static_cast<__mmask8>(~touching), zero);
+    _mm512_storeu_pd(b.dx + m, _mm512_maskz_compress_pd(touching, dx));
+    _mm512_storeu_pd(b.dy + m, _mm512_maskz_compress_pd(touching, dy));
+    _mm512_storeu_pd(b.dist_sq + m, _mm512_maskz_compress_pd(touching, dist_sq));
+    _mm512_storeu_pd(b.radius_sum + m, _mm512_maskz_compress_pd(touching, r));
+    const __m256i entry = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lanes);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.pair + m), _mm256_maskz_compress_epi32(touching, entry));
+    m += static_cast<std::size_t>(std::popcount(static_cast<unsigned>(touching)));
+  }
+  b.count = m;
+  const auto* constants = reinterpret_cast<const double*>(s.constants);
+  for (std::size_t l = 0; l < m; l += 8) {
+    const auto valid = static_cast<__mmask8>(m - l >= 8 ? 0xff : (1u << (m - l)) - 1);
+    const __m256i k = _mm256_maskz_loadu_epi32(valid, b.pair + l);
+    const __m256i i = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), valid, k, s.disk, 4);
+    const __m256i k3 = _mm256_add_epi32(k, _mm256_add_epi32(k, k));
+#define CLOGMAP_GATHER(index, base) _mm512_mask_i32gather_pd(zero, valid, index, base, 8)
+    _mm512_storeu_pd(b.radius_i + l, _mm512_loadu_pd(b.radius_sum + l));
+    _mm512_storeu_pd(b.radius_j + l, zero);
+    _mm512_storeu_pd(b.effective_radius + l, CLOGMAP_GATHER(k3, constants));
+    _mm512_storeu_pd(b.cohesion + l, CLOGMAP_GATHER(k3, constants + 1));
+    _mm512_storeu_pd(b.damping + l, CLOGMAP_GATHER(k3, constants + 2));
+    _mm512_storeu_pd(b.rvx + l, CLOGMAP_GATHER(i, s.vx));
+    _mm512_storeu_pd(b.rvy + l, CLOGMAP_GATHER(i, s.vy));
+    _mm512_storeu_pd(b.omega_i + l, CLOGMAP_GATHER(i, s.omega));
+    _mm512_storeu_pd(b.omega_j + l, zero);
+    _mm512_storeu_pd(b.history + l, CLOGMAP_GATHER(k, s.history));
+#undef CLOGMAP_GATHER
+  }
+}
+
 bool cpu_has_avx512() { return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl"); }
 
 }  // namespace detail
+
+void fill_wall_block(const WallSources& sources, std::size_t begin, std::size_t end, PairBlock& block) {
+  static const bool avx512 = detail::cpu_has_avx512();
+  avx512 ? detail::fill_wall_block_avx512(sources, begin, end, block)
+         : detail::fill_wall_block_scalar(sources, begin, end, block);
+}
 
 void fill_pair_block(const PairSources& sources, std::size_t begin, std::size_t end, PairBlock& block) {
   static const bool avx512 = detail::cpu_has_avx512();

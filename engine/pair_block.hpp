@@ -44,6 +44,22 @@ struct PairSources {
 // every lane's inputs, in list order; sets the history of the open ones to zero.
 void fill_pair_block(const PairSources& sources, std::size_t begin, std::size_t end, PairBlock& block);
 
+// Where a block of wall contacts comes from: the disks' arrays and the wall list, whose entries
+// carry their segment (a, b - a, |b - a|^2, and which end vertices it owns: bit 0 a, bit 1 b).
+// A wall contact fills a lane as a pair with a disk of zero radius, mass and speed at the
+// segment's closest point, with the entry's constants (R_eff = R_i, F_c, damping of m_i).
+struct WallSources {
+  const double *x, *y, *vx, *vy, *omega, *radius;
+  const std::uint32_t* disk;
+  const double *ax, *ay, *ex, *ey, *length_sq;
+  const std::uint32_t* owns;
+  const PairConstants* constants;
+  double* history;
+};
+
+// As fill_pair_block, for wall entries [begin, end).
+void fill_wall_block(const WallSources& sources, std::size_t begin, std::size_t end, PairBlock& block);
+
 // Evaluates lanes [0, block.count): outputs written, `history` advanced.
 void evaluate_pair_block(const ContactLaw& law, double dt_s, PairBlock& block);
 
@@ -52,6 +68,8 @@ namespace detail {
 // gathers and compress (used where the CPU has AVX-512 F and VL), and plain scalar code.
 void fill_pair_block_scalar(const PairSources& sources, std::size_t begin, std::size_t end, PairBlock& block);
 void fill_pair_block_avx512(const PairSources& sources, std::size_t begin, std::size_t end, PairBlock& block);
+void fill_wall_block_scalar(const WallSources& sources, std::size_t begin, std::size_t end, PairBlock& block);
+void fill_wall_block_avx512(const WallSources& sources, std::size_t begin, std::size_t end, PairBlock& block);
 bool cpu_has_avx512();
 }  // namespace detail
 

@@ -31,6 +31,8 @@ Simulation::Simulation(SimulationSetup setup)
   for (auto* v : {&wall_i_, &wall_w_}) v->reserve(n);
   wall_const_.reserve(n);
   wall_history_.reserve(n);
+  for (auto* v : {&wall_ax_, &wall_ay_, &wall_ex_, &wall_ey_, &wall_length_sq_}) v->reserve(n);
+  wall_owns_.reserve(n);
   remap_.reserve(n);
   order_.reserve(n);
   scratch_.reserve(n);
@@ -257,6 +259,8 @@ void Simulation::rebuild() {
   wall_w_.clear();
   wall_const_.clear();
   wall_history_.clear();
+  for (auto* v : {&wall_ax_, &wall_ay_, &wall_ex_, &wall_ey_, &wall_length_sq_}) v->clear();
+  wall_owns_.clear();
   cursor = 0;
   bin_walls();
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -275,6 +279,14 @@ void Simulation::rebuild() {
       wall_w_.push_back(w);
       wall_const_.push_back({r, 2.0 * std::numbers::pi * mat.wall_cohesion_N_per_m * r, damping_coefficient(mat, p_.mass[i])});
       wall_history_.push_back(carried ? carry_[cursor].history_m : 0.0);
+      const Segment& segment = setup_.walls[w];
+      const double ex = segment.bx - segment.ax, ey = segment.by - segment.ay;
+      wall_ax_.push_back(segment.ax);
+      wall_ay_.push_back(segment.ay);
+      wall_ex_.push_back(ex);
+      wall_ey_.push_back(ey);
+      wall_length_sq_.push_back(ex * ex + ey * ey);  // as wall_offset forms them
+      wall_owns_.push_back((segment.owns_a ? 1u : 0u) | (segment.owns_b ? 2u : 0u));
     }
   }
   drift_since_rebuild_m_ = 0;
@@ -329,34 +341,34 @@ void Simulation::pair_chunk(std::size_t chunk, StepFront& front, double* saved_h
 }
 
 void Simulation::wall_contacts(std::size_t disk_end, StepFront& front, double* saved_history) {
-  const ContactLaw law = setup_.material.law;
-  const double dt = setup_.dt_s;
-  std::size_t k = front.wall;
-  for (; k < wall_i_.size() && wall_i_[k] < disk_end; ++k) {
-    const std::uint32_t i = wall_i_[k];
-    if (saved_history) saved_history[k] = wall_history_[k];
-    const WallProximity prox = wall_proximity(setup_.walls[wall_w_[k]], p_.x[i], p_.y[i]);
-    const double ri = p_.radius[i];
-    if (!prox.valid || prox.distance_m >= ri) {
-      wall_history_[k] = 0.0;
-      continue;
-    }
-    const double overlap = ri - prox.distance_m;
-    const double tx = -prox.ny, ty = prox.nx;
-    const double arm = ri - 0.5 * overlap;
-    const ContactInput in{overlap, p_.vx[i] * prox.nx + p_.vy[i] * prox.ny,
-                          p_.vx[i] * tx + p_.vy[i] * ty - p_.omega[i] * arm};
-    const ContactForce f = contact_force(law, wall_const_[k], in, wall_history_[k], dt);
-    p_.fx[i] += f.normal_N * prox.nx + f.tangential_N * tx;
-    p_.fy[i] += f.normal_N * prox.ny + f.tangential_N * ty;
-    p_.torque[i] -= arm * f.tangential_N;
-    if (overlap > setup_.max_overlap_ratio * ri && !front.wall_flagged) {
-      front.wall_flagged = true;
-      front.wall_flag_particle = i;
-      front.wall_flag_ratio = overlap / ri;
+  // The pair loop's scheme (fill_wall_block): a wall contact is a pair with a disk of zero
+  // radius, mass and speed at the closest point; the forces are added in list order, so the
+  // bits are those of a scalar loop over the entries with contact_force.
+  std::size_t end = front.wall;
+  while (end < wall_i_.size() && wall_i_[end] < disk_end) ++end;
+  if (saved_history) std::copy(wall_history_.begin() + front.wall, wall_history_.begin() + end, saved_history + front.wall);
+  const WallSources sources{p_.x.data(),      p_.y.data(),       p_.vx.data(),     p_.vy.data(),
+                            p_.omega.data(),  p_.radius.data(),  wall_i_.data(),   wall_ax_.data(),
+                            wall_ay_.data(),  wall_ex_.data(),   wall_ey_.data(),  wall_length_sq_.data(),
+                            wall_owns_.data(), wall_const_.data(), wall_history_.data()};
+  PairBlock& b = *block_;
+  for (std::size_t begin = front.wall; begin < end; begin += PairBlock::kCapacity) {
+    fill_wall_block(sources, begin, std::min(end, begin + PairBlock::kCapacity), b);
+    evaluate_pair_block(setup_.material.law, setup_.dt_s, b);
+    for (std::size_t l = 0; l < b.count; ++l) {
+      const std::uint32_t entry = b.pair[l], i = wall_i_[entry];
+      wall_history_[entry] = b.history[l];
+      p_.fx[i] += b.force_x[l];
+      p_.fy[i] += b.force_y[l];
+      p_.torque[i] -= b.torque_i[l];
+      if (b.overlap[l] > setup_.max_overlap_ratio * b.radius_i[l] && !front.wall_flagged) {
+        front.wall_flagged = true;
+        front.wall_flag_particle = i;
+        front.wall_flag_ratio = b.overlap[l] / b.radius_i[l];
+      }
     }
   }
-  front.wall = k;
+  front.wall = end;
 }
 
 void Simulation::flag_step(const StepFront& front) {

@@ -170,6 +170,9 @@ class Simulation {
   std::vector<std::uint32_t> wall_i_, wall_w_;
   std::vector<PairConstants> wall_const_;
   std::vector<double> wall_history_;
+  // Each entry's segment (WallSources): a, b - a, |b - a|^2, owned end vertices (bit 0 a, bit 1 b).
+  std::vector<double> wall_ax_, wall_ay_, wall_ex_, wall_ey_, wall_length_sq_;
+  std::vector<std::uint32_t> wall_owns_;
   // Active walls binned by x (bin_walls), rebuilt with the lists.
   std::vector<std::uint32_t> wall_bin_start_, wall_bin_items_, wall_bin_fill_;
   double wall_bins_x0_m_ = 0, wall_bins_inv_width_ = 0;

@@ -13,6 +13,7 @@
 
 #include "engine/pair_block.hpp"
 #include "engine/rng.hpp"
+#include "engine/walls.hpp"
 
 using namespace clogmap::engine;
 
@@ -160,4 +161,80 @@ TEST_CASE("the block's lanes give contact_force's forces and springs bit for bit
         CHECK(capped > 5);  // both kinds of lane present
         CHECK(capped < static_cast<int>(b.count) - 5);
       }
+}
+
+TEST_CASE("the AVX-512 wall fill gives the scalar one's block bit for bit; its lanes are wall_proximity's contacts") {
+  if (!detail::cpu_has_avx512()) {
+    MESSAGE("this CPU has no AVX-512 F + VL: only the scalar path runs here");
+    return;
+  }
+  // A zigzag of segments whose end vertices are owned in every combination, and disks scattered
+  // about it, each listed with the three nearest segments: contacts along segments, at owned
+  // and unowned vertices, and misses.
+  Rng rng(5);
+  std::vector<Segment> walls;
+  for (int w = 0; w < 20; ++w)
+    walls.push_back({1e-3 * w, w % 2 ? 5e-4 : 0.0, 1e-3 * (w + 1), w % 2 ? 0.0 : 5e-4, w % 3 != 0, w % 2 == 0});
+  std::vector<double> x, y, vx, vy, omega, radius;
+  std::vector<std::uint32_t> disk, owns;
+  std::vector<double> ax, ay, ex, ey, length_sq, history;
+  std::vector<PairConstants> constants;
+  std::vector<std::size_t> wall_of;
+  for (std::uint32_t d = 0; d < 300; ++d) {
+    x.push_back(rng.uniform(0, 0.02));
+    const int w = std::min(19, static_cast<int>(x.back() / 1e-3));
+    const double along = x.back() / 1e-3 - w;
+    y.push_back((w % 2 ? 5e-4 * (1 - along) : 5e-4 * along) + rng.uniform(-1.5e-4, 1.5e-4));
+    vx.push_back(rng.uniform(-0.1, 0.1));
+    vy.push_back(rng.uniform(-0.1, 0.1));
+    omega.push_back(rng.uniform(-100, 100));
+    radius.push_back(rng.uniform(0.5e-4, 1.2e-4));
+    for (const int near : {std::max(0, w - 1), w, std::min(19, w + 1)}) {
+      const Segment& s = walls[static_cast<std::size_t>(near)];
+      disk.push_back(d);
+      wall_of.push_back(static_cast<std::size_t>(near));
+      ax.push_back(s.ax);
+      ay.push_back(s.ay);
+      ex.push_back(s.bx - s.ax);
+      ey.push_back(s.by - s.ay);
+      length_sq.push_back(ex.back() * ex.back() + ey.back() * ey.back());
+      owns.push_back((s.owns_a ? 1u : 0u) | (s.owns_b ? 2u : 0u));
+      constants.push_back({radius.back(), rng.uniform(0, 1e-6), rng.uniform(1e-3, 2e-3)});
+      history.push_back(rng.uniform(-1e-6, 1e-6));
+    }
+  }
+  std::size_t touching_total = 0, open_total = 0;
+  for (std::size_t length = 1; length <= PairBlock::kCapacity; ++length) {
+    const std::size_t begin = (length * 29) % (disk.size() - PairBlock::kCapacity);
+    std::vector<double> history_a = history, history_b = history;
+    const auto sources = [&](std::vector<double>& h) {
+      return WallSources{x.data(),  y.data(),  vx.data(), vy.data(),        omega.data(), radius.data(),
+                         disk.data(), ax.data(), ay.data(), ex.data(),      ey.data(),    length_sq.data(),
+                         owns.data(), constants.data(), h.data()};
+    };
+    auto block_a = std::make_unique<PairBlock>(), block_b = std::make_unique<PairBlock>();
+    detail::fill_wall_block_scalar(sources(history_a), begin, begin + length, *block_a);
+    detail::fill_wall_block_avx512(sources(history_b), begin, begin + length, *block_b);
+    REQUIRE(block_a->count == block_b->count);
+    const std::size_t m = block_a->count;
+    touching_total += m;
+    open_total += length - m;
+    CHECK(same_bits(block_a->pair, block_b->pair, m));
+    for (const auto member : {&PairBlock::dx, &PairBlock::dy, &PairBlock::dist_sq, &PairBlock::radius_sum,
+                              &PairBlock::radius_i, &PairBlock::radius_j, &PairBlock::effective_radius,
+                              &PairBlock::cohesion, &PairBlock::damping, &PairBlock::rvx, &PairBlock::rvy,
+                              &PairBlock::omega_i, &PairBlock::omega_j, &PairBlock::history})
+      CHECK(same_bits((*block_a).*member, (*block_b).*member, m));
+    CHECK(same_bits(history_a.data(), history_b.data(), history.size()));
+    std::vector<std::uint32_t> touching;
+    for (std::size_t k = begin; k < begin + length; ++k) {
+      const WallProximity prox = wall_proximity(walls[wall_of[k]], x[disk[k]], y[disk[k]]);
+      const bool touches = prox.valid && prox.distance_m < radius[disk[k]];
+      if (touches) touching.push_back(static_cast<std::uint32_t>(k));
+      CHECK(history_a[k] == (touches ? history[k] : 0.0));
+    }
+    CHECK(std::vector<std::uint32_t>(block_a->pair, block_a->pair + m) == touching);
+  }
+  CHECK(touching_total > 1000);
+  CHECK(open_total > 1000);
 }
