@@ -60,6 +60,17 @@ bool same_bits(const T* a, const T* b, std::size_t n) {
   return std::memcmp(a, b, n * sizeof(T)) == 0;
 }
 
+// The filled lanes [0, count) of two blocks: every input, bit for bit.
+void check_same_lanes(const PairBlock& a, const PairBlock& b) {
+  REQUIRE(a.count == b.count);
+  CHECK(same_bits(a.pair, b.pair, a.count));
+  for (const auto member : {&PairBlock::dx, &PairBlock::dy, &PairBlock::dist_sq, &PairBlock::radius_sum,
+                            &PairBlock::radius_i, &PairBlock::radius_j, &PairBlock::effective_radius,
+                            &PairBlock::cohesion, &PairBlock::damping, &PairBlock::rvx, &PairBlock::rvy,
+                            &PairBlock::omega_i, &PairBlock::omega_j, &PairBlock::history})
+    CHECK(same_bits(a.*member, b.*member, a.count));
+}
+
 }  // namespace
 
 TEST_CASE("the AVX-512 filter and gather give the scalar path's block bit for bit, at every chunk length") {
@@ -82,12 +93,7 @@ TEST_CASE("the AVX-512 filter and gather give the scalar path's block bit for bi
     const std::size_t m = block_a->count;
     touching_total += m;
     open_total += length - m;
-    CHECK(same_bits(block_a->pair, block_b->pair, m));
-    for (const auto member : {&PairBlock::dx, &PairBlock::dy, &PairBlock::dist_sq, &PairBlock::radius_sum,
-                              &PairBlock::radius_i, &PairBlock::radius_j, &PairBlock::effective_radius,
-                              &PairBlock::cohesion, &PairBlock::damping, &PairBlock::rvx, &PairBlock::rvy,
-                              &PairBlock::omega_i, &PairBlock::omega_j, &PairBlock::history})
-      CHECK(same_bits((*block_a).*member, (*block_b).*member, m));
+    check_same_lanes(*block_a, *block_b);
     CHECK(same_bits(a.history.data(), b.history.data(), a.history.size()));  // open springs forgotten alike
     // The lanes are the touching pairs, in list order; the open ones' springs are zero.
     std::vector<std::uint32_t> touching;
@@ -219,12 +225,7 @@ TEST_CASE("the AVX-512 wall fill gives the scalar one's block bit for bit; its l
     const std::size_t m = block_a->count;
     touching_total += m;
     open_total += length - m;
-    CHECK(same_bits(block_a->pair, block_b->pair, m));
-    for (const auto member : {&PairBlock::dx, &PairBlock::dy, &PairBlock::dist_sq, &PairBlock::radius_sum,
-                              &PairBlock::radius_i, &PairBlock::radius_j, &PairBlock::effective_radius,
-                              &PairBlock::cohesion, &PairBlock::damping, &PairBlock::rvx, &PairBlock::rvy,
-                              &PairBlock::omega_i, &PairBlock::omega_j, &PairBlock::history})
-      CHECK(same_bits((*block_a).*member, (*block_b).*member, m));
+    check_same_lanes(*block_a, *block_b);
     CHECK(same_bits(history_a.data(), history_b.data(), history.size()));
     std::vector<std::uint32_t> touching;
     for (std::size_t k = begin; k < begin + length; ++k) {
