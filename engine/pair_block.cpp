@@ -76,24 +76,25 @@ void evaluate_pair_block(const ContactLaw& law, double dt_s, PairBlock& block) {
 
 namespace {
 
-// The filters' shared steps. Scalar: lane m takes list entry k's separation; it stays (m moves
-// on) only if touching, and an open entry's spring is forgotten.
-inline void append_lane(PairBlock& b, std::size_t& m, bool touching, std::size_t k, double dx, double dy,
-                        double dist_sq, double radius_sum, double* history) {
+// The filters' shared steps. Scalar: lane m takes list entry k (disks i, j) with its
+// constants and spring; it stays (m moves on) only if touching, and an open entry's spring is
+// forgotten.
+inline void append_lane(PairBlock& b, std::size_t& m, bool touching, std::size_t k, std::uint32_t i, std::uint32_t j,
+                        double dx, double dy, double dist_sq, double radius_sum, ConstantsView constants,
+                        double* history) {
   b.dx[m] = dx;
   b.dy[m] = dy;
   b.dist_sq[m] = dist_sq;
   b.radius_sum[m] = radius_sum;
+  b.effective_radius[m] = constants.effective_radius[k];
+  b.cohesion[m] = constants.cohesion[k];
+  b.damping[m] = constants.damping[k];
+  b.history[m] = history[k];
   b.pair[m] = static_cast<std::uint32_t>(k);
+  b.disk_i[m] = i;
+  b.disk_j[m] = j;
   history[k] = touching ? history[k] : 0.0;
   m += touching;
-}
-
-inline void copy_entry(PairBlock& b, std::size_t l, const PairConstants& constants, double history) {
-  b.effective_radius[l] = constants.effective_radius_m;
-  b.cohesion[l] = constants.cohesion_force_N;
-  b.damping[l] = constants.damping_coefficient;
-  b.history[l] = history;
 }
 
 // AVX-512: the first `count` of 8 lanes.
@@ -101,32 +102,33 @@ inline void copy_entry(PairBlock& b, std::size_t l, const PairConstants& constan
   return static_cast<__mmask8>(count >= 8 ? 0xff : (1u << count) - 1);
 }
 
-// Eight entries from k on: the touching ones packed at lane m (m + 8 <= kCapacity, since m counts
-// touching entries of the earlier groups only), the open valid ones' springs forgotten.
-[[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline void append_lanes(
-    PairBlock& b, std::size_t& m, __mmask8 valid, __mmask8 touching, std::size_t k, __m512d dx, __m512d dy,
-    __m512d dist_sq, __m512d radius_sum, double* history) {
-  _mm512_mask_storeu_pd(history + k, valid & static_cast<__mmask8>(~touching), _mm512_setzero_pd());
-  _mm512_storeu_pd(b.dx + m, _mm512_maskz_compress_pd(touching, dx));
-  _mm512_storeu_pd(b.dy + m, _mm512_maskz_compress_pd(touching, dy));
-  _mm512_storeu_pd(b.dist_sq + m, _mm512_maskz_compress_pd(touching, dist_sq));
-  _mm512_storeu_pd(b.radius_sum + m, _mm512_maskz_compress_pd(touching, radius_sum));
-  const __m256i entry = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.pair + m), _mm256_maskz_compress_epi32(touching, entry));
-  m += static_cast<std::size_t>(std::popcount(static_cast<unsigned>(touching)));
+// The touching lanes of `v` stored packed from `to`.
+[[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline void pack(double* to, __mmask8 touching, __m512d v) {
+  _mm512_storeu_pd(to, _mm512_maskz_compress_pd(touching, v));
 }
 
-// Lanes l..l+7 of entries k: their constants (PairConstants, 3 doubles each) and springs.
-[[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline void gather_entries(
-    PairBlock& b, std::size_t l, __mmask8 valid, __m256i k, const PairConstants* constants, const double* history) {
-  static_assert(sizeof(PairConstants) == 3 * sizeof(double));
-  const auto* c = reinterpret_cast<const double*>(constants);
-  const __m256i k3 = _mm256_add_epi32(k, _mm256_add_epi32(k, k));
-  const __m512d zero = _mm512_setzero_pd();
-  _mm512_storeu_pd(b.effective_radius + l, _mm512_mask_i32gather_pd(zero, valid, k3, c, 8));
-  _mm512_storeu_pd(b.cohesion + l, _mm512_mask_i32gather_pd(zero, valid, k3, c + 1, 8));
-  _mm512_storeu_pd(b.damping + l, _mm512_mask_i32gather_pd(zero, valid, k3, c + 2, 8));
-  _mm512_storeu_pd(b.history + l, _mm512_mask_i32gather_pd(zero, valid, k, history, 8));
+// Eight entries from k on (disks i, j): the touching ones packed at lane m (m + 8 <= kCapacity,
+// since m counts touching entries of the earlier groups only), with their constants and springs
+// loaded as they lie; the open valid ones' springs forgotten. A touching pair's constants are
+// packed rather than gathered: a quarter to a half of the entries are open, and a gather costs
+// several times a compress.
+[[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline void append_lanes(
+    PairBlock& b, std::size_t& m, __mmask8 valid, __mmask8 touching, std::size_t k, __m256i i, __m256i j,
+    __m512d dx, __m512d dy, __m512d dist_sq, __m512d radius_sum, ConstantsView constants, double* history) {
+  pack(b.dx + m, touching, dx);
+  pack(b.dy + m, touching, dy);
+  pack(b.dist_sq + m, touching, dist_sq);
+  pack(b.radius_sum + m, touching, radius_sum);
+  pack(b.effective_radius + m, touching, _mm512_maskz_loadu_pd(touching, constants.effective_radius + k));
+  pack(b.cohesion + m, touching, _mm512_maskz_loadu_pd(touching, constants.cohesion + k));
+  pack(b.damping + m, touching, _mm512_maskz_loadu_pd(touching, constants.damping + k));
+  pack(b.history + m, touching, _mm512_maskz_loadu_pd(touching, history + k));
+  _mm512_mask_storeu_pd(history + k, valid & static_cast<__mmask8>(~touching), _mm512_setzero_pd());
+  const __m256i entry = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.pair + m), _mm256_maskz_compress_epi32(touching, entry));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.disk_i + m), _mm256_maskz_compress_epi32(touching, i));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.disk_j + m), _mm256_maskz_compress_epi32(touching, j));
+  m += static_cast<std::size_t>(std::popcount(static_cast<unsigned>(touching)));
 }
 
 }  // namespace
@@ -140,18 +142,18 @@ void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t
     const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
     const double dist_sq = dx * dx + dy * dy;
     const double radius_sum = s.radius_sum[k];
-    append_lane(b, m, dist_sq < radius_sum * radius_sum, k, dx, dy, dist_sq, radius_sum, s.history);
+    append_lane(b, m, dist_sq < radius_sum * radius_sum, k, i, j, dx, dy, dist_sq, radius_sum, s.constants,
+                s.history);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; ++l) {
-    const std::uint32_t k = b.pair[l], i = s.pair_i[k], j = s.pair_j[k];
+    const std::uint32_t i = b.disk_i[l], j = b.disk_j[l];
     b.radius_i[l] = s.radius[i];
     b.radius_j[l] = s.radius[j];
     b.rvx[l] = s.vx[i] - s.vx[j];
     b.rvy[l] = s.vy[i] - s.vy[j];
     b.omega_i[l] = s.omega[i];
     b.omega_j[l] = s.omega[j];
-    copy_entry(b, l, s.constants[k], s.history[k]);
   }
 }
 
@@ -176,15 +178,13 @@ void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t
     const __m512d radius_sum = _mm512_maskz_loadu_pd(valid, s.radius_sum + k);
     const __mmask8 touching =
         _mm512_mask_cmp_pd_mask(valid, dist_sq, _mm512_mul_pd(radius_sum, radius_sum), _CMP_LT_OQ);
-    append_lanes(b, m, valid, touching, k, dx, dy, dist_sq, radius_sum, s.history);
+    append_lanes(b, m, valid, touching, k, i, j, dx, dy, dist_sq, radius_sum, s.constants, s.history);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; l += 8) {
     const __mmask8 valid = first_lanes(m - l);
-    const __m256i k = _mm256_maskz_loadu_epi32(valid, b.pair + l);
-    const __m256i i = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), valid, k, s.pair_i, 4);
-    const __m256i j = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), valid, k, s.pair_j, 4);
-    gather_entries(b, l, valid, k, s.constants, s.history);
+    const __m256i i = _mm256_maskz_loadu_epi32(valid, b.disk_i + l);
+    const __m256i j = _mm256_maskz_loadu_epi32(valid, b.disk_j + l);
 #define CLOGMAP_GATHER(index, base) _mm512_mask_i32gather_pd(zero, valid, index, base, 8)
     _mm512_storeu_pd(b.radius_i + l, CLOGMAP_GATHER(i, s.radius));
     _mm512_storeu_pd(b.radius_j + l, CLOGMAP_GATHER(j, s.radius));
@@ -206,18 +206,17 @@ void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
     const double dist_sq = dx * dx + dy * dy;
     const double r = s.radius[i];
     const bool touching = offset.valid && std::sqrt(dist_sq) < r;  // as the lanes' overlap > 0
-    append_lane(b, m, touching, k, dx, dy, dist_sq, r, s.history);
+    append_lane(b, m, touching, k, i, 0, dx, dy, dist_sq, r, s.constants, s.history);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; ++l) {
-    const std::uint32_t k = b.pair[l], i = s.disk[k];
+    const std::uint32_t i = b.disk_i[l];
     b.radius_i[l] = b.radius_sum[l];
     b.radius_j[l] = 0.0;
     b.rvx[l] = s.vx[i];
     b.rvy[l] = s.vy[i];
     b.omega_i[l] = s.omega[i];
     b.omega_j[l] = 0.0;
-    copy_entry(b, l, s.constants[k], s.history[k]);
   }
 }
 
@@ -249,14 +248,12 @@ void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
     const __m512d dy = _mm512_sub_pd(py, _mm512_add_pd(ay, _mm512_mul_pd(t, ey)));
     const __m512d dist_sq = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
     const __mmask8 touching = _mm512_mask_cmp_pd_mask(counted, _mm512_maskz_sqrt_pd(counted, dist_sq), r, _CMP_LT_OQ);
-    append_lanes(b, m, valid, touching, k, dx, dy, dist_sq, r, s.history);
+    append_lanes(b, m, valid, touching, k, i, _mm256_setzero_si256(), dx, dy, dist_sq, r, s.constants, s.history);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; l += 8) {
     const __mmask8 valid = first_lanes(m - l);
-    const __m256i k = _mm256_maskz_loadu_epi32(valid, b.pair + l);
-    const __m256i i = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), valid, k, s.disk, 4);
-    gather_entries(b, l, valid, k, s.constants, s.history);
+    const __m256i i = _mm256_maskz_loadu_epi32(valid, b.disk_i + l);
     _mm512_storeu_pd(b.radius_i + l, _mm512_loadu_pd(b.radius_sum + l));
     _mm512_storeu_pd(b.radius_j + l, zero);
     _mm512_storeu_pd(b.rvx + l, _mm512_mask_i32gather_pd(zero, valid, i, s.vx, 8));

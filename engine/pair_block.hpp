@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "engine/contact.hpp"
+#include "engine/huge_pages.hpp"
 
 namespace clogmap::engine {
 
@@ -29,6 +30,30 @@ struct PairBlock {
   // The evaluation's scratch: the friction cap's spring rescale (SpringRescale), lane by lane.
   alignas(64) double capped[kCapacity], rescale_numerator[kCapacity], rescale_stiffness[kCapacity];
   alignas(64) std::uint32_t pair[kCapacity];  // index in the pair list
+  alignas(64) std::uint32_t disk_i[kCapacity], disk_j[kCapacity];  // the disks (wall lanes: j = 0)
+};
+
+// A list's per-entry constants (PairConstants) as one array each, so that the fills load
+// eight entries' at a time with the entries' other arrays rather than gather them.
+struct ConstantColumns {
+  HugePageVector<double> effective_radius, cohesion, damping;
+  void push_back(const PairConstants& c) {
+    effective_radius.push_back(c.effective_radius_m);
+    cohesion.push_back(c.cohesion_force_N);
+    damping.push_back(c.damping_coefficient);
+  }
+  void clear() {
+    for (auto* v : {&effective_radius, &cohesion, &damping}) v->clear();
+  }
+  void reserve(std::size_t n) {
+    for (auto* v : {&effective_radius, &cohesion, &damping}) v->reserve(n);
+  }
+};
+
+struct ConstantsView {
+  const double *effective_radius, *cohesion, *damping;
+  ConstantsView(const ConstantColumns& c)  // NOLINT: a view converts implicitly
+      : effective_radius(c.effective_radius.data()), cohesion(c.cohesion.data()), damping(c.damping.data()) {}
 };
 
 // Where a block's inputs come from: the disks' arrays and the pair list.
@@ -36,7 +61,7 @@ struct PairSources {
   const double *x, *y, *vx, *vy, *omega, *radius;
   const std::uint32_t *pair_i, *pair_j;
   const double* radius_sum;  // per pair, R_i + R_j
-  const PairConstants* constants;
+  ConstantsView constants;
   double* history;  // the filter forgets the springs of open pairs
 };
 
@@ -53,7 +78,7 @@ struct WallSources {
   const std::uint32_t* disk;
   const double *ax, *ay, *ex, *ey, *length_sq;
   const std::uint32_t* owns;
-  const PairConstants* constants;
+  ConstantsView constants;
   double* history;
 };
 

@@ -316,11 +316,11 @@ void Simulation::pair_chunk(std::size_t chunk, StepFront& front, double* saved_h
   const std::size_t begin = chunk * PairBlock::kCapacity;
   const std::size_t end = std::min(pair_i_.size(), begin + PairBlock::kCapacity);
   if (saved_history) std::copy(history + begin, history + end, saved_history + begin);
-  fill_pair_block({x, y, vx, vy, w, r, pi, pj, pair_radius_sum_.data(), pair_const_.data(), history}, begin, end, b);
+  fill_pair_block({x, y, vx, vy, w, r, pi, pj, pair_radius_sum_.data(), pair_const_, history}, begin, end, b);
   evaluate_pair_block(setup_.material.law, setup_.dt_s, b);
   const double limit = setup_.max_overlap_ratio;
   for (std::size_t l = 0; l < b.count; ++l) {
-    const std::uint32_t k = b.pair[l], i = pi[k], j = pj[k];
+    const std::uint32_t k = b.pair[l], i = b.disk_i[l], j = b.disk_j[l];
     history[k] = b.history[l];
     fx[i] += b.force_x[l];
     fy[i] += b.force_y[l];
@@ -350,13 +350,13 @@ void Simulation::wall_contacts(std::size_t disk_end, StepFront& front, double* s
   const WallSources sources{p_.x.data(),      p_.y.data(),       p_.vx.data(),     p_.vy.data(),
                             p_.omega.data(),  p_.radius.data(),  wall_i_.data(),   wall_ax_.data(),
                             wall_ay_.data(),  wall_ex_.data(),   wall_ey_.data(),  wall_length_sq_.data(),
-                            wall_owns_.data(), wall_const_.data(), wall_history_.data()};
+                            wall_owns_.data(), wall_const_,        wall_history_.data()};
   PairBlock& b = *block_;
   for (std::size_t begin = front.wall; begin < end; begin += PairBlock::kCapacity) {
     fill_wall_block(sources, begin, std::min(end, begin + PairBlock::kCapacity), b);
     evaluate_pair_block(setup_.material.law, setup_.dt_s, b);
     for (std::size_t l = 0; l < b.count; ++l) {
-      const std::uint32_t entry = b.pair[l], i = wall_i_[entry];
+      const std::uint32_t entry = b.pair[l], i = b.disk_i[l];
       wall_history_[entry] = b.history[l];
       p_.fx[i] += b.force_x[l];
       p_.fy[i] += b.force_y[l];
@@ -393,29 +393,34 @@ void Simulation::compute_forces() {
   forces_valid_ = true;
 }
 
-template <Simulation::Kick kKind>
-double Simulation::kick(std::size_t begin, std::size_t end) {
-  const double dt = setup_.dt_s, half = 0.5 * dt, g = setup_.gravity_m_per_s2;
-  double* __restrict x = p_.x.data();
-  double* __restrict y = p_.y.data();
-  double* __restrict vx = p_.vx.data();
-  double* __restrict vy = p_.vy.data();
-  double* __restrict w = p_.omega.data();
-  double* __restrict fx = p_.fx.data();
-  double* __restrict fy = p_.fy.data();
-  double* __restrict tq = p_.torque.data();
-  const double* __restrict im = p_.inv_mass.data();
-  const double* __restrict ii = p_.inv_inertia.data();
-  // open: a step's first half-kick, the drift, and the forces zeroed for the step's sum.
-  // close: the step's second half-kick. close_and_open: one step's closing half-kick and the
-  // next step's opening one in the same pass, added one after the other as two passes would.
-  constexpr int kicks = kKind == Kick::close_and_open ? 2 : 1;
-  constexpr bool drift = kKind != Kick::close;
+namespace {
+
+struct KickArrays {
+  double *x, *y, *vx, *vy, *omega, *fx, *fy, *torque;
+  const double *inv_mass, *inv_inertia;
+};
+
+// `kicks` half-kicks of disks [begin, end), then, if `drift`, the drift and the forces zeroed
+// for the next step's sum; returns the fastest |v|^2 after the drift (0: none).
+template <int kKicks, bool kDrift>
+[[gnu::always_inline]] inline double kick_disks(const KickArrays& a, double dt, double g, std::size_t begin,
+                                                std::size_t end) {
+  const double half = 0.5 * dt;
+  double* __restrict x = a.x;
+  double* __restrict y = a.y;
+  double* __restrict vx = a.vx;
+  double* __restrict vy = a.vy;
+  double* __restrict w = a.omega;
+  double* __restrict fx = a.fx;
+  double* __restrict fy = a.fy;
+  double* __restrict tq = a.torque;
+  const double* __restrict im = a.inv_mass;
+  const double* __restrict ii = a.inv_inertia;
   double vmax_sq = 0;
 #pragma omp simd reduction(max : vmax_sq)
   for (std::size_t i = begin; i < end; ++i) {
     double u = vx[i], v = vy[i], o = w[i];
-    for (int k = 0; k < kicks; ++k) {
+    for (int k = 0; k < kKicks; ++k) {
       u += half * fx[i] * im[i];
       v += half * (fy[i] * im[i] - g);
       o += half * tq[i] * ii[i];
@@ -423,7 +428,7 @@ double Simulation::kick(std::size_t begin, std::size_t end) {
     vx[i] = u;
     vy[i] = v;
     w[i] = o;
-    if constexpr (drift) {
+    if constexpr (kDrift) {
       x[i] += dt * u;
       y[i] += dt * v;
       fx[i] = 0;
@@ -436,11 +441,31 @@ double Simulation::kick(std::size_t begin, std::size_t end) {
   return vmax_sq;
 }
 
+// One clone per instruction set, as the pair block's law: the kicks stream ten arrays, and
+// the baseline's two lanes cost 8 % of a step (bench/RESULTS.md section 11).
+#define CLOGMAP_KICK_CLONE(name, kicks, drift)                                                                  \
+  [[gnu::target_clones("avx512f", "avx2", "default")]] double name(const KickArrays& a, double dt, double g, \
+                                                                   std::size_t begin, std::size_t end) {      \
+    return kick_disks<kicks, drift>(a, dt, g, begin, end);                                                    \
+  }
+CLOGMAP_KICK_CLONE(kick_open, 1, true)
+CLOGMAP_KICK_CLONE(kick_close_and_open, 2, true)
+CLOGMAP_KICK_CLONE(kick_close, 1, false)
+#undef CLOGMAP_KICK_CLONE
+
+}  // namespace
+
 double Simulation::kick(Kick kind, std::size_t begin, std::size_t end) {
+  // open: a step's first half-kick, the drift, and the forces zeroed for the step's sum.
+  // close: the step's second half-kick. close_and_open: one step's closing half-kick and the
+  // next step's opening one in the same pass, added one after the other as two passes would.
+  const KickArrays a{p_.x.data(),  p_.y.data(),      p_.vx.data(),       p_.vy.data(),        p_.omega.data(),
+                     p_.fx.data(), p_.fy.data(),     p_.torque.data(),   p_.inv_mass.data(),  p_.inv_inertia.data()};
+  const double dt = setup_.dt_s, g = setup_.gravity_m_per_s2;
   switch (kind) {
-    case Kick::open: return kick<Kick::open>(begin, end);
-    case Kick::close_and_open: return kick<Kick::close_and_open>(begin, end);
-    case Kick::close: return kick<Kick::close>(begin, end);
+    case Kick::open: return kick_open(a, dt, g, begin, end);
+    case Kick::close_and_open: return kick_close_and_open(a, dt, g, begin, end);
+    case Kick::close: return kick_close(a, dt, g, begin, end);
   }
   return 0;
 }

@@ -127,8 +127,6 @@ class Simulation {
   void wall_contacts(std::size_t disk_end, StepFront& front, double* saved_history);
   // Kicks (and drifts) disks [begin, end); returns the fastest |v|^2 after the drift (0: none).
   double kick(Kick kind, std::size_t begin, std::size_t end);
-  template <Kick kKind>
-  double kick(std::size_t begin, std::size_t end);
   bool end_of_drift(double vmax_sq);
   void flag_step(const StepFront& front);
   void save(bool with_forces);
@@ -156,7 +154,7 @@ class Simulation {
   // Pair list (sorted by i, j) with the pairs' constants and tangential springs.
   HugePageVector<std::uint32_t> pair_i_, pair_j_;
   HugePageVector<double> pair_radius_sum_;  // R_i + R_j, the filter's touching test
-  HugePageVector<PairConstants> pair_const_;
+  ConstantColumns pair_const_;
   HugePageVector<double> pair_history_;
   std::unique_ptr<PairBlock> block_ = std::make_unique<PairBlock>();  // scratch of pair_chunk
   // Per chunk of PairBlock::kCapacity listed pairs: 1 + the highest disk index in it or before
@@ -168,7 +166,7 @@ class Simulation {
   int sweep_rollbacks_ = 0;
   // Particle-wall contacts (sorted by particle, wall).
   std::vector<std::uint32_t> wall_i_, wall_w_;
-  std::vector<PairConstants> wall_const_;
+  ConstantColumns wall_const_;
   std::vector<double> wall_history_;
   // Each entry's segment (WallSources): a, b - a, |b - a|^2, owned end vertices (bit 0 a, bit 1 b).
   std::vector<double> wall_ax_, wall_ay_, wall_ex_, wall_ey_, wall_length_sq_;

@@ -22,10 +22,10 @@ namespace {
 struct Scene {
   std::vector<double> x, y, vx, vy, omega, radius, radius_sum, history;
   std::vector<std::uint32_t> pair_i, pair_j;
-  std::vector<PairConstants> constants;
+  ConstantColumns constants;
   PairSources sources() {
-    return {x.data(),      y.data(),      vx.data(),         vy.data(),        omega.data(), radius.data(),
-            pair_i.data(), pair_j.data(), radius_sum.data(), constants.data(), history.data()};
+    return {x.data(),      y.data(),      vx.data(),         vy.data(), omega.data(), radius.data(),
+            pair_i.data(), pair_j.data(), radius_sum.data(), constants, history.data()};
   }
 };
 
@@ -64,6 +64,8 @@ bool same_bits(const T* a, const T* b, std::size_t n) {
 void check_same_lanes(const PairBlock& a, const PairBlock& b) {
   REQUIRE(a.count == b.count);
   CHECK(same_bits(a.pair, b.pair, a.count));
+  CHECK(same_bits(a.disk_i, b.disk_i, a.count));
+  CHECK(same_bits(a.disk_j, b.disk_j, a.count));
   for (const auto member : {&PairBlock::dx, &PairBlock::dy, &PairBlock::dist_sq, &PairBlock::radius_sum,
                             &PairBlock::radius_i, &PairBlock::radius_j, &PairBlock::effective_radius,
                             &PairBlock::cohesion, &PairBlock::damping, &PairBlock::rvx, &PairBlock::rvy,
@@ -105,6 +107,18 @@ TEST_CASE("the AVX-512 filter and gather give the scalar path's block bit for bi
       CHECK(a.history[k] == (touches ? base.history[k] : 0.0));
     }
     CHECK(std::vector<std::uint32_t>(block_a->pair, block_a->pair + m) == touching);
+    // Each lane carries its entry's disks, constants and spring.
+    for (std::size_t l = 0; l < m; ++l) {
+      const std::uint32_t k = block_a->pair[l];
+      CHECK(block_a->disk_i[l] == base.pair_i[k]);
+      CHECK(block_a->disk_j[l] == base.pair_j[k]);
+      CHECK(block_a->effective_radius[l] == base.constants.effective_radius[k]);
+      CHECK(block_a->cohesion[l] == base.constants.cohesion[k]);
+      CHECK(block_a->damping[l] == base.constants.damping[k]);
+      CHECK(block_a->history[l] == base.history[k]);
+      CHECK(block_a->radius_j[l] == base.radius[base.pair_j[k]]);
+      CHECK(block_a->rvx[l] == base.vx[base.pair_i[k]] - base.vx[base.pair_j[k]]);
+    }
   }
   CHECK(touching_total > 1000);  // both kinds well represented
   CHECK(open_total > 1000);
@@ -184,7 +198,7 @@ TEST_CASE("the AVX-512 wall fill gives the scalar one's block bit for bit; its l
   std::vector<double> x, y, vx, vy, omega, radius;
   std::vector<std::uint32_t> disk, owns;
   std::vector<double> ax, ay, ex, ey, length_sq, history;
-  std::vector<PairConstants> constants;
+  ConstantColumns constants;
   std::vector<std::size_t> wall_of;
   for (std::uint32_t d = 0; d < 300; ++d) {
     x.push_back(rng.uniform(0, 0.02));
@@ -216,7 +230,7 @@ TEST_CASE("the AVX-512 wall fill gives the scalar one's block bit for bit; its l
     const auto sources = [&](std::vector<double>& h) {
       return WallSources{x.data(),  y.data(),  vx.data(), vy.data(),        omega.data(), radius.data(),
                          disk.data(), ax.data(), ay.data(), ex.data(),      ey.data(),    length_sq.data(),
-                         owns.data(), constants.data(), h.data()};
+                         owns.data(), constants,     h.data()};
     };
     auto block_a = std::make_unique<PairBlock>(), block_b = std::make_unique<PairBlock>();
     detail::fill_wall_block_scalar(sources(history_a), begin, begin + length, *block_a);
@@ -235,6 +249,12 @@ TEST_CASE("the AVX-512 wall fill gives the scalar one's block bit for bit; its l
       CHECK(history_a[k] == (touches ? history[k] : 0.0));
     }
     CHECK(std::vector<std::uint32_t>(block_a->pair, block_a->pair + m) == touching);
+    for (std::size_t l = 0; l < m; ++l) {
+      const std::uint32_t k = block_a->pair[l];
+      CHECK(block_a->disk_i[l] == disk[k]);
+      CHECK(block_a->damping[l] == constants.damping[k]);
+      CHECK(block_a->history[l] == history[k]);
+    }
   }
   CHECK(touching_total > 1000);
   CHECK(open_total > 1000);
