@@ -58,7 +58,7 @@ double damping_coefficient(const DerivedMaterial& material, double m_eff) {
 PairConstants pair_constants(const DerivedMaterial& material, double r_i, double r_j, double m_i, double m_j) {
   const double r_eff = r_i * r_j / (r_i + r_j);
   const double m_eff = m_i * m_j / (m_i + m_j);
-  return {r_eff, 2.0 * std::numbers::pi * material.cohesion_N_per_m * r_eff, damping_coefficient(material, m_eff)};
+  return {r_eff, cohesion_per_radius(material.cohesion_N_per_m) * r_eff, damping_coefficient(material, m_eff)};
 }
 
 double smallest_diameter_m(const SizeParams& s) {

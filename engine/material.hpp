@@ -2,6 +2,8 @@
 // law, damping calibration, size statistics, and the stable time step (physics.md §2-3).
 #pragma once
 
+#include <numbers>
+
 #include "engine/config.hpp"
 #include "engine/contact.hpp"
 
@@ -18,6 +20,10 @@ struct DerivedMaterial {
 };
 
 DerivedMaterial derive_material(const RunConfig& config);
+
+// F_c / R_eff = 2 pi phi (Eq. 3): a pair's (or wall contact's) cohesion force is this times
+// its R_eff. The pair loop forms F_c from it in the lanes, with these very bits.
+inline double cohesion_per_radius(double cohesion_N_per_m) { return 2.0 * std::numbers::pi * cohesion_N_per_m; }
 
 // Damping coefficient of PairConstants for a pair of effective mass m_eff.
 double damping_coefficient(const DerivedMaterial& material, double effective_mass_kg);

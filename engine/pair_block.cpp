@@ -81,13 +81,13 @@ namespace {
 // forgotten.
 inline void append_lane(PairBlock& b, std::size_t& m, bool touching, std::size_t k, std::uint32_t i, std::uint32_t j,
                         double dx, double dy, double dist_sq, double radius_sum, ConstantsView constants,
-                        double* history) {
+                        double cohesion_per_radius, double* history) {
   b.dx[m] = dx;
   b.dy[m] = dy;
   b.dist_sq[m] = dist_sq;
   b.radius_sum[m] = radius_sum;
   b.effective_radius[m] = constants.effective_radius[k];
-  b.cohesion[m] = constants.cohesion[k];
+  b.cohesion[m] = cohesion_per_radius * constants.effective_radius[k];
   b.damping[m] = constants.damping[k];
   b.history[m] = history[k];
   b.pair[m] = static_cast<std::uint32_t>(k);
@@ -114,13 +114,15 @@ inline void append_lane(PairBlock& b, std::size_t& m, bool touching, std::size_t
 // several times a compress.
 [[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline void append_lanes(
     PairBlock& b, std::size_t& m, __mmask8 valid, __mmask8 touching, std::size_t k, __m256i i, __m256i j,
-    __m512d dx, __m512d dy, __m512d dist_sq, __m512d radius_sum, ConstantsView constants, double* history) {
+    __m512d dx, __m512d dy, __m512d dist_sq, __m512d radius_sum, ConstantsView constants, __m512d cohesion_per_radius,
+    double* history) {
   pack(b.dx + m, touching, dx);
   pack(b.dy + m, touching, dy);
   pack(b.dist_sq + m, touching, dist_sq);
   pack(b.radius_sum + m, touching, radius_sum);
-  pack(b.effective_radius + m, touching, _mm512_maskz_loadu_pd(touching, constants.effective_radius + k));
-  pack(b.cohesion + m, touching, _mm512_maskz_loadu_pd(touching, constants.cohesion + k));
+  const __m512d effective_radius = _mm512_maskz_loadu_pd(touching, constants.effective_radius + k);
+  pack(b.effective_radius + m, touching, effective_radius);
+  pack(b.cohesion + m, touching, _mm512_mul_pd(cohesion_per_radius, effective_radius));
   pack(b.damping + m, touching, _mm512_maskz_loadu_pd(touching, constants.damping + k));
   pack(b.history + m, touching, _mm512_maskz_loadu_pd(touching, history + k));
   _mm512_mask_storeu_pd(history + k, valid & static_cast<__mmask8>(~touching), _mm512_setzero_pd());
@@ -143,7 +145,7 @@ void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t
     const double dist_sq = dx * dx + dy * dy;
     const double radius_sum = s.radius_sum[k];
     append_lane(b, m, dist_sq < radius_sum * radius_sum, k, i, j, dx, dy, dist_sq, radius_sum, s.constants,
-                s.history);
+                s.cohesion_per_radius_N_per_m, s.history);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; ++l) {
@@ -163,7 +165,7 @@ void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t
 [[gnu::target("avx512f,avx512vl")]] void fill_pair_block_avx512(const PairSources& s, std::size_t begin,
                                                                   std::size_t end, PairBlock& b) {
   static_assert(PairBlock::kCapacity % 8 == 0);
-  const __m512d zero = _mm512_setzero_pd();
+  const __m512d zero = _mm512_setzero_pd(), cohesion_per_radius = _mm512_set1_pd(s.cohesion_per_radius_N_per_m);
   std::size_t m = 0;
   for (std::size_t k = begin; k < end; k += 8) {
     // The last group may be partial: its missing lanes are masked off (never touching).
@@ -178,7 +180,8 @@ void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t
     const __m512d radius_sum = _mm512_maskz_loadu_pd(valid, s.radius_sum + k);
     const __mmask8 touching =
         _mm512_mask_cmp_pd_mask(valid, dist_sq, _mm512_mul_pd(radius_sum, radius_sum), _CMP_LT_OQ);
-    append_lanes(b, m, valid, touching, k, i, j, dx, dy, dist_sq, radius_sum, s.constants, s.history);
+    append_lanes(b, m, valid, touching, k, i, j, dx, dy, dist_sq, radius_sum, s.constants, cohesion_per_radius,
+                 s.history);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; l += 8) {
@@ -206,7 +209,7 @@ void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
     const double dist_sq = dx * dx + dy * dy;
     const double r = s.radius[i];
     const bool touching = offset.valid && std::sqrt(dist_sq) < r;  // as the lanes' overlap > 0
-    append_lane(b, m, touching, k, i, 0, dx, dy, dist_sq, r, s.constants, s.history);
+    append_lane(b, m, touching, k, i, 0, dx, dy, dist_sq, r, s.constants, s.cohesion_per_radius_N_per_m, s.history);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; ++l) {
@@ -224,6 +227,7 @@ void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
 [[gnu::target("avx512f,avx512vl")]] void fill_wall_block_avx512(const WallSources& s, std::size_t begin,
                                                                   std::size_t end, PairBlock& b) {
   const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
+  const __m512d cohesion_per_radius = _mm512_set1_pd(s.cohesion_per_radius_N_per_m);
   std::size_t m = 0;
   for (std::size_t k = begin; k < end; k += 8) {
     const __mmask8 valid = first_lanes(end - k);
@@ -248,7 +252,8 @@ void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
     const __m512d dy = _mm512_sub_pd(py, _mm512_add_pd(ay, _mm512_mul_pd(t, ey)));
     const __m512d dist_sq = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
     const __mmask8 touching = _mm512_mask_cmp_pd_mask(counted, _mm512_maskz_sqrt_pd(counted, dist_sq), r, _CMP_LT_OQ);
-    append_lanes(b, m, valid, touching, k, i, _mm256_setzero_si256(), dx, dy, dist_sq, r, s.constants, s.history);
+    append_lanes(b, m, valid, touching, k, i, _mm256_setzero_si256(), dx, dy, dist_sq, r, s.constants,
+                 cohesion_per_radius, s.history);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; l += 8) {

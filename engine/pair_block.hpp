@@ -33,27 +33,29 @@ struct PairBlock {
   alignas(64) std::uint32_t disk_i[kCapacity], disk_j[kCapacity];  // the disks (wall lanes: j = 0)
 };
 
-// A list's per-entry constants (PairConstants) as one array each, so that the fills load
-// eight entries' at a time with the entries' other arrays rather than gather them.
+// A list's per-entry constants (PairConstants but F_c, which the fills form from R_eff) as one
+// array each, so that the fills load eight entries' at a time with the entries' other arrays
+// rather than gather them.
 struct ConstantColumns {
-  HugePageVector<double> effective_radius, cohesion, damping;
-  void push_back(const PairConstants& c) {
-    effective_radius.push_back(c.effective_radius_m);
-    cohesion.push_back(c.cohesion_force_N);
-    damping.push_back(c.damping_coefficient);
+  HugePageVector<double> effective_radius, damping;
+  void push_back(double effective_radius_m, double damping_coefficient) {
+    effective_radius.push_back(effective_radius_m);
+    damping.push_back(damping_coefficient);
   }
   void clear() {
-    for (auto* v : {&effective_radius, &cohesion, &damping}) v->clear();
+    effective_radius.clear();
+    damping.clear();
   }
   void reserve(std::size_t n) {
-    for (auto* v : {&effective_radius, &cohesion, &damping}) v->reserve(n);
+    effective_radius.reserve(n);
+    damping.reserve(n);
   }
 };
 
 struct ConstantsView {
-  const double *effective_radius, *cohesion, *damping;
+  const double *effective_radius, *damping;
   ConstantsView(const ConstantColumns& c)  // NOLINT: a view converts implicitly
-      : effective_radius(c.effective_radius.data()), cohesion(c.cohesion.data()), damping(c.damping.data()) {}
+      : effective_radius(c.effective_radius.data()), damping(c.damping.data()) {}
 };
 
 // Where a block's inputs come from: the disks' arrays and the pair list.
@@ -62,6 +64,7 @@ struct PairSources {
   const std::uint32_t *pair_i, *pair_j;
   const double* radius_sum;  // per pair, R_i + R_j
   ConstantsView constants;
+  double cohesion_per_radius_N_per_m;  // F_c = this x R_eff (cohesion_per_radius)
   double* history;  // the filter forgets the springs of open pairs
 };
 
@@ -79,6 +82,7 @@ struct WallSources {
   const double *ax, *ay, *ex, *ey, *length_sq;
   const std::uint32_t* owns;
   ConstantsView constants;
+  double cohesion_per_radius_N_per_m;
   double* history;
 };
 

@@ -236,7 +236,8 @@ void Simulation::rebuild() {
     pair_i_.push_back(pair.i);
     pair_j_.push_back(pair.j);
     pair_radius_sum_.push_back(p_.radius[pair.i] + p_.radius[pair.j]);
-    pair_const_.push_back(pair_constants(mat, p_.radius[pair.i], p_.radius[pair.j], p_.mass[pair.i], p_.mass[pair.j]));
+    const PairConstants c = pair_constants(mat, p_.radius[pair.i], p_.radius[pair.j], p_.mass[pair.i], p_.mass[pair.j]);
+    pair_const_.push_back(c.effective_radius_m, c.damping_coefficient);  // F_c: formed in the lanes
     pair_history_.push_back(carried ? carry_[cursor].history_m : 0.0);
   }
   chunk_need_.clear();
@@ -277,7 +278,7 @@ void Simulation::rebuild() {
       const double r = p_.radius[i];
       wall_i_.push_back(i);
       wall_w_.push_back(w);
-      wall_const_.push_back({r, 2.0 * std::numbers::pi * mat.wall_cohesion_N_per_m * r, damping_coefficient(mat, p_.mass[i])});
+      wall_const_.push_back(r, damping_coefficient(mat, p_.mass[i]));
       wall_history_.push_back(carried ? carry_[cursor].history_m : 0.0);
       const Segment& segment = setup_.walls[w];
       const double ex = segment.bx - segment.ax, ey = segment.by - segment.ay;
@@ -316,7 +317,9 @@ void Simulation::pair_chunk(std::size_t chunk, StepFront& front, double* saved_h
   const std::size_t begin = chunk * PairBlock::kCapacity;
   const std::size_t end = std::min(pair_i_.size(), begin + PairBlock::kCapacity);
   if (saved_history) std::copy(history + begin, history + end, saved_history + begin);
-  fill_pair_block({x, y, vx, vy, w, r, pi, pj, pair_radius_sum_.data(), pair_const_, history}, begin, end, b);
+  fill_pair_block({x, y, vx, vy, w, r, pi, pj, pair_radius_sum_.data(), pair_const_,
+                   cohesion_per_radius(setup_.material.cohesion_N_per_m), history},
+                  begin, end, b);
   evaluate_pair_block(setup_.material.law, setup_.dt_s, b);
   const double limit = setup_.max_overlap_ratio;
   for (std::size_t l = 0; l < b.count; ++l) {
@@ -350,7 +353,8 @@ void Simulation::wall_contacts(std::size_t disk_end, StepFront& front, double* s
   const WallSources sources{p_.x.data(),      p_.y.data(),       p_.vx.data(),     p_.vy.data(),
                             p_.omega.data(),  p_.radius.data(),  wall_i_.data(),   wall_ax_.data(),
                             wall_ay_.data(),  wall_ex_.data(),   wall_ey_.data(),  wall_length_sq_.data(),
-                            wall_owns_.data(), wall_const_,        wall_history_.data()};
+                            wall_owns_.data(), wall_const_,
+                            cohesion_per_radius(setup_.material.wall_cohesion_N_per_m), wall_history_.data()};
   PairBlock& b = *block_;
   for (std::size_t begin = front.wall; begin < end; begin += PairBlock::kCapacity) {
     fill_wall_block(sources, begin, std::min(end, begin + PairBlock::kCapacity), b);

@@ -19,13 +19,16 @@ using namespace clogmap::engine;
 
 namespace {
 
+// F_c / R_eff of the scenes' entries (2 pi phi at phi = 0.013 N/m).
+constexpr double kCohesionPerRadius = 2.0 * std::numbers::pi * 0.013;
+
 struct Scene {
   std::vector<double> x, y, vx, vy, omega, radius, radius_sum, history;
   std::vector<std::uint32_t> pair_i, pair_j;
   ConstantColumns constants;
   PairSources sources() {
     return {x.data(),      y.data(),      vx.data(),         vy.data(), omega.data(), radius.data(),
-            pair_i.data(), pair_j.data(), radius_sum.data(), constants, history.data()};
+            pair_i.data(), pair_j.data(), radius_sum.data(), constants, kCohesionPerRadius, history.data()};
   }
 };
 
@@ -49,7 +52,7 @@ Scene scene(std::size_t disks, std::uint64_t seed) {
       s.pair_i.push_back(i);
       s.pair_j.push_back(j);
       s.radius_sum.push_back(s.radius[i] + s.radius[j]);
-      s.constants.push_back({rng.uniform(4e-5, 6e-5), rng.uniform(0, 1e-6), rng.uniform(1e-3, 2e-3)});
+      s.constants.push_back(rng.uniform(4e-5, 6e-5), rng.uniform(1e-3, 2e-3));
       s.history.push_back(rng.uniform(-1e-6, 1e-6));
     }
   return s;
@@ -113,7 +116,7 @@ TEST_CASE("the AVX-512 filter and gather give the scalar path's block bit for bi
       CHECK(block_a->disk_i[l] == base.pair_i[k]);
       CHECK(block_a->disk_j[l] == base.pair_j[k]);
       CHECK(block_a->effective_radius[l] == base.constants.effective_radius[k]);
-      CHECK(block_a->cohesion[l] == base.constants.cohesion[k]);
+      CHECK(block_a->cohesion[l] == kCohesionPerRadius * base.constants.effective_radius[k]);
       CHECK(block_a->damping[l] == base.constants.damping[k]);
       CHECK(block_a->history[l] == base.history[k]);
       CHECK(block_a->radius_j[l] == base.radius[base.pair_j[k]]);
@@ -219,7 +222,7 @@ TEST_CASE("the AVX-512 wall fill gives the scalar one's block bit for bit; its l
       ey.push_back(s.by - s.ay);
       length_sq.push_back(ex.back() * ex.back() + ey.back() * ey.back());
       owns.push_back((s.owns_a ? 1u : 0u) | (s.owns_b ? 2u : 0u));
-      constants.push_back({radius.back(), rng.uniform(0, 1e-6), rng.uniform(1e-3, 2e-3)});
+      constants.push_back(radius.back(), rng.uniform(1e-3, 2e-3));
       history.push_back(rng.uniform(-1e-6, 1e-6));
     }
   }
@@ -230,7 +233,7 @@ TEST_CASE("the AVX-512 wall fill gives the scalar one's block bit for bit; its l
     const auto sources = [&](std::vector<double>& h) {
       return WallSources{x.data(),  y.data(),  vx.data(), vy.data(),        omega.data(), radius.data(),
                          disk.data(), ax.data(), ay.data(), ex.data(),      ey.data(),    length_sq.data(),
-                         owns.data(), constants,     h.data()};
+                         owns.data(), constants,     kCohesionPerRadius, h.data()};
     };
     auto block_a = std::make_unique<PairBlock>(), block_b = std::make_unique<PairBlock>();
     detail::fill_wall_block_scalar(sources(history_a), begin, begin + length, *block_a);
@@ -253,6 +256,7 @@ TEST_CASE("the AVX-512 wall fill gives the scalar one's block bit for bit; its l
       const std::uint32_t k = block_a->pair[l];
       CHECK(block_a->disk_i[l] == disk[k]);
       CHECK(block_a->damping[l] == constants.damping[k]);
+      CHECK(block_a->cohesion[l] == kCohesionPerRadius * radius[disk[k]]);
       CHECK(block_a->history[l] == history[k]);
     }
   }
