@@ -16,11 +16,11 @@
 // in --bursts rounds taken in turn (this machine is shared: a slow spell then hits every row).
 // --pile FILE keeps the prepared N = 1500 pile, so that two builds are timed on the same one.
 // --steps-per-sweep K1,K2,...: each tiled row once per value of the engine's steps_per_sweep
-// (0: the engine's choice; 1: one step per pass over the arrays), timed in the same rounds;
+// (1: one step per pass over the arrays, the engine's default; at most 16), timed in the same rounds;
 // at the end the states of the rows of one tile count are compared bit for bit.
 //
 //   bench_scaling [--sizes 1500,15000,150000] [--tiles 1,10,100] [--settle 400000] [--relax 100000]
-//                 [--warmup 50000] [--steps 10000] [--bursts 10] [--pile FILE] [--steps-per-sweep 0]
+//                 [--warmup 50000] [--steps 10000] [--bursts 10] [--pile FILE] [--steps-per-sweep 1]
 //                 [--verbose 1]   (progress of the preparation on stderr)
 #include <algorithm>
 #include <cmath>
@@ -321,7 +321,7 @@ void print_tiled(const Pile& pile, const std::vector<int>& tiles, const std::vec
     const engine::Particles& p = sim.particles();
     for (std::size_t i = 0; i < p.size(); ++i) vmax = std::max(vmax, std::hypot(p.vx[i], p.vy[i]));
     const double ns = 1e9 * row.seconds / static_cast<double>(row.particle_steps);
-    const std::string sweep = row.steps_per_sweep == 0 ? "auto" : std::to_string(row.steps_per_sweep);
+    const std::string sweep = std::to_string(row.steps_per_sweep);
     std::printf("%7d %7zu %6s | %8.2f %10.2f %8.0f %8.3f | %9.2f %8.2f %10.2f | %9.2f %8.2f\n", row.tiles,
                 pile.sim->particles().size() * row.tiles, sweep.c_str(),
                 static_cast<double>(sim.pair_count()) / static_cast<double>(p.size()), c.per_particle,
@@ -348,7 +348,7 @@ void print_tiled(const Pile& pile, const std::vector<int>& tiles, const std::vec
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<int> sizes = {1500, 15000, 150000}, tiles, steps_per_sweep = {0};
+  std::vector<int> sizes = {1500, 15000, 150000}, tiles, steps_per_sweep = {1};
   int settle = 400000, relax = 100000, warmup = 50000, steps = 10000, bursts = 10;
   bool verbose = false;
   std::string pile_path;

@@ -486,18 +486,17 @@ bool Simulation::end_of_drift(double vmax_sq) {
 
 int Simulation::steps_for_next_sweep(int remaining, bool opens) const {
   // Once the arrays outgrow the inner caches every step streams them from further out; a sweep
-  // that does several steps streams them once (bench/RESULTS.md section 9: -6 % at 4500 disks,
-  // -17 % at 15000 and -13 % at 150000; at 1500 keeping the sweep's start costs 0-4 % more
-  // than it saves). A rebuild must fall at a sweep's end: the drift
+  // that does several steps streams them once (section 9 of bench/RESULTS.md: -13 % at 150000
+  // disks on session 5's engine; since the vector gathers of session 6, +0.4 to +10 % here, so
+  // one step per pass is the default). A rebuild must fall at a sweep's end: the drift
   // bound at the fastest disk's present speed (2% margin) says how many drifts are sure to
   // need none; a sweep that is wrong is undone and redone shorter (sweep()).
-  constexpr std::size_t kSweepFromDisks = 4096;
   // A rebuild pending before the forces: at the call's start (removals) the opening drift goes
   // alone and the rebuild follows it; after a failed rebuild (non-finite state) one step at a
   // time, each retrying it, as plain steps do.
   if (needs_rebuild_) return opens ? 0 : 1;
-  int steps = setup_.steps_per_sweep > 0 ? setup_.steps_per_sweep : p_.size() >= kSweepFromDisks ? kMaxStepsPerSweep : 1;
-  if (steps == 1) return opens ? 0 : 1;  // one step per pass, the opening kick a pass of its own
+  int steps = setup_.steps_per_sweep;
+  if (steps <= 1) return opens ? 0 : 1;  // one step per pass, the opening kick a pass of its own
   steps = std::min({steps, remaining, kMaxStepsPerSweep});
   const double step_drift = 1.02 * std::sqrt(last_vmax_sq_) * setup_.dt_s;
   const double room = 0.5 * skin_m_ - drift_since_rebuild_m_;

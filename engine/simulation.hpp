@@ -38,8 +38,10 @@ struct SimulationSetup {
   std::size_t capacity = 0;  // particles expected, to reserve every buffer up front
   double max_overlap_ratio = 0.05;  // overlap / R_eff (wall: / R) flagged as an instability
   // Steps advanced per sweep over the particle arrays (temporal blocking, same bits at any
-  // value); 0: chosen from N, several once the arrays outgrow the caches.
-  int steps_per_sweep = 0;
+  // value, up to 16). One by default: on this project's machine several no longer pay at any N
+  // (bench/RESULTS.md section 11); a host whose outer cache cannot hold a large state may
+  // differ (bench_scaling --steps-per-sweep 1,16 tells).
+  int steps_per_sweep = 1;
 };
 
 class Simulation {
@@ -160,7 +162,7 @@ class Simulation {
   // Per chunk of PairBlock::kCapacity listed pairs: 1 + the highest disk index in it or before
   // it. A later step of a sweep may do the chunk once the earlier step has moved those disks.
   std::vector<std::uint32_t> chunk_need_;
-  static constexpr int kMaxStepsPerSweep = 16;  // also the choice for large states
+  static constexpr int kMaxStepsPerSweep = 16;
   std::vector<StepFront> fronts_;
   Saved saved_;
   int sweep_rollbacks_ = 0;
