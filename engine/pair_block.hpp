@@ -17,8 +17,8 @@ struct PairBlock {
   static constexpr std::size_t kCapacity = 128;  // a multiple of 8: the AVX-512 passes store whole vectors
   std::size_t count = 0;
   // Inputs, one lane per touching pair: separation i - j, its square and the radius sum,
-  // radii, the pair's constants (formed at the list's rebuild), relative velocity v_i - v_j,
-  // spins, tangential spring.
+  // radii, the pair's constants (R_eff and damping from the list's rebuild, F_c formed by the
+  // fill), relative velocity v_i - v_j, spins, tangential spring.
   alignas(64) double dx[kCapacity], dy[kCapacity], dist_sq[kCapacity], radius_sum[kCapacity];
   alignas(64) double radius_i[kCapacity], radius_j[kCapacity];
   alignas(64) double effective_radius[kCapacity], cohesion[kCapacity], damping[kCapacity];

@@ -296,11 +296,12 @@ void Simulation::rebuild() {
 }
 
 void Simulation::pair_chunk(std::size_t chunk, StepFront& front, double* saved_history) {
-  // Three passes over the chunk: find the touching pairs (branch-free compaction), gather their
-  // inputs, evaluate the law in vector lanes; then scatter the forces in list order, so the
-  // sums are those of a plain loop over the pairs. The pair constants come from the rebuild:
-  // formed in the lanes they cost three of the nine square roots and divisions there, and the
-  // divider is what the lanes wait on.
+  // Three passes over the chunk: find and pack the touching pairs with their constants and
+  // springs (branch-free compaction), gather their disks' inputs, evaluate the law in vector
+  // lanes; then scatter the forces in list order, so the sums are those of a plain loop over
+  // the pairs. R_eff and the damping coefficient come from the rebuild: formed in the lanes
+  // they cost three of the nine square roots and divisions there, and the divider is what the
+  // lanes wait on.
   const double* __restrict x = p_.x.data();
   const double* __restrict y = p_.y.data();
   const double* __restrict vx = p_.vx.data();
