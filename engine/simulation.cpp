@@ -237,7 +237,7 @@ void Simulation::rebuild() {
     pair_j_.push_back(pair.j);
     pair_radius_sum_.push_back(p_.radius[pair.i] + p_.radius[pair.j]);
     const PairConstants c = pair_constants(mat, p_.radius[pair.i], p_.radius[pair.j], p_.mass[pair.i], p_.mass[pair.j]);
-    pair_const_.push_back(c.effective_radius_m, c.damping_coefficient);  // F_c: formed in the lanes
+    pair_const_.push_back(c.effective_radius_m, c.damping_coefficient);  // F_c: formed by the fill
     pair_history_.push_back(carried ? carry_[cursor].history_m : 0.0);
   }
   chunk_need_.clear();
@@ -302,25 +302,19 @@ void Simulation::pair_chunk(std::size_t chunk, StepFront& front, double* saved_h
   // the pairs. R_eff and the damping coefficient come from the rebuild: formed in the lanes
   // they cost three of the nine square roots and divisions there, and the divider is what the
   // lanes wait on.
-  const double* __restrict x = p_.x.data();
-  const double* __restrict y = p_.y.data();
-  const double* __restrict vx = p_.vx.data();
-  const double* __restrict vy = p_.vy.data();
-  const double* __restrict w = p_.omega.data();
-  const double* __restrict r = p_.radius.data();
   double* __restrict fx = p_.fx.data();
   double* __restrict fy = p_.fy.data();
   double* __restrict tq = p_.torque.data();
-  const std::uint32_t* __restrict pi = pair_i_.data();
-  const std::uint32_t* __restrict pj = pair_j_.data();
   double* __restrict history = pair_history_.data();
   PairBlock& b = *block_;
   const std::size_t begin = chunk * PairBlock::kCapacity;
   const std::size_t end = std::min(pair_i_.size(), begin + PairBlock::kCapacity);
   if (saved_history) std::copy(history + begin, history + end, saved_history + begin);
-  fill_pair_block({x, y, vx, vy, w, r, pi, pj, pair_radius_sum_.data(), pair_const_,
-                   cohesion_per_radius(setup_.material.cohesion_N_per_m), history},
-                  begin, end, b);
+  const PairSources sources{p_.x.data(),        p_.y.data(),      p_.vx.data(),     p_.vy.data(),
+                            p_.omega.data(),    p_.radius.data(), pair_i_.data(),   pair_j_.data(),
+                            pair_radius_sum_.data(), pair_const_,
+                            cohesion_per_radius(setup_.material.cohesion_N_per_m), history};
+  fill_pair_block(sources, begin, end, b);
   evaluate_pair_block(setup_.material.law, setup_.dt_s, b);
   const double limit = setup_.max_overlap_ratio;
   for (std::size_t l = 0; l < b.count; ++l) {
