@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "sweep/boundary.hpp"
 #include "sweep/driver.hpp"
 
 namespace clogmap::cli {
@@ -61,6 +62,12 @@ std::string shell_quote(const std::string& text) {
   return out + "'";
 }
 
+std::string output_names(const std::vector<fs::path>& paths) {
+  std::string names;
+  for (const fs::path& p : paths) names += (names.empty() ? "" : ", ") + p.filename().string();
+  return names;
+}
+
 struct SweepArgs {
   std::string spec_path;
   std::string out;
@@ -81,6 +88,7 @@ int sweep_main(const SweepArgs& args) {
     else
       spec = sweep::parse_spec(sweep::default_spec_json());
     tasks = sweep::expand_tasks(spec);
+    if (spec.boundary) sweep::check_boundary_range(spec, tasks);
   } catch (const config::InputError& e) {
     std::fprintf(stderr, "clogmap sweep: %s\n", e.what());
     return 2;
@@ -97,6 +105,18 @@ int sweep_main(const SweepArgs& args) {
     shard_count = n;
   }
   const std::size_t total = tasks.tasks.size();
+  // What the sweep is, for the messages: a grid's task count, or a boundary search's size.
+  std::string shape = std::to_string(total) + " tasks (" + std::to_string(tasks.points.size()) + " grid points x " +
+                      std::to_string(spec.repetitions) + " repetitions)";
+  if (spec.boundary)
+    shape = "boundary search over " + spec.boundary->axis + " at " + std::to_string(tasks.points.size()) +
+            " grid point(s), rounds of " + std::to_string(spec.boundary->settings.batch) + " up to " +
+            std::to_string(spec.boundary->settings.max_runs) + " runs each";
+  if (args.validate && spec.boundary) {
+    std::printf("%s: valid sweep '%s' (spec %s): %s\n", args.spec_path.empty() ? "built-in spec" : args.spec_path.c_str(),
+                spec.name.c_str(), spec.hash.c_str(), shape.c_str());
+    return 0;
+  }
   if (args.validate) {
     std::printf("%s: valid sweep '%s' (spec %s): %zu grid points x %d repetitions = %zu tasks\n",
                 args.spec_path.empty() ? "built-in spec" : args.spec_path.c_str(), spec.name.c_str(), spec.hash.c_str(),
@@ -129,9 +149,7 @@ int sweep_main(const SweepArgs& args) {
     g_signal = 0;
     const SignalGuard guard;
     try {
-      std::fprintf(stderr,
-                   "clogmap sweep: '%s', %zu tasks (%zu grid points x %d repetitions)%s into %s on %d thread(s)\n",
-                   spec.name.c_str(), total, tasks.points.size(), spec.repetitions,
+      std::fprintf(stderr, "clogmap sweep: '%s', %s%s into %s on %d thread(s)\n", spec.name.c_str(), shape.c_str(),
                    shard_count > 1 ? (", shard " + args.shard).c_str() : "", options.dir.c_str(), options.threads);
       outcome = sweep::run_sweep(spec, tasks, options);
     } catch (const config::InputError& e) {
@@ -175,25 +193,26 @@ int sweep_main(const SweepArgs& args) {
     std::printf("shard %s done in %s; join the shards with: clogmap merge --out DIR SHARD_DIR...\n", args.shard.c_str(),
                 options.dir.c_str());
   else
-    std::printf("results in %s: results.h5, phase_diagram.csv, phase_diagram.svg\n", options.dir.c_str());
+    std::printf("results in %s: %s\n", options.dir.c_str(), output_names(outcome.outputs).c_str());
   return 0;
 }
 
 int merge_main(const std::string& out, const std::vector<std::string>& inputs) {
   try {
     std::vector<fs::path> dirs(inputs.begin(), inputs.end());
-    const std::size_t recorded = sweep::merge_sweeps(out, dirs);
+    (void)sweep::merge_sweeps(out, dirs);
     const sweep::SweepSpec spec = sweep::load_spec((fs::path(out) / sweep::kSpecFile).string());
-    const std::size_t total = sweep::expand_tasks(spec).tasks.size();
-    std::fprintf(stderr, "clogmap merge: %zu/%zu tasks recorded in %s\n", recorded, total, out.c_str());
-    if (recorded < total) {
+    const sweep::Completion done = sweep::sweep_completion(spec, sweep::expand_tasks(spec), out);
+    std::fprintf(stderr, "clogmap merge: %zu/%zu tasks recorded in %s\n", done.recorded, done.total, out.c_str());
+    if (!done.complete) {
       std::fprintf(
           stderr,
           "clogmap merge: incomplete: run the missing shards, or resume with: clogmap sweep --resume --out %s\n",
           shell_quote(out).c_str());
       return 1;
     }
-    std::printf("results in %s: results.h5, phase_diagram.csv, phase_diagram.svg\n", out.c_str());
+    std::printf("results in %s: %s\n", out.c_str(),
+                spec.boundary ? "results.h5, boundary.csv" : "results.h5, phase_diagram.csv, phase_diagram.svg");
     return 0;
   } catch (const config::InputError& e) {
     std::fprintf(stderr, "clogmap merge: %s\n", e.what());

@@ -11,6 +11,7 @@
 
 #include "config/run_config_json.hpp"
 #include "sweep/aggregate.hpp"
+#include "sweep/boundary.hpp"
 #include "sweep/hash.hpp"
 #include "sweep/output.hpp"
 
@@ -21,7 +22,8 @@ namespace fs = std::filesystem;
 using config::InputError;
 
 // Everything a sweep writes into DIR; --restart removes exactly these, nothing else.
-const char* const kOwnedFiles[] = {kSpecFile, kJournalFile, "results.h5", "phase_diagram.csv", "phase_diagram.svg"};
+const char* const kOwnedFiles[] = {kSpecFile,           kJournalFile,        "results.h5",
+                                   "phase_diagram.csv", "phase_diagram.svg", "boundary.csv"};
 
 std::string spec_file_text(const SweepSpec& spec) {
   json saved = spec.canonical;
@@ -53,6 +55,75 @@ bool is_failure(const json& record) {
   const std::string status = record.value("status", std::string("failed"));
   return status == "failed" || status == "unstable";
 }
+
+bool in_shard(std::size_t n, const SweepOptions& options) { return n % options.shard_count == options.shard_index; }
+
+void add_report(SchedulerReport& into, const SchedulerReport& round) {
+  into.finished += round.finished;
+  into.failed += round.failed;
+  into.cancelled = into.cancelled || round.cancelled;
+  into.elapsed_s += round.elapsed_s;
+  into.journal_s += round.journal_s;
+  into.busy_s += round.busy_s;
+  into.particle_steps += round.particle_steps;
+}
+
+// The boundary search's rounds: plan from the journal, farm out the pending runs (of every
+// outer point at once), re-read the journal, plan again, until every point (of the shard) has
+// stopped. Each plan sees only journalled records, so an interrupted search resumes exactly.
+void run_rounds(const SweepSpec& spec, const TaskSet& outer, const SweepOptions& options, Journal& journal,
+                SweepOutcome& outcome) {
+  BoundaryPlan plan = plan_boundary(spec, outer, journal.records());
+  outcome.foreign = plan.foreign;
+  const auto shard_counts = [&](std::size_t& recorded, std::size_t& failed, std::size_t& planned) {
+    recorded = failed = planned = 0;
+    for (std::size_t p = 0; p < plan.points.size(); ++p) {
+      if (!in_shard(p, options)) continue;
+      recorded += plan.points[p].recorded();
+      failed += plan.points[p].unstable + plan.points[p].failed;
+      planned += plan.points[p].runs.size();
+    }
+  };
+  std::size_t failed_before = 0;
+  shard_counts(outcome.done_before, failed_before, outcome.total);
+  while (true) {
+    std::vector<const Task*> pending;
+    std::unordered_map<std::size_t, const BoundaryRun*> run_of;
+    for (const BoundaryRun* run : plan.pending()) {
+      if (!in_shard(run->task.point, options)) continue;
+      pending.push_back(&run->task);
+      run_of.emplace(run->task.index, run);
+    }
+    if (pending.empty()) break;
+    std::size_t recorded = 0, failed = 0, planned = 0;
+    shard_counts(recorded, failed, planned);
+    SchedulerOptions so;
+    so.threads = options.threads;
+    so.cancel = options.cancel;
+    so.show_progress = options.show_progress;
+    so.total_tasks = recorded + pending.size();
+    so.done_before = recorded;
+    so.failed_before = failed;
+    so.run_config = [&run_of](const Task& task) {
+      json config = run_of.at(task.index)->resolved;
+      config["seed"] = task.seed;
+      return config;
+    };
+    const SchedulerReport round = run_tasks(outer, pending, journal, so);
+    add_report(outcome.run, round);
+    ++outcome.rounds;
+    if (round.cancelled || round.finished < pending.size()) break;
+    plan = plan_boundary(spec, outer, read_journal(options.dir / kJournalFile).records);
+  }
+  std::size_t recorded = 0, failed = 0;
+  shard_counts(recorded, failed, outcome.total);
+  outcome.failed_total = failed;
+  outcome.complete = !outcome.run.cancelled;
+  for (std::size_t p = 0; p < plan.points.size(); ++p)
+    if (in_shard(p, options) && !plan.points[p].done()) outcome.complete = false;
+}
+
+std::vector<json> all_records(const fs::path& dir) { return read_journal(dir / kJournalFile).records; }
 
 }  // namespace
 
@@ -104,7 +175,12 @@ std::vector<json> records_by_task(const TaskSet& tasks, const std::vector<json>&
 
 std::vector<fs::path> write_sweep_outputs(const SweepSpec& spec, const TaskSet& tasks, const fs::path& dir) {
   // Re-read the journal so an uninterrupted run and a resumed one aggregate the same bytes.
-  const std::vector<json> records = records_by_task(tasks, read_journal(dir / kJournalFile).records);
+  if (spec.boundary) {
+    const BoundaryPlan plan = plan_boundary(spec, tasks, all_records(dir));
+    const std::vector<LawFit> law = fit_boundary_law(spec, tasks, plan);
+    return write_boundary_outputs(dir, BoundaryData{spec, tasks, plan, law});
+  }
+  const std::vector<json> records = records_by_task(tasks, all_records(dir));
   const Aggregate agg = aggregate(spec, tasks, records);
   return write_outputs(dir, SweepData{spec, tasks, records, agg});
 }
@@ -122,6 +198,14 @@ SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepO
   SweepOutcome outcome;
   Journal journal(options.dir / kJournalFile, spec.hash);
   outcome.discarded = journal.discarded();
+  if (spec.boundary) {
+    run_rounds(spec, tasks, options, journal, outcome);
+    if (!outcome.complete || options.shard_count > 1) return outcome;
+    const auto t0 = std::chrono::steady_clock::now();
+    outcome.outputs = write_sweep_outputs(spec, tasks, options.dir);
+    outcome.output_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return outcome;
+  }
   const std::vector<json> done = records_by_task(tasks, journal.records(), &outcome.foreign);
   std::vector<const Task*> pending;
   std::size_t failed_before = 0;
@@ -169,6 +253,25 @@ std::size_t merge_sweeps(const fs::path& out, const std::vector<fs::path>& input
   const DirectoryLock lock(out);
   if (!fs::exists(out / kSpecFile)) write_file_atomic(out / kSpecFile, spec_file_text(spec));
   std::size_t recorded = 0;
+  if (spec.boundary) {
+    // Every input's records pooled (ours first), the search replayed over them, and the
+    // records it uses that out lacks appended.
+    std::vector<json> pooled = all_records(out);
+    const std::size_t ours = pooled.size();
+    for (const fs::path& in : inputs)
+      for (json& r : read_journal(in / kJournalFile).records) pooled.push_back(std::move(r));
+    const BoundaryPlan plan = plan_boundary(spec, tasks, pooled);
+    std::unordered_map<std::string, bool> have;
+    for (std::size_t i = 0; i < ours; ++i) have[pooled[i].value("id", std::string())] = true;
+    {
+      Journal journal(out / kJournalFile, spec.hash);
+      for (const PointSearch& p : plan.points)
+        for (const BoundaryRun& run : p.runs)
+          if (!run.record.is_null() && !have[hex64(run.task.id)]) journal.append(run.record);
+    }
+    if (plan.complete()) write_sweep_outputs(spec, tasks, out);
+    return plan.recorded();
+  }
   {
     Journal journal(out / kJournalFile, spec.hash);
     std::vector<json> have = records_by_task(tasks, journal.records());
@@ -186,7 +289,23 @@ std::size_t merge_sweeps(const fs::path& out, const std::vector<fs::path>& input
   return recorded;
 }
 
+Completion sweep_completion(const SweepSpec& spec, const TaskSet& tasks, const fs::path& dir) {
+  Completion c;
+  if (spec.boundary) {
+    const BoundaryPlan plan = plan_boundary(spec, tasks, all_records(dir));
+    c.recorded = plan.recorded();
+    c.total = c.recorded + plan.pending().size();
+    c.complete = plan.complete();
+    return c;
+  }
+  for (const json& r : records_by_task(tasks, all_records(dir))) c.recorded += r.is_null() ? 0 : 1;
+  c.total = tasks.tasks.size();
+  c.complete = c.recorded == c.total;
+  return c;
+}
+
 std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const JournalScan& journal) {
+  if (spec.boundary) return boundary_status_text(spec, tasks, plan_boundary(spec, tasks, journal.records), journal.discarded);
   std::size_t foreign = 0;
   const std::vector<json> records = records_by_task(tasks, journal.records, &foreign);
   std::vector<std::size_t> done(tasks.points.size()), failed(tasks.points.size()), clogged(tasks.points.size());

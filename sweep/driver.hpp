@@ -21,13 +21,14 @@ struct SweepOptions {
   bool resume = false;   // DIR must already hold this sweep
   bool show_progress = true;
   std::atomic<bool>* cancel = nullptr;
-  // --shard K/N: run only tasks with index % N == K - 1 (stored as shard_index = K - 1); a
-  // shard writes no outputs: `clogmap merge` joins the shards' journals.
+  // --shard K/N: run only tasks with index % N == K - 1 (a boundary search: the outer grid
+  // points with point % N == K - 1) (stored as shard_index = K - 1); a shard writes no
+  // outputs: `clogmap merge` joins the shards' journals.
   std::size_t shard_index = 0, shard_count = 1;
 };
 
 struct SweepOutcome {
-  std::size_t total = 0;        // tasks in the sweep (in this shard)
+  std::size_t total = 0;        // tasks in the sweep (in this shard); a boundary search: runs planned so far
   std::size_t done_before = 0;  // found in the journal
   std::size_t discarded = 0;    // damaged journal lines removed on open
   std::size_t foreign = 0;      // records of tasks not in this sweep (see records_by_task)
@@ -35,6 +36,7 @@ struct SweepOutcome {
   std::size_t failed_total = 0;  // unstable + failed over the whole journal
   bool complete = false;         // every task (of the shard) recorded; outputs written unless sharded
   double output_s = 0.0;         // aggregation + writing the outputs
+  std::size_t rounds = 0;        // boundary search: rounds of runs farmed out in this call
   std::vector<std::filesystem::path> outputs;
 };
 
@@ -59,6 +61,14 @@ std::vector<std::filesystem::path> write_sweep_outputs(const SweepSpec& spec, co
 // into out's journal, then writes the outputs if the union is complete. Returns the number
 // of tasks recorded in out; inputs with another spec throw config::InputError.
 std::size_t merge_sweeps(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs);
+
+// Whether DIR's journal completes the sweep (a boundary search: every outer point stopped),
+// and how many of its tasks it records; for `clogmap merge`.
+struct Completion {
+  std::size_t recorded = 0, total = 0;  // a boundary search: total = runs planned so far
+  bool complete = false;
+};
+Completion sweep_completion(const SweepSpec& spec, const TaskSet& tasks, const std::filesystem::path& dir);
 
 // `clogmap status`: done / pending / failed per grid point, then totals.
 std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const JournalScan& journal);

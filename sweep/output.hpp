@@ -1,4 +1,5 @@
-// Writers of the sweep's outputs in DIR: results.h5, phase_diagram.csv, phase_diagram.svg.
+// Writers of the sweep's outputs in DIR: results.h5, phase_diagram.csv, phase_diagram.svg (a
+// boundary search: results.h5 and boundary.csv).
 // All derive from journal records alone and contain no wall-clock data, so they are
 // bit-identical whatever the thread count or resume history.
 #pragma once
@@ -20,6 +21,15 @@ struct SweepData {
   const Aggregate& aggregate;
 };
 
+struct BoundaryPlan;
+struct LawFit;
+struct BoundaryData {
+  const SweepSpec& spec;
+  const TaskSet& outer;  // the outer grid points
+  const BoundaryPlan& plan;
+  const std::vector<LawFit>& law;
+};
+
 // Unit of a run-config key from its suffix (gravity_G -> "G", orifice_m -> "m", ...).
 std::string units_of_key(const std::string& dotted_path);
 
@@ -33,5 +43,10 @@ void write_results_h5(const std::filesystem::path& path, const SweepData& data);
 
 // All three, each atomically. Returns the paths written.
 std::vector<std::filesystem::path> write_outputs(const std::filesystem::path& dir, const SweepData& data);
+
+// A boundary search's outputs: boundary.csv (one row per outer point) and results.h5.
+std::string boundary_csv(const BoundaryData& data);  // output_csv.cpp
+void write_boundary_h5(const std::filesystem::path& path, const BoundaryData& data);  // output_hdf5.cpp
+std::vector<std::filesystem::path> write_boundary_outputs(const std::filesystem::path& dir, const BoundaryData& data);
 
 }  // namespace clogmap::sweep

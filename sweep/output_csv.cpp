@@ -1,8 +1,10 @@
 // phase_diagram.csv: one row per grid point, axis columns named by dotted path, then counts,
-// the clog probability with its Wilson interval and mean/std of each observable.
+// the clog probability with its Wilson interval and mean/std of each observable. boundary.csv:
+// one row per outer point of a boundary search, its critical value, interval and counts.
 #include <charconv>
 #include <cmath>
 
+#include "sweep/boundary.hpp"
 #include "sweep/journal.hpp"
 #include "sweep/output.hpp"
 
@@ -65,6 +67,38 @@ std::string phase_diagram_csv(const SweepData& data) {
     out += "\n";
   }
   return out;
+}
+
+std::string boundary_csv(const BoundaryData& data) {
+  std::string out;
+  for (const Axis& axis : data.spec.grid) out += csv_field(axis.path) + ",";
+  out += "critical,critical_lo,critical_hi,runs,rounds,clogged,drained,other,stop_reason,p_below_range,p_above_range\n";
+  for (std::size_t p = 0; p < data.outer.points.size(); ++p) {
+    const PointSearch& s = data.plan.points[p];
+    const Assessment& a = s.assessment;
+    for (std::size_t g = 0; g < data.spec.grid.size(); ++g)
+      out += csv_field(value_text(data.spec.grid[g].values[data.outer.points[p].axis_index[g]])) + ",";
+    for (const auto* v : {&a.critical, &a.critical_lo, &a.critical_hi}) {
+      out += optional_text(*v);
+      out += ',';
+    }
+    for (const std::size_t count : {s.recorded(), s.rounds, s.clogged, s.drained, s.other})
+      out += std::to_string(count) + ",";
+    out += to_string(a.stop);
+    for (const double v : {a.p_below_range, a.p_above_range}) {
+      out += ',';
+      out += number_text(v);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::vector<std::filesystem::path> write_boundary_outputs(const std::filesystem::path& dir, const BoundaryData& data) {
+  const std::vector<std::filesystem::path> paths = {dir / "results.h5", dir / "boundary.csv"};
+  write_boundary_h5(paths[0], data);
+  write_file_atomic(paths[1], boundary_csv(data));
+  return paths;
 }
 
 std::vector<std::filesystem::path> write_outputs(const std::filesystem::path& dir, const SweepData& data) {

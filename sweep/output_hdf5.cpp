@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "engine/config.hpp"
+#include "sweep/boundary.hpp"
 #include "sweep/hash.hpp"
 #include "sweep/journal.hpp"
 #include "sweep/output.hpp"
@@ -182,67 +183,88 @@ void histograms(Writer& w, hid_t parent, const char* name, const std::vector<Poi
   w.uints(g, "samples", samples, "1");
 }
 
-std::string file_image(const SweepData& d) {
-  Writer w;
-  const hid_t root = w.root();
+struct TaskRow {
+  const Task* task;
+  const json* record;  // null json while pending
+};
+
+// /tasks: one row per task; only tasks with a record have a result, others are "pending".
+void task_table(Writer& w, hid_t tasks, const std::vector<TaskRow>& rows) {
+  constexpr std::size_t kBins = engine::ThroatProfile::kBins;
+  std::vector<std::uint64_t> point, repetition, seed;
+  std::vector<std::string> id, status, error;
+  std::vector<std::vector<double>> observables(kObservables.size());
+  std::vector<double> throat;
+  for (const TaskRow& row : rows) {
+    const Task& t = *row.task;
+    const json& r = *row.record;
+    point.push_back(t.point);
+    repetition.push_back(static_cast<std::uint64_t>(t.repetition));
+    seed.push_back(t.seed);
+    id.push_back(hex64(t.id));
+    status.push_back(r.is_null() ? "pending" : r.value("status", std::string("failed")));
+    error.push_back(r.is_null() ? "" : r.value("error", std::string()));
+    const json& result = r.is_null() ? r : r["result"];
+    for (std::size_t o = 0; o < kObservables.size(); ++o)
+      observables[o].push_back(number_or_missing(result, kObservables[o].key));
+    for (std::size_t b = 0; b < kBins; ++b) {
+      double v = kMissing;
+      if (result.is_object() && result.contains("throat_profile")) {
+        const json& tv = result["throat_profile"]["v_m_per_s"];
+        if (tv.is_array() && b < tv.size() && tv[b].is_number()) v = tv[b].get<double>();
+      }
+      throat.push_back(v);
+    }
+  }
+  w.strings(tasks, "id", id);
+  w.uints(tasks, "point", point, "1");
+  w.uints(tasks, "repetition", repetition, "1");
+  w.uints(tasks, "seed", seed, "1");
+  w.strings(tasks, "status", status);
+  w.strings(tasks, "error", error);
+  for (std::size_t o = 0; o < kObservables.size(); ++o)
+    w.doubles(tasks, kObservables[o].key, observables[o], kObservables[o].units);
+  w.doubles(tasks, "throat_v_m_per_s", throat, "m/s", kBins);
+}
+
+void root_attributes(hid_t root, const SweepSpec& spec) {
   string_attribute(root, "format", "clogmap-sweep-results 1");
   string_attribute(root, "software_version", CLOGMAP_VERSION);
   string_attribute(root, "model_version", engine::kModelVersion);
-  string_attribute(root, "spec_name", d.spec.name);
-  string_attribute(root, "spec_hash", d.spec.hash);
-  string_attribute(root, "spec", d.spec.canonical.dump());
-  string_attribute(root, "clog_probability",
-                   "clogged / (drained + clogged + timeout); unstable and failed runs are excluded; "
-                   "95% Wilson score interval");
+  string_attribute(root, "spec_name", spec.name);
+  string_attribute(root, "spec_hash", spec.hash);
+  string_attribute(root, "spec", spec.canonical.dump());
+}
 
-  constexpr std::size_t kBins = engine::ThroatProfile::kBins;
-
+void grid_group(Writer& w, hid_t root, const SweepSpec& spec) {
   const hid_t grid = w.group(root, "grid");
   json order = json::array();
-  for (const Axis& axis : d.spec.grid) {
+  for (const Axis& axis : spec.grid) {
     order.push_back(axis.path);
     std::vector<std::size_t> all(axis.values.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
     axis_column(w, grid, axis, all);
   }
   string_attribute(grid, "axes", order.dump());
+}
+
+std::string file_image(const SweepData& d) {
+  Writer w;
+  const hid_t root = w.root();
+  root_attributes(root, d.spec);
+  string_attribute(root, "clog_probability",
+                   "clogged / (drained + clogged + timeout); unstable and failed runs are excluded; "
+                   "95% Wilson score interval");
+
+  constexpr std::size_t kBins = engine::ThroatProfile::kBins;
+
+  grid_group(w, root, d.spec);
 
   // Per task, in task order. Only tasks with a record have a result; others are "pending".
-  const hid_t tasks = w.group(root, "tasks");
   {
-    std::vector<std::uint64_t> point, repetition, seed;
-    std::vector<std::string> id, status, error;
-    std::vector<std::vector<double>> observables(kObservables.size());
-    std::vector<double> throat;
-    for (const Task& t : d.tasks.tasks) {
-      const json& r = d.records[t.index];
-      point.push_back(t.point);
-      repetition.push_back(static_cast<std::uint64_t>(t.repetition));
-      seed.push_back(t.seed);
-      id.push_back(hex64(t.id));
-      status.push_back(r.is_null() ? "pending" : r.value("status", std::string("failed")));
-      error.push_back(r.is_null() ? "" : r.value("error", std::string()));
-      const json& result = r.is_null() ? r : r["result"];
-      for (std::size_t o = 0; o < kObservables.size(); ++o)
-        observables[o].push_back(number_or_missing(result, kObservables[o].key));
-      for (std::size_t b = 0; b < kBins; ++b) {
-        double v = kMissing;
-        if (result.is_object() && result.contains("throat_profile")) {
-          const json& tv = result["throat_profile"]["v_m_per_s"];
-          if (tv.is_array() && b < tv.size() && tv[b].is_number()) v = tv[b].get<double>();
-        }
-        throat.push_back(v);
-      }
-    }
-    w.strings(tasks, "id", id);
-    w.uints(tasks, "point", point, "1");
-    w.uints(tasks, "repetition", repetition, "1");
-    w.uints(tasks, "seed", seed, "1");
-    w.strings(tasks, "status", status);
-    w.strings(tasks, "error", error);
-    for (std::size_t o = 0; o < kObservables.size(); ++o)
-      w.doubles(tasks, kObservables[o].key, observables[o], kObservables[o].units);
-    w.doubles(tasks, "throat_v_m_per_s", throat, "m/s", kBins);
+    std::vector<TaskRow> rows;
+    for (const Task& t : d.tasks.tasks) rows.push_back({&t, &d.records[t.index]});
+    task_table(w, w.group(root, "tasks"), rows);
   }
 
   const hid_t points = w.group(root, "points");
@@ -337,10 +359,112 @@ std::string file_image(const SweepData& d) {
   return w.image();
 }
 
+
+// A boundary search: /grid (outer axes), /tasks (every run), /boundary (per outer point, per
+// run, and the fitted law).
+std::string boundary_image(const BoundaryData& d) {
+  Writer w;
+  const hid_t root = w.root();
+  root_attributes(root, d.spec);
+  grid_group(w, root, d.spec);
+  const BoundarySpec& b = *d.spec.boundary;
+  const std::string axis_units = units_of_key(b.axis);
+
+  std::vector<TaskRow> rows;
+  std::vector<std::uint64_t> run_point, run_round;
+  std::vector<double> run_value;
+  std::vector<std::string> run_status;
+  for (const PointSearch& p : d.plan.points)
+    for (const BoundaryRun& r : p.runs) {
+      rows.push_back({&r.task, &r.record});
+      run_point.push_back(r.task.point);
+      run_round.push_back(r.round);
+      run_value.push_back(r.value);
+      run_status.push_back(r.record.is_null() ? "pending" : r.record.value("status", std::string("failed")));
+    }
+  const hid_t tasks = w.group(root, "tasks");
+  task_table(w, tasks, rows);
+  w.doubles(tasks, b.axis, run_value, axis_units);
+
+  const hid_t g = w.group(root, "boundary");
+  string_attribute(g, "axis", b.axis);
+  string_attribute(g, "axis_units", axis_units);
+  string_attribute(g, "scale", b.settings.scale == AxisScale::log ? "log" : "linear");
+  string_attribute(g, "definition",
+                   "critical: the axis value where P(clog) = probability (spec boundary.probability); posterior "
+                   "median and equal-tailed 95% interval of a logistic model with unknown centre, width and "
+                   "direction (docs/boundary.md); an interval end beyond the searched range is NaN");
+  for (std::size_t a = 0; a < d.spec.grid.size(); ++a) {
+    std::vector<std::size_t> which;
+    for (const GridPoint& p : d.outer.points) which.push_back(p.axis_index[a]);
+    axis_column(w, g, d.spec.grid[a], which);
+  }
+  std::vector<double> critical, lo, hi, below, above;
+  std::vector<std::uint64_t> runs, rounds, clogged, drained, other;
+  std::vector<std::string> stop;
+  for (const PointSearch& p : d.plan.points) {
+    critical.push_back(or_missing(p.assessment.critical));
+    lo.push_back(or_missing(p.assessment.critical_lo));
+    hi.push_back(or_missing(p.assessment.critical_hi));
+    below.push_back(p.assessment.p_below_range);
+    above.push_back(p.assessment.p_above_range);
+    runs.push_back(p.recorded());
+    rounds.push_back(p.rounds);
+    clogged.push_back(p.clogged);
+    drained.push_back(p.drained);
+    other.push_back(p.other);
+    stop.push_back(to_string(p.assessment.stop));
+  }
+  w.doubles(g, "critical", critical, axis_units);
+  w.doubles(g, "critical_lo", lo, axis_units);
+  w.doubles(g, "critical_hi", hi, axis_units);
+  w.uints(g, "runs", runs, "1");
+  w.uints(g, "rounds", rounds, "1");
+  w.uints(g, "clogged", clogged, "1");
+  w.uints(g, "drained", drained, "1");
+  w.uints(g, "other", other, "1");
+  w.strings(g, "stop_reason", stop);
+  w.doubles(g, "p_below_range", below, "1");
+  w.doubles(g, "p_above_range", above, "1");
+  w.uints(g, "run_point", run_point, "1");
+  w.uints(g, "run_round", run_round, "1");
+  w.doubles(g, "run_value", run_value, axis_units);
+  w.strings(g, "run_status", run_status);
+
+  const hid_t law = w.group(g, "law");
+  string_attribute(law, "equation",
+                   "log10(critical / (" + axis_units +
+                       ")) = intercept + slope * log10(g / G), weighted least squares over the outer points "
+                       "with a critical value and both interval ends (sigma from the 95% interval in log10); "
+                       "slope_stderr from the intervals, times sqrt(reduced_chi2) when that exceeds 1 (needs "
+                       ">= 3 points); empty without a gravity_G outer axis");
+  std::vector<std::string> label;
+  std::vector<double> intercept, slope, stderr_s, chi2;
+  std::vector<std::uint64_t> n;
+  for (const LawFit& f : d.law) {
+    label.push_back(f.label);
+    intercept.push_back(or_missing(f.intercept));
+    slope.push_back(or_missing(f.slope));
+    stderr_s.push_back(or_missing(f.slope_stderr));
+    chi2.push_back(or_missing(f.reduced_chi2));
+    n.push_back(f.points.size());
+  }
+  w.strings(law, "slice", label);
+  w.doubles(law, "intercept", intercept, "1");
+  w.doubles(law, "slope", slope, "1");
+  w.doubles(law, "slope_stderr", stderr_s, "1");
+  w.doubles(law, "reduced_chi2", chi2, "1");
+  w.uints(law, "points", n, "1");
+  return w.image();
+}
 }  // namespace
 
 void write_results_h5(const std::filesystem::path& path, const SweepData& data) {
   write_file_atomic(path, file_image(data));
+}
+
+void write_boundary_h5(const std::filesystem::path& path, const BoundaryData& data) {
+  write_file_atomic(path, boundary_image(data));
 }
 
 }  // namespace clogmap::sweep

@@ -172,7 +172,7 @@ SchedulerReport run_tasks(const TaskSet& tasks, std::vector<const Task*> pending
     json record;
     const auto run_start = Clock::now();
     try {
-      record = run_task(task, tasks.run_config(task), cancel, [slot, &progress](std::uint64_t steps) {
+      record = run_task(task, options.run_config ? options.run_config(task) : tasks.run_config(task), cancel, [slot, &progress](std::uint64_t steps) {
         slot->store(steps, std::memory_order_relaxed);
         progress.tick();
       });

@@ -24,6 +24,9 @@ struct SchedulerOptions {
   std::size_t total_tasks = 0;  // of the whole sweep, for done/total
   std::size_t done_before = 0;  // already in the journal
   std::size_t failed_before = 0;
+  // The run config of a task, when it is not its grid point's (the boundary search's runs);
+  // called from the worker threads, so it must only read.
+  std::function<json(const Task&)> run_config;
 };
 
 struct SchedulerReport {

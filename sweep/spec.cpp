@@ -135,6 +135,110 @@ Axis parse_axis(const std::string& key, const json& axis, const json& defaults) 
   return out;
 }
 
+// --- the boundary block -------------------------------------------------------------------
+
+double boundary_number(const json& block, const char* key, double fallback) {
+  const std::string path = std::string("boundary.") + key;
+  if (!block.contains(key)) return fallback;
+  const json& v = block[key];
+  if (!v.is_number()) throw InputError(path, std::string("expected a number, got ") + type_name(v));
+  const double x = v.get<double>();
+  if (!std::isfinite(x)) throw InputError(path, "must be finite");
+  return x;
+}
+
+int boundary_count(const json& block, const char* key, int fallback, int max) {
+  const std::string path = std::string("boundary.") + key;
+  if (!block.contains(key)) return fallback;
+  const json& v = block[key];
+  if (!v.is_number_integer()) throw InputError(path, std::string("expected an integer, got ") + type_name(v));
+  const std::int64_t n = integer_of(v);
+  if (n < 1) throw InputError(path, "must be >= 1");
+  if (n > max) throw InputError(path, "must be <= " + std::to_string(max));
+  return static_cast<int>(n);
+}
+
+// The axis must be a single run-config key with a continuous value (a float, or a key whose
+// default is null / "auto" and that takes numbers), and not also set by the grid or the base:
+// there the search would silently override it.
+void check_boundary_axis(const std::string& axis, const json& defaults, const SweepSpec& spec) {
+  if (axis == "seed") throw InputError("boundary.axis", "tasks derive their seeds from the spec's top-level \"seed\"");
+  const json* leaf = run_config_leaf(defaults, axis);
+  if (leaf == nullptr) throw InputError("boundary.axis", "no such run-config key: " + axis);
+  if (leaf->is_object())
+    throw InputError("boundary.axis", "names a group of keys; give a single key such as " + axis + "." +
+                                          leaf->begin().key());
+  const bool continuous = leaf->is_number_float() || leaf->is_null() || (leaf->is_string() && *leaf == "auto");
+  if (!continuous)
+    throw InputError("boundary.axis", axis + " does not take a continuous number (its default is " +
+                                          value_text(*leaf) + "); search a key such as material.cohesion_N_per_m");
+  for (const Axis& a : spec.grid)
+    if (a.path == axis)
+      throw InputError(axis_path(axis), "is also boundary.axis: the search sets it in every run; remove it from grid");
+  if (run_config_leaf(spec.base, axis) != nullptr)
+    throw InputError("base." + axis, "has no effect: boundary.axis sets it in every run; remove it from base");
+}
+
+// Parses the block into spec.boundary and returns its canonical form (defaults filled in).
+json parse_boundary(const json& block, const json& defaults, SweepSpec& spec) {
+  if (!block.is_object()) throw InputError("boundary", std::string("expected an object, got ") + type_name(block));
+  static const char* const kBoundaryKeys[] = {"axis",  "range", "scale", "probability", "relative_precision",
+                                              "batch", "max_runs_per_point"};
+  for (const auto& [key, value] : block.items()) {
+    bool known = false;
+    for (const char* k : kBoundaryKeys) known = known || key == k;
+    if (!known)
+      throw InputError("boundary." + key,
+                       "unknown key (expected axis, range, scale, probability, relative_precision, batch, "
+                       "max_runs_per_point)");
+  }
+  BoundarySpec b;
+  if (!block.contains("axis")) throw InputError("boundary.axis", "required (the run-config key to search)");
+  if (!block["axis"].is_string())
+    throw InputError("boundary.axis", std::string("expected a string, got ") + type_name(block["axis"]));
+  b.axis = block["axis"].get<std::string>();
+  check_boundary_axis(b.axis, defaults, spec);
+
+  std::string scale = "log";
+  if (block.contains("scale")) {
+    if (!block["scale"].is_string())
+      throw InputError("boundary.scale", std::string("expected \"log\" or \"linear\", got ") + type_name(block["scale"]));
+    scale = block["scale"].get<std::string>();
+  }
+  if (scale != "log" && scale != "linear")
+    throw InputError("boundary.scale", "expected \"log\" or \"linear\", got \"" + scale + "\"");
+  SearchSettings& s = b.settings;
+  s.scale = scale == "log" ? AxisScale::log : AxisScale::linear;
+
+  if (!block.contains("range")) throw InputError("boundary.range", "required ([min, max] of the axis)");
+  const json& range = block["range"];
+  if (!range.is_array() || range.size() != 2) throw InputError("boundary.range", "expected [min, max]");
+  s.range_lo = range_number(range, "boundary.range", 0);
+  s.range_hi = range_number(range, "boundary.range", 1);
+  if (!(s.range_hi > s.range_lo))
+    throw InputError("boundary.range[1]", "must be > min (" + format_number(s.range_lo) + ")");
+  if (s.scale == AxisScale::log && !(s.range_lo > 0))
+    throw InputError("boundary.range[0]", "must be > 0 with scale log (got " + format_number(s.range_lo) +
+                                              "); use scale linear or a positive minimum");
+
+  s.probability = boundary_number(block, "probability", 0.5);
+  if (!(s.probability > 0 && s.probability < 1)) throw InputError("boundary.probability", "must be in (0, 1)");
+  s.relative_precision = boundary_number(block, "relative_precision", 0.25);
+  if (!(s.relative_precision > 0)) throw InputError("boundary.relative_precision", "must be > 0");
+  s.batch = boundary_count(block, "batch", 4, 1000);
+  s.max_runs = boundary_count(block, "max_runs_per_point", 64, kMaxRepetitions);
+  if (s.max_runs < s.batch)
+    throw InputError("boundary.max_runs_per_point", "must be >= batch (" + std::to_string(s.batch) + ")");
+  spec.boundary = b;
+  return {{"axis", b.axis},
+          {"range", {s.range_lo, s.range_hi}},
+          {"scale", scale},
+          {"probability", s.probability},
+          {"relative_precision", s.relative_precision},
+          {"batch", s.batch},
+          {"max_runs_per_point", s.max_runs}};
+}
+
 }  // namespace
 
 std::string value_text(const json& value) {
@@ -151,12 +255,12 @@ std::string value_text(const json& value) {
 SweepSpec parse_spec(const json& document) {
   if (!document.is_object()) throw InputError("", std::string("expected a JSON object, got ") + type_name(document));
   // "$schema" (for editors) and "spec_hash" (written into DIR/spec.json) are ignored on input.
-  static const char* const kKeys[] = {"$schema", "spec_hash", "name",        "description",
-                                      "base",    "grid",      "repetitions", "seed"};
+  static const char* const kKeys[] = {"$schema", "spec_hash",   "name", "description", "base",
+                                      "grid",    "repetitions", "seed", "boundary"};
   for (const auto& [key, value] : document.items()) {
     bool known = false;
     for (const char* k : kKeys) known = known || key == k;
-    if (!known) throw InputError(key, "unknown key (expected name, description, base, grid, repetitions, seed)");
+    if (!known) throw InputError(key, "unknown key (expected name, description, base, grid, repetitions, seed, boundary)");
   }
   SweepSpec spec;
   json canonical = json::object();
@@ -199,7 +303,18 @@ SweepSpec parse_spec(const json& document) {
   }
   canonical["grid"] = grid;
 
-  if (document.contains("repetitions")) {
+  if (document.contains("boundary")) {
+    canonical["boundary"] = parse_boundary(document["boundary"], defaults, spec);
+    if (document.contains("repetitions"))
+      throw InputError("repetitions",
+                       "has no effect with a boundary block: runs per point are set by boundary.batch and "
+                       "boundary.max_runs_per_point");
+    spec.repetitions = 1;
+    if (points * static_cast<std::size_t>(spec.boundary->settings.max_runs) > kMaxTasks)
+      throw InputError("boundary.max_runs_per_point",
+                       std::to_string(points) + " grid points x " + std::to_string(spec.boundary->settings.max_runs) +
+                           " runs exceed the limit of " + std::to_string(kMaxTasks) + " tasks");
+  } else if (document.contains("repetitions")) {
     const json& r = document["repetitions"];
     if (!r.is_number_integer())
       throw InputError("repetitions", std::string("expected an integer, got ") + type_name(r));
@@ -208,7 +323,7 @@ SweepSpec parse_spec(const json& document) {
     if (n < 1) throw InputError("repetitions", "must be >= 1");
     spec.repetitions = static_cast<int>(n);
   }
-  canonical["repetitions"] = spec.repetitions;
+  if (!spec.boundary) canonical["repetitions"] = spec.repetitions;
   if (points * static_cast<std::size_t>(spec.repetitions) > kMaxTasks)
     throw InputError("repetitions", std::to_string(points) + " grid points x " + std::to_string(spec.repetitions) +
                                         " repetitions exceed the limit of " + std::to_string(kMaxTasks) + " tasks");

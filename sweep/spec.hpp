@@ -4,10 +4,12 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "config/run_config_json.hpp"
+#include "sweep/boundary_stats.hpp"
 
 namespace clogmap::sweep {
 
@@ -25,12 +27,20 @@ struct Axis {
   std::vector<json> values;  // explicit list, ranges already expanded
 };
 
+// The optional `boundary` block: instead of a grid over the axis, an adaptive search at every
+// point of the outer grid for the axis value where the clog probability equals `probability`.
+struct BoundarySpec {
+  std::string axis;         // dotted run-config key with a continuous value
+  SearchSettings settings;  // range, scale, probability, precision, batch, budget
+};
+
 struct SweepSpec {
   std::string name;        // also the default output folder results/<name>/
   json base;               // user run config (preset + overrides) as given
   std::vector<Axis> grid;  // sorted by path (the canonical JSON key order)
-  int repetitions = 16;
+  int repetitions = 16;  // grid sweeps only; a boundary search sizes its own rounds
   std::uint64_t seed = 1;
+  std::optional<BoundarySpec> boundary;
   json canonical;    // normalised spec (defaults filled in); hashed and saved
   std::string hash;  // 16 hex digits of FNV-1a 64 over canonical text
 };

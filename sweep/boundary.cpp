@@ -1,0 +1,271 @@
+#include "sweep/boundary.hpp"
+
+#include <cmath>
+#include <map>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "config/run_config_json.hpp"
+#include "sweep/aggregate.hpp"
+#include "sweep/hash.hpp"
+
+namespace clogmap::sweep {
+namespace {
+
+using config::InputError;
+
+json::json_pointer pointer_of(const std::string& dotted) {
+  std::string text = "/" + dotted;
+  for (char& ch : text) ch = ch == '.' ? '/' : ch;
+  return json::json_pointer(text);
+}
+
+std::string describe_point(const SweepSpec& spec, const GridPoint& point) {
+  std::string out;
+  for (std::size_t a = 0; a < spec.grid.size(); ++a)
+    out += (a ? ", " : "") + spec.grid[a].path + "=" + value_text(spec.grid[a].values[point.axis_index[a]]);
+  return out;
+}
+
+std::unordered_map<std::uint64_t, const json*> records_by_id(const std::vector<json>& journal_records) {
+  std::unordered_map<std::uint64_t, const json*> by_id;
+  for (const json& record : journal_records) {
+    std::uint64_t id = 0;
+    if (record.contains("id") && record["id"].is_string() && parse_hex64(record["id"].get<std::string>(), id))
+      by_id.emplace(id, &record);  // the first record of an id wins
+  }
+  return by_id;
+}
+
+void count(PointSearch& search, const std::string& status) {
+  if (status == "clogged")
+    ++search.clogged;
+  else if (status == "drained")
+    ++search.drained;
+  else {
+    ++search.other;
+    if (status == "timeout")
+      ++search.timeout;
+    else if (status == "unstable")
+      ++search.unstable;
+    else
+      ++search.failed;
+  }
+}
+
+PointSearch search_point(const SweepSpec& spec, const TaskSet& outer, std::size_t point,
+                         const std::unordered_map<std::uint64_t, const json*>& by_id,
+                         std::unordered_set<std::uint64_t>& used_ids) {
+  const SearchSettings& settings = spec.boundary->settings;
+  PointSearch search;
+  std::vector<Observation> observations;
+  while (true) {
+    search.assessment = assess(settings, observations, search.runs.size());
+    if (search.done()) return search;
+    bool round_complete = true;
+    const std::size_t first = search.runs.size();
+    for (const double value : search.assessment.next_values) {
+      BoundaryRun run;
+      run.value = value;
+      run.round = search.rounds;
+      run.resolved = boundary_run_config(spec, outer, point, value);
+      const int number = static_cast<int>(search.runs.size());
+      run.task.point = point;
+      run.task.repetition = number;
+      run.task.index = point * static_cast<std::size_t>(settings.max_runs) + static_cast<std::size_t>(number);
+      run.task.id = task_id(run.resolved, number);
+      run.task.seed = task_seed(spec.seed, run.task.id);
+      run.task.expected_cost = expected_cost(run.resolved);
+      const auto it = by_id.find(run.task.id);
+      if (it != by_id.end()) {
+        run.record = *it->second;
+        used_ids.insert(run.task.id);
+      } else {
+        round_complete = false;
+      }
+      search.runs.push_back(std::move(run));
+    }
+    ++search.rounds;
+    if (!round_complete) {
+      // The round's recorded runs are counted, but the next round waits for all of them.
+      for (std::size_t i = first; i < search.runs.size(); ++i)
+        if (!search.runs[i].record.is_null()) count(search, search.runs[i].record.value("status", std::string()));
+      search.assessment.stop = StopReason::searching;
+      search.assessment.next_values.clear();
+      return search;
+    }
+    for (std::size_t i = first; i < search.runs.size(); ++i) {
+      const std::string status = search.runs[i].record.value("status", std::string());
+      count(search, status);
+      if (status == "clogged" || status == "drained") observations.push_back({search.runs[i].value, status == "clogged"});
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<const BoundaryRun*> BoundaryPlan::pending() const {
+  std::vector<const BoundaryRun*> out;
+  for (const PointSearch& p : points)
+    for (const BoundaryRun& r : p.runs)
+      if (r.record.is_null()) out.push_back(&r);
+  return out;
+}
+
+bool BoundaryPlan::complete() const {
+  for (const PointSearch& p : points)
+    if (!p.done()) return false;
+  return true;
+}
+
+std::size_t BoundaryPlan::recorded() const {
+  std::size_t n = 0;
+  for (const PointSearch& p : points) n += p.recorded();
+  return n;
+}
+
+json boundary_run_config(const SweepSpec& spec, const TaskSet& outer, std::size_t point, double value) {
+  json user = spec.base;
+  const GridPoint& p = outer.points[point];
+  for (std::size_t a = 0; a < spec.grid.size(); ++a)
+    user[pointer_of(spec.grid[a].path)] = spec.grid[a].values[p.axis_index[a]];
+  user[pointer_of(spec.boundary->axis)] = value;
+  return config::resolve_run_json(user);
+}
+
+void check_boundary_range(const SweepSpec& spec, const TaskSet& outer) {
+  const SearchSettings& s = spec.boundary->settings;
+  for (std::size_t p = 0; p < outer.points.size(); ++p)
+    for (const int end : {0, 1}) {
+      try {
+        (void)boundary_run_config(spec, outer, p, end == 0 ? s.range_lo : s.range_hi);
+      } catch (const InputError& e) {
+        const std::string where = outer.points.size() > 1 || !spec.grid.empty()
+                                      ? " (at grid point " + describe_point(spec, outer.points[p]) + ")"
+                                      : "";
+        throw InputError("boundary.range[" + std::to_string(end) + "]", error_reason(e) + where);
+      }
+    }
+}
+
+BoundaryPlan plan_boundary(const SweepSpec& spec, const TaskSet& outer, const std::vector<json>& journal_records) {
+  const auto by_id = records_by_id(journal_records);
+  std::unordered_set<std::uint64_t> used;
+  BoundaryPlan plan;
+  for (std::size_t p = 0; p < outer.points.size(); ++p) plan.points.push_back(search_point(spec, outer, p, by_id, used));
+  plan.foreign = by_id.size() - used.size();
+  return plan;
+}
+
+std::vector<LawFit> fit_boundary_law(const SweepSpec& spec, const TaskSet& outer, const BoundaryPlan& plan) {
+  std::optional<std::size_t> gravity;
+  for (std::size_t a = 0; a < spec.grid.size(); ++a)
+    if (spec.grid[a].path == kGravityAxis) gravity = a;
+  if (!gravity) return {};
+  std::map<std::vector<std::size_t>, std::size_t> slice_of;
+  std::vector<LawFit> fits;
+  std::vector<std::vector<std::size_t>> members;
+  for (std::size_t p = 0; p < outer.points.size(); ++p) {
+    std::vector<std::size_t> key;
+    std::string label;
+    for (std::size_t a = 0; a < spec.grid.size(); ++a) {
+      if (a == *gravity) continue;
+      key.push_back(outer.points[p].axis_index[a]);
+      label += (label.empty() ? "" : ", ") + spec.grid[a].path + "=" +
+               value_text(spec.grid[a].values[outer.points[p].axis_index[a]]);
+    }
+    const auto [it, fresh] = slice_of.emplace(key, fits.size());
+    if (fresh) {
+      fits.push_back({label, {}, {}, {}, {}, {}});
+      members.emplace_back();
+    }
+    members[it->second].push_back(p);
+  }
+  constexpr double kZ = 1.959963984540054;
+  for (std::size_t s = 0; s < fits.size(); ++s) {
+    LawFit& fit = fits[s];
+    std::vector<double> x, y, w;
+    for (std::size_t p : members[s]) {
+      const Assessment& a = plan.points[p].assessment;
+      if (!plan.points[p].done() || !a.critical || !a.critical_lo || !a.critical_hi) continue;
+      if (!(*a.critical_lo > 0)) continue;  // a power law needs positive values
+      const double g = spec.grid[*gravity].values[outer.points[p].axis_index[*gravity]].get<double>();
+      const double sigma = (std::log10(*a.critical_hi) - std::log10(*a.critical_lo)) / (2 * kZ);
+      if (!(sigma > 0)) continue;
+      fit.points.push_back(p);
+      x.push_back(std::log10(g));
+      y.push_back(std::log10(*a.critical));
+      w.push_back(1.0 / (sigma * sigma));
+    }
+    const std::size_t n = x.size();
+    if (n < 2) continue;
+    double sw = 0, mx = 0, my = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      sw += w[i];
+      mx += w[i] * x[i];
+      my += w[i] * y[i];
+    }
+    mx /= sw;
+    my /= sw;
+    double sxx = 0, sxy = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      sxx += w[i] * (x[i] - mx) * (x[i] - mx);
+      sxy += w[i] * (x[i] - mx) * (y[i] - my);
+    }
+    if (!(sxx > 0)) continue;  // every point at one gravity
+    fit.slope = sxy / sxx;
+    fit.intercept = my - *fit.slope * mx;
+    double variance = 1.0 / sxx;  // from the intervals alone
+    if (n >= 3) {
+      double chi2 = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double r = y[i] - (*fit.intercept + *fit.slope * x[i]);
+        chi2 += w[i] * r * r;
+      }
+      fit.reduced_chi2 = chi2 / static_cast<double>(n - 2);
+      // Scatter beyond the intervals (the law is not exact, or the model's intervals are too
+      // narrow) widens the error; less scatter never narrows it below the intervals' own.
+      variance *= std::max(1.0, *fit.reduced_chi2);
+    }
+    fit.slope_stderr = std::sqrt(variance);
+  }
+  return fits;
+}
+
+std::string boundary_status_text(const SweepSpec& spec, const TaskSet& outer, const BoundaryPlan& plan,
+                                 std::size_t discarded) {
+  const BoundarySpec& b = *spec.boundary;
+  std::string out = "boundary search " + spec.name + " (spec " + spec.hash + ") over " + b.axis + " in [" +
+                    value_text(json(b.settings.range_lo)) + ", " + value_text(json(b.settings.range_hi)) + "], " +
+                    std::to_string(outer.points.size()) + " outer point(s), up to " +
+                    std::to_string(b.settings.max_runs) + " runs each\n";
+  for (const Axis& axis : spec.grid) out += axis.path + "\t";
+  out += "runs\tpending\trounds\tclogged\tdrained\tother\tstate\tcritical\tcritical_lo\tcritical_hi\n";
+  std::size_t runs = 0, pending = 0, done = 0;
+  const auto text = [](const std::optional<double>& v) { return v ? value_text(json(*v)) : std::string("-"); };
+  for (std::size_t p = 0; p < plan.points.size(); ++p) {
+    const PointSearch& s = plan.points[p];
+    for (std::size_t a = 0; a < spec.grid.size(); ++a)
+      out += value_text(spec.grid[a].values[outer.points[p].axis_index[a]]) + "\t";
+    const std::size_t waiting = s.runs.size() - s.recorded();
+    out += std::to_string(s.recorded()) + "\t" + std::to_string(waiting) + "\t" + std::to_string(s.rounds) + "\t" +
+           std::to_string(s.clogged) + "\t" + std::to_string(s.drained) + "\t" + std::to_string(s.other) + "\t" +
+           to_string(s.assessment.stop) + "\t";
+    // While a round is pending the estimate is the one its values were chosen from.
+    out += text(s.assessment.critical) + "\t" + text(s.assessment.critical_lo) + "\t" +
+           text(s.assessment.critical_hi) + "\n";
+    runs += s.recorded();
+    pending += waiting;
+    done += s.done() ? 1 : 0;
+  }
+  out += "total: " + std::to_string(done) + "/" + std::to_string(plan.points.size()) + " points done, " +
+         std::to_string(runs) + " runs recorded, " + std::to_string(pending) + " pending in the current rounds";
+  if (plan.foreign > 0)
+    out += " (" + std::to_string(plan.foreign) + " journal record(s) of another model version or defaults ignored)";
+  if (discarded > 0)
+    out += " (" + std::to_string(discarded) + " damaged journal line(s) will be discarded on resume)";
+  out += "\n";
+  return out;
+}
+
+}  // namespace clogmap::sweep
