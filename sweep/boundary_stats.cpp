@@ -188,10 +188,14 @@ Assessment assess(const SearchSettings& settings, const std::vector<Observation>
                       : *out.critical_hi - *out.critical_lo <= settings.relative_precision * std::fabs(*out.critical);
   }
   const std::size_t budget = static_cast<std::size_t>(settings.max_runs);
-  if (precise)
+  if (precise) {
     out.stop = StopReason::converged;
-  else if (out.p_below_range + out.p_above_range >= kLevel)
+  } else if (out.p_below_range + out.p_above_range >= kLevel) {
+    // A median inside the range would then sit between two tails beyond its ends (the data
+    // may not tell on which side the boundary lies): report no value at all.
     out.stop = StopReason::outside_range;
+    out.critical = out.critical_lo = out.critical_hi = std::nullopt;
+  }
   else if (runs_used >= budget)
     out.stop = StopReason::budget;
   if (out.stop != StopReason::searching) return out;

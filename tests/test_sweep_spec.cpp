@@ -118,7 +118,7 @@ TEST_CASE("sweep spec: a preset can be an axis and errors in combinations name t
 TEST_CASE("sweep spec: the built-in default equals examples/default.json and all examples are valid") {
   const json file = clogmap::config::read_json_file(std::string(CLOGMAP_SOURCE_DIR) + "/examples/default.json");
   CHECK(clogmap::sweep::parse_spec(file).hash == clogmap::sweep::parse_spec(clogmap::sweep::default_spec_json()).hash);
-  for (const char* name : {"smoke", "fig10", "fig11", "earth-moon", "default"}) {
+  for (const char* name : {"smoke", "fig10", "fig11", "earth-moon", "default", "grid_default"}) {
     CAPTURE(name);
     const auto spec = clogmap::sweep::load_spec(std::string(CLOGMAP_SOURCE_DIR) + "/examples/" + name + ".json");
     CHECK_NOTHROW(clogmap::sweep::expand_tasks(spec));
@@ -136,14 +136,15 @@ TEST_CASE(
     CHECK(value.contains("description"));
   }
   CHECK(keys ==
-        std::set<std::string>{"$schema", "spec_hash", "name", "description", "base", "grid", "repetitions", "seed"});
+        std::set<std::string>{"$schema", "spec_hash", "name", "description", "base", "grid", "repetitions", "seed",
+                              "boundary"});
   CHECK(schema["required"] == json({"name", "grid"}));
   const clogmap::sweep::SweepSpec defaults = clogmap::sweep::parse_spec(json::parse(R"({"name": "d", "grid": {}})"));
   CHECK(props["repetitions"]["default"] == defaults.repetitions);
   CHECK(props["repetitions"]["maximum"] == clogmap::sweep::kMaxRepetitions);
   CHECK(props["seed"]["default"] == defaults.seed);
   CHECK(props["seed"]["maximum"] == clogmap::sweep::kMaxSeed);
-  for (const char* name : {"smoke", "fig10", "fig11", "earth-moon", "default"}) {
+  for (const char* name : {"smoke", "fig10", "fig11", "earth-moon", "default", "grid_default"}) {
     const json example =
         clogmap::config::read_json_file(std::string(CLOGMAP_SOURCE_DIR) + "/examples/" + name + ".json");
     for (const auto& [key, value] : example.items()) {

@@ -1,0 +1,179 @@
+// The boundary search through the binary on a test-sized spec, with the grid sweep's checks:
+// outputs identical for 1 and 2 threads, after SIGINT + resume and after kill -9 at several
+// points + resume, and for shards merged; results.h5 read back with h5py; `clogmap status`.
+#include <doctest/doctest.h>
+#include <signal.h>
+
+#include <map>
+
+#include "sweep/journal.hpp"
+#include "tests/sweep_test_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace t = clogmap::sweep_test;
+
+const std::string kSpec = std::string(CLOGMAP_SOURCE_DIR) + "/tests/data/boundary_tiny.json";
+const char* const kOutputs[] = {"results.h5", "boundary.csv"};
+constexpr std::size_t kRunsPerPoint = 6;  // the tiny spec's budget; it stops there (precision out of reach)
+
+std::vector<std::string> sweep_args(const fs::path& out, int threads) {
+  return {CLOGMAP_BINARY, "sweep", kSpec, "--out", out.string(), "--threads", std::to_string(threads), "--quiet"};
+}
+
+using Outputs = std::map<std::string, std::string>;
+
+Outputs outputs_of(const fs::path& dir) {
+  Outputs o;
+  for (const char* name : kOutputs) o[name] = t::read_file(dir / name);
+  return o;
+}
+
+const Outputs& reference() {
+  static t::TempDir dir;
+  static const Outputs outputs = [] {
+    const t::Result r = t::run(sweep_args(dir / "out", 1), dir.path());
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    return outputs_of(dir / "out");
+  }();
+  return outputs;
+}
+
+void check_same_as_reference(const fs::path& dir) {
+  const Outputs got = outputs_of(dir);
+  for (const char* name : kOutputs) {
+    CAPTURE(name);
+    CHECK(!got.at(name).empty());
+    CHECK(got.at(name) == reference().at(name));  // bit-identical
+  }
+}
+
+std::size_t valid_records(const fs::path& dir) {
+  return clogmap::sweep::read_journal(dir / "journal.log").records.size();
+}
+
+}  // namespace
+
+TEST_CASE("boundary e2e: 1 and 2 threads give bit-identical boundary.csv and results.h5") {
+  t::TempDir tmp;
+  const t::Result r = t::run(sweep_args(tmp / "out", 2), tmp.path());
+  REQUIRE_MESSAGE(r.status == 0, r.err);
+  CHECK(r.out.find("results.h5, boundary.csv") != std::string::npos);
+  check_same_as_reference(tmp / "out");
+  const std::string csv = reference().at("boundary.csv");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 3);
+  CHECK(csv.rfind("gravity_G,critical,critical_lo,critical_hi,runs,rounds,clogged,drained,other,stop_reason,"
+                  "p_below_range,p_above_range\n",
+                  0) == 0);
+  CHECK_FALSE(fs::exists(tmp / "out" / "phase_diagram.csv"));  // no grid over the axis, no map
+  // A second run over the finished folder runs nothing and changes nothing.
+  const t::Result again = t::run(sweep_args(tmp / "out", 2), tmp.path());
+  CHECK(again.status == 0);
+  CHECK(again.err.find("(0 ran now, " + std::to_string(2 * kRunsPerPoint) + " already in the journal)") !=
+        std::string::npos);
+  check_same_as_reference(tmp / "out");
+  const t::Result status = t::run({CLOGMAP_BINARY, "status", (tmp / "out").string()}, tmp.path());
+  CHECK(status.status == 0);
+  CHECK(status.out.find("total: 2/2 points done, 12 runs recorded, 0 pending") != std::string::npos);
+}
+
+TEST_CASE("boundary e2e: results.h5 holds every run's value and outcome and the fitted law, units everywhere") {
+  t::TempDir tmp;
+  t::write_text(tmp / "results.h5", reference().at("results.h5"));
+  const std::string script =
+      "import h5py, json, sys, math\n"
+      "f = h5py.File(sys.argv[1], 'r')\n"
+      "missing = []\n"
+      "f.visititems(lambda n, o: missing.append(n) if isinstance(o, h5py.Dataset) and 'units' not in o.attrs else "
+      "None)\n"
+      "assert not missing, missing\n"
+      "spec = json.loads(f.attrs['spec'])\n"
+      "assert spec['boundary']['axis'] == 'material.cohesion_N_per_m'\n"
+      "b = f['boundary']\n"
+      "assert b.attrs['axis'] == 'material.cohesion_N_per_m' and b.attrs['axis_units'] == 'N/m'\n"
+      "assert b['critical'].shape == (2,) and b['critical'].attrs['units'] == 'N/m'\n"
+      "assert list(b['gravity_G'][:]) == [1.0, 0.16]\n"
+      "assert b['run_value'].shape == (12,) and b['run_point'].shape == (12,)\n"
+      "st = set(b['run_status'].asstr()[:])\n"
+      "assert st <= {'drained', 'clogged', 'timeout', 'unstable', 'failed'}, st\n"
+      "assert all(1e-4 <= v <= 1.0 for v in b['run_value'][:])\n"
+      "assert list(b['runs'][:]) == [6, 6]\n"
+      "assert set(b['stop_reason'].asstr()[:]) <= {'converged', 'outside_range', 'budget'}\n"
+      "assert f['tasks/material.cohesion_N_per_m'].shape == (12,)\n"
+      "assert (f['tasks/material.cohesion_N_per_m'][:] == b['run_value'][:]).all()\n"
+      "assert 'slope' in b['law'] and b['law/slope'].shape == (1,)\n"
+      "print('ok')\n";
+  t::write_text(tmp / "check.py", script);
+  if (!fs::exists("/usr/bin/python3")) {
+    MESSAGE("no /usr/bin/python3: skipped the h5py read-back");
+    return;
+  }
+  const t::Result py =
+      t::run({"/usr/bin/python3", (tmp / "check.py").string(), (tmp / "results.h5").string()}, tmp.path());
+  CHECK_MESSAGE(py.status == 0, py.err);
+  CHECK(py.out == "ok\n");
+}
+
+TEST_CASE("boundary e2e: SIGINT stops the search with 130 and resuming equals uninterrupted") {
+  reference();
+  t::TempDir tmp;
+  const fs::path out = tmp / "out";
+  const pid_t child = t::spawn(sweep_args(out, 2), tmp / "o.txt", tmp / "e.txt");
+  REQUIRE_FALSE(t::wait_for_records(out / "journal.log", 3, child).has_value());
+  ::kill(child, SIGINT);
+  CHECK(t::wait_exit(child) == 130);
+  CHECK(t::read_file(tmp / "e.txt").find("resume with: clogmap sweep " + kSpec + " --out " + out.string()) !=
+        std::string::npos);
+  CHECK(clogmap::sweep::read_journal(out / "journal.log").clean);
+  CHECK_FALSE(fs::exists(out / "boundary.csv"));
+  const t::Result resumed = t::run({CLOGMAP_BINARY, "sweep", "--resume", "--out", out.string(), "--quiet"}, tmp.path());
+  REQUIRE_MESSAGE(resumed.status == 0, resumed.err);
+  check_same_as_reference(out);
+}
+
+TEST_CASE("boundary e2e: kill -9 at several points (first round - later rounds - end) then resume equals uninterrupted") {
+  reference();
+  t::TempDir tmp;
+  const fs::path out = tmp / "out";
+  for (const std::size_t after : {std::size_t{0}, std::size_t{3}, std::size_t{7}, std::size_t{10}}) {
+    CAPTURE(after);
+    const pid_t child = t::spawn(sweep_args(out, 2), tmp / "o.txt", tmp / "e.txt");
+    if (const auto early = t::wait_for_records(out / "journal.log", after, child))
+      FAIL("search ended (status " << *early << ") before the kill point");
+    ::kill(child, SIGKILL);
+    CHECK(t::wait_exit(child) == 128 + SIGKILL);
+    CHECK(valid_records(out) >= after);
+  }
+  std::ofstream(out / "journal.log", std::ios::app) << "1234abcd {\"id\":\"00";  // a torn record
+  const t::Result resumed = t::run(sweep_args(out, 2), tmp.path());
+  REQUIRE_MESSAGE(resumed.status == 0, resumed.err);
+  CHECK(resumed.err.find("discarded 1 damaged journal line") != std::string::npos);
+  check_same_as_reference(out);
+  CHECK(valid_records(out) == 2 * kRunsPerPoint);
+}
+
+TEST_CASE("boundary e2e: shards by outer point, merged, equal the single-machine search") {
+  reference();
+  t::TempDir tmp;
+  std::vector<std::string> merge = {CLOGMAP_BINARY, "merge", "--out", (tmp / "merged").string()};
+  for (const char* shard : {"1/2", "2/2"}) {
+    const fs::path dir = tmp / (std::string("shard") + shard[0]);
+    std::vector<std::string> args = sweep_args(dir, 1);
+    args.insert(args.end(), {"--shard", shard});
+    const t::Result r = t::run(args, tmp.path());
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    CHECK(valid_records(dir) == kRunsPerPoint);  // one outer point's whole search
+    CHECK_FALSE(fs::exists(dir / "boundary.csv"));
+    merge.push_back(dir.string());
+  }
+  const t::Result merged = t::run(merge, tmp.path());
+  REQUIRE_MESSAGE(merged.status == 0, merged.err);
+  CHECK(merged.out.find("boundary.csv") != std::string::npos);
+  check_same_as_reference(tmp / "merged");
+  // One shard alone is an incomplete merge.
+  const t::Result half = t::run({CLOGMAP_BINARY, "merge", "--out", (tmp / "half").string(), (tmp / "shard1").string()},
+                                tmp.path());
+  CHECK(half.status == 1);
+  CHECK(half.err.find("incomplete") != std::string::npos);
+}
