@@ -144,6 +144,21 @@ TEST_CASE(
   CHECK(props["repetitions"]["maximum"] == clogmap::sweep::kMaxRepetitions);
   CHECK(props["seed"]["default"] == defaults.seed);
   CHECK(props["seed"]["maximum"] == clogmap::sweep::kMaxSeed);
+  // The boundary block's keys and defaults, as the parser fills them into the canonical spec.
+  const clogmap::sweep::SweepSpec searched = clogmap::sweep::parse_spec(json::parse(
+      R"({"name": "b", "grid": {}, "boundary": {"axis": "material.cohesion_N_per_m", "range": [1e-4, 1]}})"));
+  const json& block = props["boundary"]["properties"];
+  std::set<std::string> block_keys;
+  for (const auto& [key, value] : block.items()) {
+    block_keys.insert(key);
+    CAPTURE(key);
+    CHECK(value.contains("description"));
+    CHECK(searched.canonical["boundary"].contains(key));
+    if (value.contains("default")) CHECK(value["default"] == searched.canonical["boundary"][key]);
+  }
+  CHECK(block_keys.size() == searched.canonical["boundary"].size());
+  CHECK(props["boundary"]["required"] == json({"axis", "range"}));
+  CHECK_FALSE(searched.canonical.contains("repetitions"));
   for (const char* name : {"smoke", "fig10", "fig11", "earth-moon", "default", "grid_default"}) {
     const json example =
         clogmap::config::read_json_file(std::string(CLOGMAP_SOURCE_DIR) + "/examples/" + name + ".json");
