@@ -1,0 +1,335 @@
+#!/usr/bin/python3
+"""The law checks of physics.md section 7.6-7.7, read off finished validation sweeps.
+
+usage: /usr/bin/python3 validate/check.py [RESULTS_DIR]     (default results/validation)
+
+Each check reads one sweep folder's results.h5 (written by `clogmap sweep validate/specs/X.json
+--out RESULTS_DIR/X`), prints the measured value beside the law's expectation with a verdict,
+and draws one figure RESULTS_DIR/X.png. A sweep that is missing or unfinished is reported as
+such and its check is skipped. The summary table goes to stdout and RESULTS_DIR/summary.md.
+Exit status: 0 when every finished check passes, 1 when one fails.
+"""
+import json
+import math
+import os
+import sys
+
+import h5py
+import numpy as np
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+G = 9.8  # m/s^2, the unit of gravity_G
+
+
+class Sweep:
+    """The per-task and per-point tables of one sweep's results.h5."""
+
+    def __init__(self, folder):
+        self.folder = folder
+        with h5py.File(os.path.join(folder, "results.h5"), "r") as f:
+            self.spec = json.loads(f.attrs["spec"])
+            self.model_version = str(f.attrs["model_version"])
+            self.tasks = {k: f["tasks"][k][()] for k in f["tasks"] if f["tasks"][k].ndim == 1}
+            self.status = f["tasks/status"].asstr()[()]
+            self.points = {k: f["points"][k][()] for k in f["points"] if isinstance(f["points"][k], h5py.Dataset)}
+            self.exit_times = None
+            if "tasks/exit_time_s" in f:
+                self.exit_times = f["tasks/exit_time_s"][()]
+
+    def task_axis(self, axis):
+        """The axis value of every task."""
+        return self.points[axis][self.tasks["point"].astype(int)]
+
+    def label(self):
+        """What ran: spec, preset, N, repetitions, model, and from runs.log the wall time and machine."""
+        base = self.spec.get("base", {})
+        n = base.get("particles", {}).get("count", 1500)
+        text = (f"clogmap sweep validate/specs/{self.spec['name']}.json: preset {base.get('preset', 'fast')}, "
+                f"N = {n}, {self.spec.get('repetitions', 16)} repetitions, model {self.model_version}")
+        log = os.path.join(self.folder, "runs.log")
+        if os.path.exists(log):
+            calls = [line.rstrip("\n").split("\t") for line in open(log) if line.strip()]
+            wall = sum(float(c[2].split()[0]) for c in calls)
+            text += f"; {wall / 60:.1f} min wall in {len(calls)} call(s) on {calls[-1][3]}"
+        return text
+
+
+def fit_line(x, y):
+    """Least squares y = a + b x; returns a, b, stderr of b (needs >= 3 points)."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    n = len(x)
+    xm, ym = x.mean(), y.mean()
+    sxx = ((x - xm) ** 2).sum()
+    b = ((x - xm) * (y - ym)).sum() / sxx
+    a = ym - b * xm
+    ssr = ((y - a - b * x) ** 2).sum()
+    stderr = math.sqrt(ssr / (n - 2) / sxx) if n > 2 else float("nan")
+    return a, b, stderr
+
+
+def drained_rates(sweep, axis):
+    """(axis value, flow rate [1/s]) of every drained run with a rate."""
+    rate = sweep.tasks["flow_rate_per_s"]
+    keep = (sweep.status == "drained") & np.isfinite(rate)
+    return sweep.task_axis(axis)[keep], rate[keep]
+
+
+def check_beverloo_gravity(sweep, out):
+    g, w = drained_rates(sweep, "gravity_G")
+    rows = []
+    if len(set(g)) < 3:
+        return [("Beverloo exponent of g", "fewer than 3 gravities with drained runs", "0.50 +/- 0.05", "no data")]
+    a, s, se = fit_line(np.log10(g), np.log10(w))
+    ok = abs(s - 0.5) <= 0.05
+    rows.append(("Beverloo: W ~ g^s, s", f"{s:.3f} +/- {se:.3f} ({len(w)} drained runs, {len(set(g))} gravities)",
+                 "0.50 +/- 0.05", "pass" if ok else "FAIL"))
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    ax.loglog(g, w, "o", mfc="none", label="drained runs")
+    gg = np.logspace(math.log10(min(g)), math.log10(max(g)), 50)
+    ax.loglog(gg, 10 ** a * gg ** s, "-", label=f"fit: s = {s:.3f} +/- {se:.3f}")
+    ax.loglog(gg, 10 ** a * gg ** 0.5 * (np.mean(w / g ** 0.5) / 10 ** a), ":", label="s = 1/2")
+    ax.set_xlabel("g [G = 9.8 m/s²]")
+    ax.set_ylabel("discharge rate W [disks/s]")
+    ax.set_title("Beverloo: rate against gravity (φ = 0)", fontsize=10)
+    ax.legend(fontsize=8)
+    fig.text(0.01, 0.01, sweep.label(), fontsize=6)
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+    if sweep.exit_times is not None:
+        rows.append(check_collapse(sweep, out.replace(".png", "_collapse.png")))
+    else:
+        rows.append(("discharge curves collapse in t sqrt(g)", "results.h5 has no per-run exit times",
+                     "max |dN/N| <= 0.05", "no data"))
+    return rows
+
+
+def check_collapse(sweep, out):
+    """N_out(t)/N against t sqrt(g/G): the largest gap between each gravity's mean curve and 1 G's."""
+    g_task = sweep.task_axis("gravity_G")
+    n = sweep.spec.get("base", {}).get("particles", {}).get("count", 1500)
+    curves = {}
+    for gv in sorted(set(g_task), reverse=True):
+        rows = [i for i in np.flatnonzero(g_task == gv) if sweep.status[i] == "drained"]
+        if not rows:
+            continue
+        times = [np.sort(sweep.exit_times[i][np.isfinite(sweep.exit_times[i])]) * math.sqrt(gv) for i in rows]
+        curves[gv] = times
+    if 1.0 not in curves or len(curves) < 2:
+        return ("discharge curves collapse in t sqrt(g)", "needs drained runs at 1 G and another g",
+                "max |dN/N| <= 0.05", "no data")
+    t_end = min(max(t[-1] for t in ts) for ts in curves.values())
+    grid = np.linspace(0, t_end, 400)
+
+    def mean_curve(ts):
+        return np.mean([np.searchsorted(t, grid, side="right") / n for t in ts], axis=0)
+
+    ref = mean_curve(curves[1.0])
+    gaps = {gv: float(np.max(np.abs(mean_curve(ts) - ref))) for gv, ts in curves.items() if gv != 1.0}
+    worst = max(gaps.values())
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for gv, ts in curves.items():
+        ax.plot(grid * 1e3, mean_curve(ts), label=f"g = {gv:g} G")
+    ax.set_xlabel("t sqrt(g/G) [ms]")
+    ax.set_ylabel("N_out / N")
+    ax.set_title(f"Discharge curves in t sqrt(g) (φ = 0): largest gap to 1 G {worst:.3f}", fontsize=10)
+    ax.legend(fontsize=8)
+    fig.text(0.01, 0.01, sweep.label(), fontsize=6)
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    detail = ", ".join(f"{gv:g} G: {gap:.3f}" for gv, gap in sorted(gaps.items(), reverse=True))
+    return ("discharge curves collapse in t sqrt(g)", f"largest |dN/N| to 1 G: {detail}", "<= 0.05",
+            "pass" if worst <= 0.05 else "FAIL")
+
+
+def check_beverloo_orifice(sweep, out, height_sweep=None):
+    d_mean = 0.2e-3  # fast preset: diameters uniform in 0.1-0.3 mm
+    D, w = drained_rates(sweep, "hopper.orifice_m")
+    if len(set(D)) < 3:
+        return [("W^(2/3) linear in D", "fewer than 3 orifices with drained runs", "R^2 >= 0.99", "no data")]
+    a, b, se = fit_line(D, w ** (2 / 3))
+    pred = a + b * D
+    r2 = 1 - ((w ** (2 / 3) - pred) ** 2).sum() / ((w ** (2 / 3) - (w ** (2 / 3)).mean()) ** 2).sum()
+    # Per-orifice means for the residual pattern: R^2 of the means tests the shape, not the scatter.
+    Ds = np.array(sorted(set(D)))
+    means = np.array([np.mean(w[D == x] ** (2 / 3)) for x in Ds])
+    am, bm, _ = fit_line(Ds, means)
+    r2m = 1 - ((means - am - bm * Ds) ** 2).sum() / ((means - means.mean()) ** 2).sum()
+    k = -am / bm / d_mean
+    rows = [("Beverloo: W^(2/3) linear in D", f"R^2 of the per-D means {r2m:.4f} (all runs {r2:.3f}); "
+             f"k = D0/<d> = {k:.2f}", "R^2 >= 0.99; k ~ 1-3", "pass" if r2m >= 0.99 else "FAIL")]
+    if height_sweep is not None:
+        g2, w2 = drained_rates(height_sweep, "gravity_G")
+        w_small = w2[g2 == 1.0]
+        w_large = w[np.isclose(D, 1.75e-3)]
+        n_small = height_sweep.spec["base"]["particles"]["count"]
+        n_large = sweep.spec["base"]["particles"]["count"]
+        if len(w_small) >= 2 and len(w_large) >= 2:
+            diff = w_large.mean() - w_small.mean()
+            err = math.sqrt(w_large.var(ddof=1) / len(w_large) + w_small.var(ddof=1) / len(w_small))
+            rows.append(("Beverloo: W independent of fill height",
+                         f"N = {n_large}: {w_large.mean():.0f}/s, N = {n_small}: {w_small.mean():.0f}/s, "
+                         f"difference {diff:.0f} +/- {err:.0f}", "|difference| <= 2 sigma",
+                         "pass" if abs(diff) <= 2 * err else "FAIL"))
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    ax.plot(D * 1e3, w ** (2 / 3), "o", mfc="none", label="drained runs")
+    xx = np.linspace(0, Ds.max() * 1.05, 50)
+    ax.plot(xx * 1e3, am + bm * xx, "-", label=f"fit of the means: k = D0/<d> = {k:.2f}, R² = {r2m:.4f}")
+    ax.set_xlim(left=0)
+    ax.set_ylim(bottom=0)
+    ax.set_xlabel("orifice D [mm]")
+    ax.set_ylabel("W^(2/3) [(disks/s)^(2/3)]")
+    ax.set_title("Beverloo in 2D: W^(2/3) against D (φ = 0, 1 G)", fontsize=10)
+    ax.legend(fontsize=8)
+    fig.text(0.01, 0.01, sweep.label(), fontsize=6)
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return rows
+
+
+def chi2_homogeneity(clogged, total):
+    """Chi-square statistic of a 2 x k table (clogged / not per group)."""
+    clogged, total = np.asarray(clogged, float), np.asarray(total, float)
+    p = clogged.sum() / total.sum()
+    if p in (0.0, 1.0):
+        return 0.0
+    expected = np.concatenate([total * p, total * (1 - p)])
+    observed = np.concatenate([clogged, total - clogged])
+    return float(((observed - expected) ** 2 / expected).sum())
+
+
+def permutation_p(outcomes, groups, rounds=20000, seed=0):
+    """p-value of the chi-square homogeneity statistic by permuting the group labels (exact for
+    small counts, where the chi-square distribution is not); deterministic for a given seed."""
+    outcomes, groups = np.asarray(outcomes), np.asarray(groups)
+    labels = sorted(set(groups))
+
+    def stat(o):
+        return chi2_homogeneity([o[groups == g].sum() for g in labels], [(groups == g).sum() for g in labels])
+
+    observed = stat(outcomes)
+    rng = np.random.default_rng(seed)
+    hits = sum(stat(rng.permutation(outcomes)) >= observed - 1e-12 for _ in range(rounds))
+    return observed, (hits + 1) / (rounds + 1)
+
+
+def check_clog_noncohesive(sweep, out):
+    D = sweep.task_axis("hopper.orifice_m")
+    g = sweep.task_axis("gravity_G")
+    counted = np.isin(sweep.status, ["drained", "clogged", "timeout"])
+    clogged = (sweep.status == "clogged").astype(int)
+    rows = []
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for Dv in sorted(set(D)):
+        sel = counted & (D == Dv)
+        _, p = permutation_p(clogged[sel], g[sel])
+        gs = sorted(set(g[sel]), reverse=True)
+        probs = [clogged[sel & (g == gv)].mean() for gv in gs]
+        ns = [int((sel & (g == gv)).sum()) for gv in gs]
+        detail = ", ".join(f"{gv:g} G: {pr:.2f} (n={n})" for gv, pr, n in zip(gs, probs, ns))
+        rows.append((f"P(clog) independent of g at D/<d> = {Dv / 0.2e-3:.1f}", detail,
+                     "homogeneity p >= 0.05", f"{'pass' if p >= 0.05 else 'FAIL'} (p = {p:.3f})"))
+        lo, hi = zip(*[wilson(clogged[sel & (g == gv)].sum(), n) for gv, n in zip(gs, ns)])
+        ax.errorbar(gs, probs, yerr=[np.array(probs) - lo, np.array(hi) - probs], marker="o", capsize=3,
+                    label=f"D/<d> = {Dv / 0.2e-3:.1f}")
+    # Between orifices, at each g: the dependence on D/<d> the law keeps.
+    sel = counted
+    _, p_d = permutation_p(clogged[sel], D[sel])
+    rows.append(("P(clog) depends on D/<d>", "all gravities pooled per orifice", "homogeneity p < 0.05",
+                 f"{'pass' if p_d < 0.05 else 'FAIL'} (p = {p_d:.4f})"))
+    ax.set_xscale("log")
+    ax.set_ylim(-0.02, 1.02)
+    ax.set_xlabel("g [G = 9.8 m/s²]")
+    ax.set_ylabel("clog probability (95 % Wilson interval)")
+    ax.set_title("Non-cohesive clogging: depends on D/<d>, not on g", fontsize=10)
+    ax.legend(fontsize=8)
+    fig.text(0.01, 0.01, sweep.label(), fontsize=6)
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return rows
+
+
+def wilson(k, n, z=1.959963984540054):
+    if n == 0:
+        return (0.0, 1.0)
+    p = k / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return centre - half, centre + half
+
+
+def check_avalanche(sweep, out):
+    sizes = sweep.tasks["avalanche_size"][sweep.status == "clogged"]
+    sizes = np.sort(sizes[np.isfinite(sizes)])
+    n = len(sizes)
+    drained = int((sweep.status == "drained").sum())
+    if n < 10:
+        return [("avalanche sizes exponential", f"{n} clogged runs", "Lilliefors-Stephens D* < 1.094", "no data")]
+    # Exponential with its mean estimated from the data: Stephens' (1974) modified KS statistic,
+    # D* = (D - 0.2/n)(sqrt(n) + 0.26 + 0.5/sqrt(n)); 5 % critical value 1.094.
+    mean = sizes.mean()
+    cdf = 1 - np.exp(-sizes / mean)
+    emp_hi = np.arange(1, n + 1) / n
+    emp_lo = np.arange(0, n) / n
+    d = max(np.max(emp_hi - cdf), np.max(cdf - emp_lo))
+    d_star = (d - 0.2 / n) * (math.sqrt(n) + 0.26 + 0.5 / math.sqrt(n))
+    cv = sizes.std(ddof=1) / mean
+    rows = [("avalanche sizes exponential", f"n = {n} clogged runs ({drained} drained), mean {mean:.1f} disks, "
+             f"CV {cv:.2f} (exponential: 1), D* = {d_star:.3f}", "D* < 1.094 (5 %)",
+             "pass" if d_star < 1.094 else "FAIL")]
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    ax.semilogy(sizes, 1 - emp_lo, "o", mfc="none", label="survival of measured sizes")
+    xx = np.linspace(0, sizes.max(), 100)
+    ax.semilogy(xx, np.exp(-xx / mean), "-", label=f"exponential, mean {mean:.1f}")
+    ax.set_xlabel("avalanche size s [disks out before the clog]")
+    ax.set_ylabel("P(size >= s)")
+    ax.set_title("Avalanche sizes of a small non-cohesive orifice", fontsize=10)
+    ax.legend(fontsize=8)
+    fig.text(0.01, 0.01, sweep.label(), fontsize=6)
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return rows
+
+
+def load(root, name):
+    folder = os.path.join(root, name)
+    if not os.path.exists(os.path.join(folder, "results.h5")):
+        return None
+    return Sweep(folder)
+
+
+def main(root):
+    rows = []
+    sweeps = {name: load(root, name) for name in ["beverloo_gravity", "beverloo_orifice", "clog_noncohesive", "avalanche"]}
+    checks = [
+        ("beverloo_gravity", lambda s: check_beverloo_gravity(s, os.path.join(root, "beverloo_gravity.png"))),
+        ("beverloo_orifice", lambda s: check_beverloo_orifice(s, os.path.join(root, "beverloo_orifice.png"),
+                                                              sweeps["beverloo_gravity"])),
+        ("clog_noncohesive", lambda s: check_clog_noncohesive(s, os.path.join(root, "clog_noncohesive.png"))),
+        ("avalanche", lambda s: check_avalanche(s, os.path.join(root, "avalanche.png"))),
+    ]
+    for name, check in checks:
+        if sweeps[name] is None:
+            rows.append((name, "sweep not finished (no results.h5)", "", "not run"))
+        else:
+            rows.extend(check(sweeps[name]))
+    lines = ["| law | measured | expected | verdict |", "| --- | --- | --- | --- |"]
+    lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in rows]
+    text = "\n".join(lines) + "\n"
+    print(text, end="")
+    with open(os.path.join(root, "summary.md"), "w") as f:
+        f.write(text)
+    return 1 if any(r[3].startswith("FAIL") for r in rows) else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1] if len(sys.argv) > 1 else "results/validation"))
