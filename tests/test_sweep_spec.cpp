@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <set>
 
@@ -115,12 +116,24 @@ TEST_CASE("sweep spec: a preset can be an axis and errors in combinations name t
   CHECK(error_of(json::parse(R"({"name": "p", "grid": {"preset": ["fast", "slow"]}})")).find("grid.preset[1]: ") == 0);
 }
 
-TEST_CASE("sweep spec: the built-in default equals examples/default.json and all examples are valid") {
+// Every sweep spec the repository ships: examples/ and the validation suite's validate/specs/.
+static std::vector<std::string> shipped_specs() {
+  std::vector<std::string> files;
+  for (const char* folder : {"/examples", "/validate/specs"})
+    for (const auto& entry : std::filesystem::directory_iterator(std::string(CLOGMAP_SOURCE_DIR) + folder))
+      if (entry.path().extension() == ".json") files.push_back(entry.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+TEST_CASE("sweep spec: the built-in default equals examples/default.json and every shipped spec is valid") {
   const json file = clogmap::config::read_json_file(std::string(CLOGMAP_SOURCE_DIR) + "/examples/default.json");
   CHECK(clogmap::sweep::parse_spec(file).hash == clogmap::sweep::parse_spec(clogmap::sweep::default_spec_json()).hash);
-  for (const char* name : {"smoke", "fig10", "fig11", "earth-moon", "default"}) {
-    CAPTURE(name);
-    const auto spec = clogmap::sweep::load_spec(std::string(CLOGMAP_SOURCE_DIR) + "/examples/" + name + ".json");
+  const auto files = shipped_specs();
+  CHECK(files.size() >= 10);
+  for (const std::string& path : files) {
+    CAPTURE(path);
+    const auto spec = clogmap::sweep::load_spec(path);
     CHECK_NOTHROW(clogmap::sweep::expand_tasks(spec));
   }
 }
@@ -143,11 +156,10 @@ TEST_CASE(
   CHECK(props["repetitions"]["maximum"] == clogmap::sweep::kMaxRepetitions);
   CHECK(props["seed"]["default"] == defaults.seed);
   CHECK(props["seed"]["maximum"] == clogmap::sweep::kMaxSeed);
-  for (const char* name : {"smoke", "fig10", "fig11", "earth-moon", "default"}) {
-    const json example =
-        clogmap::config::read_json_file(std::string(CLOGMAP_SOURCE_DIR) + "/examples/" + name + ".json");
+  for (const std::string& file : shipped_specs()) {
+    const json example = clogmap::config::read_json_file(file);
     for (const auto& [key, value] : example.items()) {
-      CAPTURE(name);
+      CAPTURE(file);
       CAPTURE(key);
       CHECK(keys.count(key) == 1);
     }
