@@ -5,14 +5,19 @@
 // intervals, whether they agree, runs and particle-steps, and the ratios.
 //
 //   build/bench_boundary_efficiency [--threads 2] [--dir build/bench_boundary]
+//   build/bench_boundary_efficiency --oracle [seeds]
 //
 // Both sweeps journal into --dir, so an interrupted benchmark resumes where it stopped.
+// --oracle compares the two designs on a synthetic logistic instead of the hopper (no DEM,
+// a minute): the same analysis, the truth known, for three transition widths.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
+
+#include <random>
 
 #include "sweep/boundary.hpp"
 #include "sweep/driver.hpp"
@@ -62,6 +67,62 @@ void run(const SweepSpec& spec, const std::filesystem::path& dir, int threads) {
   }
 }
 
+double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+// The grid and the search against a known logistic: per width, the grid's interval factor and
+// coverage, then the search asked for that factor: its runs, factor and coverage.
+int oracle(int seeds) {
+  std::printf("synthetic oracle: critical log-uniform in [3e-4, 1e-2] N/m, range [%g, %g], grid %d x %d, %d seeds\n",
+              kRangeLo, kRangeHi, kGridValues, kRepetitions, seeds);
+  std::printf("%-12s | %-24s | %-34s | %s\n", "width ln(phi)", "grid: factor, coverage",
+              "adaptive: runs, factor, coverage", "runs grid/adaptive");
+  for (const double width : {0.1, 0.3, 0.6}) {
+    double grid_factor = 0, search_factor = 0, search_runs = 0;
+    int grid_covered = 0, search_covered = 0, search_converged = 0;
+    for (int seed = 0; seed < seeds; ++seed) {
+      std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
+      const double truth = std::exp(std::log(3e-4) + uniform(rng) * (std::log(1e-2) - std::log(3e-4)));
+      SearchSettings s;
+      s.range_lo = kRangeLo;
+      s.range_hi = kRangeHi;
+      s.max_runs = kGridValues * kRepetitions;
+      std::vector<Observation> seen;
+      for (int v = 0; v < kGridValues; ++v) {
+        const double x = std::exp(std::log(kRangeLo) + v * (std::log(kRangeHi) - std::log(kRangeLo)) / (kGridValues - 1));
+        for (int r = 0; r < kRepetitions; ++r)
+          seen.push_back({x, uniform(rng) < model_clog_probability(s, x, truth, width, 1)});
+      }
+      const Assessment g = assess(s, seen, 0);
+      const double factor = g.critical_lo && g.critical_hi ? *g.critical_hi / *g.critical_lo : kRangeHi / kRangeLo;
+      grid_factor += std::log(factor);
+      grid_covered += g.critical_lo && g.critical_hi && *g.critical_lo <= truth && truth <= *g.critical_hi ? 1 : 0;
+      s.relative_precision = factor - 1.0;
+      s.batch = kBatch;
+      std::vector<Observation> searched;
+      std::size_t runs = 0;
+      Assessment a;
+      while ((a = assess(s, searched, runs)).stop == StopReason::searching)
+        for (double x : a.next_values) {
+          searched.push_back({x, uniform(rng) < model_clog_probability(s, x, truth, width, 1)});
+          ++runs;
+        }
+      search_runs += static_cast<double>(runs);
+      search_converged += a.stop == StopReason::converged ? 1 : 0;
+      search_factor += a.critical_lo && a.critical_hi ? std::log(*a.critical_hi / *a.critical_lo) : std::log(kRangeHi / kRangeLo);
+      search_covered += a.critical_lo && a.critical_hi && *a.critical_lo <= truth && truth <= *a.critical_hi ? 1 : 0;
+    }
+    const double n = seeds;
+    char grid_cell[64], search_cell[64];
+    std::snprintf(grid_cell, sizeof grid_cell, "%.2f, %d/%d", std::exp(grid_factor / n), grid_covered, seeds);
+    std::snprintf(search_cell, sizeof search_cell, "%.1f, %.2f, %d/%d (%d converged)", search_runs / n,
+                  std::exp(search_factor / n), search_covered, seeds, search_converged);
+    std::printf("%-12g | %-24s | %-34s | %.1fx\n", width, grid_cell, search_cell,
+                kGridValues * kRepetitions / (search_runs / n));
+  }
+  std::printf("(factors: geometric means of critical_hi / critical_lo; the search stops at the grid's factor)\n");
+  return 0;
+}
+
 std::string text(const std::optional<double>& v) {
   char buffer[32];
   if (!v) return "-";
@@ -72,6 +133,7 @@ std::string text(const std::optional<double>& v) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::strcmp(argv[1], "--oracle") == 0) return oracle(argc >= 3 ? std::atoi(argv[2]) : 100);
   int threads = 2;
   std::filesystem::path dir = "build/bench_boundary";
   for (int i = 1; i + 1 < argc; i += 2) {

@@ -58,7 +58,8 @@ std::vector<Group> group(const Mapping& map, const std::vector<Observation>& obs
 
 // Unnormalised posterior mass of the critical value at each theta, summed over the width
 // grid and both signs (uniform priors on each grid), scaled by the largest term.
-std::vector<double> theta_mass(const std::vector<Group>& groups, const std::vector<double>& theta, double logit_p) {
+std::vector<double> theta_mass(const std::vector<Group>& groups, const std::vector<double>& theta, double logit_p,
+                               std::vector<double>* width_mass = nullptr) {
   std::vector<double> widths(kWidths);
   for (int k = 0; k < kWidths; ++k)
     widths[k] = kWidthMin * std::pow(kWidthMax / kWidthMin, static_cast<double>(k) / (kWidths - 1));
@@ -77,9 +78,14 @@ std::vector<double> theta_mass(const std::vector<Group>& groups, const std::vect
         best = std::max(best, sum);
       }
   std::vector<double> mass(theta.size(), 0.0);
+  if (width_mass != nullptr) width_mass->assign(kWidths, 0.0);
   cell = 0;
   for (int c = 0; c < 2 * kWidths; ++c)
-    for (std::size_t i = 0; i < theta.size(); ++i) mass[i] += std::exp(ll[cell++] - best);
+    for (std::size_t i = 0; i < theta.size(); ++i) {
+      const double m = std::exp(ll[cell++] - best);
+      mass[i] += m;
+      if (width_mass != nullptr) (*width_mass)[c % kWidths] += m;
+    }
   return mass;
 }
 
@@ -93,6 +99,7 @@ std::vector<double> uniform_grid(double a, double b, int n) {
 struct Posterior {
   std::vector<double> theta, cdf;  // cdf[i] = mass up to the upper edge of cell i
   double step;
+  double width = 0.0;  // posterior median of the transition width (t units)
 
   double cdf_at(double x) const {
     const double first_edge = theta.front() - step / 2;
@@ -139,7 +146,18 @@ Posterior posterior(const SearchSettings& settings, const std::vector<Observatio
   const double step = rough.step;
   const double a = std::max(-kMargin, coarse[first] - 2 * step), b = std::min(1.0 + kMargin, coarse[last] + 2 * step);
   const std::vector<double> fine = uniform_grid(a, b, kFine);
-  return posterior_on(fine, theta_mass(groups, fine, logit_p));
+  std::vector<double> width_mass;
+  Posterior p = posterior_on(fine, theta_mass(groups, fine, logit_p, &width_mass));
+  double total = 0.0, running = 0.0;
+  for (double m : width_mass) total += m;
+  for (int k = 0; k < kWidths; ++k) {
+    running += width_mass[k];
+    if (running >= total / 2) {
+      p.width = kWidthMin * std::pow(kWidthMax / kWidthMin, static_cast<double>(k) / (kWidths - 1));
+      break;
+    }
+  }
+  return p;
 }
 
 double round_significant(double x) {
@@ -200,12 +218,16 @@ Assessment assess(const SearchSettings& settings, const std::vector<Observation>
     out.stop = StopReason::budget;
   if (out.stop != StopReason::searching) return out;
 
-  // Next round: the posterior's quantiles (k + 1/2) / n of the critical value, clamped to the
-  // range, so a broad posterior is explored and a narrow one sampled where P(clog) is near
-  // the target (where a run says most about the critical value).
+  // Next round: the posterior's quantiles (k + 1/2) / n of the critical value, spread about
+  // the median from the posterior's one-sigma half width to sqrt(that^2 + width^2), clamped to
+  // the range. A broad posterior is explored; a narrow one is sampled across the transition
+  // (P(clog) from about 0.25 to 0.75), where runs pin down both the critical value and the
+  // width (runs at the centre alone cannot tell a wide transition from a sharp one).
   const std::size_t n = std::min(static_cast<std::size_t>(settings.batch), budget - runs_used);
+  const double spread = (post.quantile(0.8413) - post.quantile(0.1587)) / 2;
+  const double widen = spread > 0 ? std::sqrt(spread * spread + post.width * post.width) / spread : 1.0;
   for (std::size_t k = 0; k < n; ++k) {
-    const double t = post.quantile((static_cast<double>(k) + 0.5) / static_cast<double>(n));
+    const double t = t_mid + (post.quantile((static_cast<double>(k) + 0.5) / static_cast<double>(n)) - t_mid) * widen;
     double x = t <= 0.0 ? settings.range_lo : t >= 1.0 ? settings.range_hi : round_significant(map.x_of(t));
     x = std::clamp(x, settings.range_lo, settings.range_hi);
     out.next_values.push_back(x);

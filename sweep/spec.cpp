@@ -17,12 +17,12 @@ using config::InputError;
 // examples/default.json is the same text (a test keeps them equal).
 constexpr const char* kDefaultSpec = R"({
   "name": "default",
-  "description": "Built-in boundary search: the critical cohesion phi_c (P_clog = 0.5) at Earth (1 G), Mars (0.38 G), Moon (0.16 G) and asteroid (0.02 G) gravity, with its 95% interval and the fitted law log10 phi_c = a + s log10 g. 200 disks of 0.2-0.3 mm (fast-preset material) above a 2 mm throat; rounds of 4 runs per gravity, at most 16 (64 runs, minutes on 2 cores). The same hopper as a grid sweep: examples/grid_default.json.",
+  "description": "Built-in boundary search: the critical cohesion phi_c (P_clog = 0.5) at Earth (1 G), Mars (0.38 G), Moon (0.16 G) and asteroid (0.03 G, as Ceres) gravity, with its 95% interval and the fitted law log10 phi_c = a + s log10 g. 200 disks of 0.2-0.3 mm (fast-preset material) above a 2 mm throat; rounds of 4 runs per gravity, at most 12 (48 runs, minutes on 2 cores). The same hopper as a grid sweep: examples/grid_default.json.",
   "base": {"preset": "fast", "particles": {"count": 200, "diameter": {"min_m": 0.0002, "max_m": 0.0003}},
            "hopper": {"throat_length_m": 0.002}},
-  "grid": {"gravity_G": [1.0, 0.38, 0.16, 0.02]},
-  "boundary": {"axis": "material.cohesion_N_per_m", "range": [1e-05, 0.1], "scale": "log", "probability": 0.5,
-               "relative_precision": 0.5, "batch": 4, "max_runs_per_point": 16},
+  "grid": {"gravity_G": [1.0, 0.38, 0.16, 0.03]},
+  "boundary": {"axis": "material.cohesion_N_per_m", "range": [1e-05, 0.03], "scale": "log", "probability": 0.5,
+               "relative_precision": 0.5, "batch": 4, "max_runs_per_point": 12},
   "seed": 1
 })";
 
