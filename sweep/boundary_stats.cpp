@@ -193,6 +193,7 @@ Assessment assess(const SearchSettings& settings, const std::vector<Observation>
   const double t_lo = post.quantile(tail), t_mid = post.quantile(0.5), t_hi = post.quantile(1.0 - tail);
 
   Assessment out;
+  out.width = post.width * map.span;
   out.p_below_range = post.cdf_at(0.0);
   out.p_above_range = 1.0 - post.cdf_at(1.0);
   const auto in_range = [](double t) { return t >= 0.0 && t <= 1.0; };

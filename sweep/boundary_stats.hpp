@@ -39,6 +39,9 @@ struct Assessment {
   // never extrapolated.
   std::optional<double> critical, critical_lo, critical_hi;
   double p_below_range = 0.0, p_above_range = 0.0;  // posterior mass of the critical value beyond each end
+  // Posterior median of the transition width, in ln(axis) on a log axis, axis units on a
+  // linear one: P(clog) runs from sigma(-1) = 27 % to 73 % over critical -+ width (p = 0.5).
+  double width = 0.0;
   std::vector<double> next_values;                  // the next round's axis values; empty once stopped
 };
 

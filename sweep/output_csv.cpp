@@ -72,7 +72,8 @@ std::string phase_diagram_csv(const SweepData& data) {
 std::string boundary_csv(const BoundaryData& data) {
   std::string out;
   for (const Axis& axis : data.spec.grid) out += csv_field(axis.path) + ",";
-  out += "critical,critical_lo,critical_hi,runs,rounds,clogged,drained,other,stop_reason,p_below_range,p_above_range\n";
+  out += "critical,critical_lo,critical_hi,width,runs,rounds,clogged,drained,other,stop_reason,p_below_range,"
+         "p_above_range\n";
   for (std::size_t p = 0; p < data.outer.points.size(); ++p) {
     const PointSearch& s = data.plan.points[p];
     const Assessment& a = s.assessment;
@@ -82,6 +83,7 @@ std::string boundary_csv(const BoundaryData& data) {
       out += optional_text(*v);
       out += ',';
     }
+    out += number_text(a.width) + ",";
     for (const std::size_t count : {s.recorded(), s.rounds, s.clogged, s.drained, s.other})
       out += std::to_string(count) + ",";
     out += to_string(a.stop);

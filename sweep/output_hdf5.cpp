@@ -399,13 +399,14 @@ std::string boundary_image(const BoundaryData& d) {
     for (const GridPoint& p : d.outer.points) which.push_back(p.axis_index[a]);
     axis_column(w, g, d.spec.grid[a], which);
   }
-  std::vector<double> critical, lo, hi, below, above;
+  std::vector<double> critical, lo, hi, width, below, above;
   std::vector<std::uint64_t> runs, rounds, clogged, drained, other;
   std::vector<std::string> stop;
   for (const PointSearch& p : d.plan.points) {
     critical.push_back(or_missing(p.assessment.critical));
     lo.push_back(or_missing(p.assessment.critical_lo));
     hi.push_back(or_missing(p.assessment.critical_hi));
+    width.push_back(p.assessment.width);
     below.push_back(p.assessment.p_below_range);
     above.push_back(p.assessment.p_above_range);
     runs.push_back(p.recorded());
@@ -418,6 +419,7 @@ std::string boundary_image(const BoundaryData& d) {
   w.doubles(g, "critical", critical, axis_units);
   w.doubles(g, "critical_lo", lo, axis_units);
   w.doubles(g, "critical_hi", hi, axis_units);
+  w.doubles(g, "width", width, b.settings.scale == AxisScale::log ? "1 (in ln of the axis)" : axis_units);
   w.uints(g, "runs", runs, "1");
   w.uints(g, "rounds", rounds, "1");
   w.uints(g, "clogged", clogged, "1");

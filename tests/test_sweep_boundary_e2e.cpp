@@ -63,7 +63,7 @@ TEST_CASE("boundary e2e: 1 and 2 threads give bit-identical boundary.csv and res
   check_same_as_reference(tmp / "out");
   const std::string csv = reference().at("boundary.csv");
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 3);
-  CHECK(csv.rfind("gravity_G,critical,critical_lo,critical_hi,runs,rounds,clogged,drained,other,stop_reason,"
+  CHECK(csv.rfind("gravity_G,critical,critical_lo,critical_hi,width,runs,rounds,clogged,drained,other,stop_reason,"
                   "p_below_range,p_above_range\n",
                   0) == 0);
   CHECK_FALSE(fs::exists(tmp / "out" / "phase_diagram.csv"));  // no grid over the axis, no map
