@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <stdexcept>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "config/run_config_json.hpp"
 #include "sweep/aggregate.hpp"
@@ -261,13 +262,13 @@ std::size_t merge_sweeps(const fs::path& out, const std::vector<fs::path>& input
     for (const fs::path& in : inputs)
       for (json& r : read_journal(in / kJournalFile).records) pooled.push_back(std::move(r));
     const BoundaryPlan plan = plan_boundary(spec, tasks, pooled);
-    std::unordered_map<std::string, bool> have;
-    for (std::size_t i = 0; i < ours; ++i) have[pooled[i].value("id", std::string())] = true;
+    std::unordered_set<std::string> have;
+    for (std::size_t i = 0; i < ours; ++i) have.insert(pooled[i].value("id", std::string()));
     {
       Journal journal(out / kJournalFile, spec.hash);
       for (const PointSearch& p : plan.points)
         for (const BoundaryRun& run : p.runs)
-          if (!run.record.is_null() && !have[hex64(run.task.id)]) journal.append(run.record);
+          if (!run.record.is_null() && have.count(hex64(run.task.id)) == 0) journal.append(run.record);
     }
     if (plan.complete()) write_sweep_outputs(spec, tasks, out);
     return plan.recorded();
