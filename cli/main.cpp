@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   clogmap::cli::add_contact_command(app, exit_status);
   clogmap::cli::add_export_command(app, exit_status);
   clogmap::cli::add_sweep_commands(app, exit_status);
+  clogmap::cli::add_slurm_command(app, exit_status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/slurm.hpp"
+#include "sweep/cluster.hpp"
 #include "sweep/driver.hpp"
 
 namespace clogmap::cli {
@@ -51,15 +53,6 @@ class SignalGuard {
   struct sigaction old_int_ {
   }, old_term_{};
 };
-
-std::string shell_quote(const std::string& text) {
-  if (!text.empty() && text.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:") ==
-                           std::string::npos)
-    return text;
-  std::string out = "'";
-  for (char ch : text) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return out + "'";
-}
 
 struct SweepArgs {
   std::string spec_path;
@@ -208,8 +201,19 @@ int status_main(const std::string& dir) {
   try {
     const sweep::SweepSpec spec = sweep::load_spec((fs::path(dir) / sweep::kSpecFile).string());
     const sweep::TaskSet tasks = sweep::expand_tasks(spec);
-    std::fputs(sweep::status_text(spec, tasks, sweep::read_journal(fs::path(dir) / sweep::kJournalFile)).c_str(),
-               stdout);
+    sweep::JournalScan journal = sweep::read_journal(fs::path(dir) / sweep::kJournalFile);
+    const std::optional<std::size_t> shards = sweep::shard_count_in(dir);
+    if (!shards) {
+      std::fputs(sweep::status_text(spec, tasks, journal).c_str(), stdout);
+      return 0;
+    }
+    // A folder split into shards: the grid table over every journal in it, then the shards.
+    const sweep::ClusterProgress progress = sweep::cluster_progress(tasks, dir, *shards);
+    journal.records.clear();
+    for (const sweep::json& r : progress.records)
+      if (!r.is_null()) journal.records.push_back(r);
+    std::fputs(sweep::status_text(spec, tasks, journal).c_str(), stdout);
+    std::fputs(cluster_status_text(spec, tasks, dir, *shards).c_str(), stdout);
     return 0;
   } catch (const config::InputError& e) {
     std::fprintf(stderr, "clogmap status: %s\n", e.what());
@@ -242,12 +246,14 @@ void add_sweep_commands(CLI::App& app, int& exit_status) {
   sweep->add_flag("--quiet", args->quiet, "No progress line");
   sweep->add_option(
       "--shard", args->shard,
-      "Run only shard K of N (tasks with index % N == K - 1; default folder results/<name>/shard-K-of-N); "
-      "join with `clogmap merge`");
+      "Run only shard K of N (tasks balanced by expected cost, the same split on every machine; default "
+      "folder results/<name>/shard-K-of-N); join with `clogmap merge`");
   sweep->callback([args, &exit_status] { exit_status = sweep_main(*args); });
 
   auto dir = std::make_shared<std::string>();
-  CLI::App* status = app.add_subcommand("status", "Done / pending / failed tasks per grid point of a sweep folder");
+  CLI::App* status = app.add_subcommand(
+      "status", "Done / pending / failed tasks per grid point of a sweep folder; per shard (and its SLURM jobs) "
+                "for a folder split by `clogmap slurm`");
   status->add_option("dir", *dir, "Sweep output folder")->required();
   status->callback([dir, &exit_status] { exit_status = status_main(*dir); });
 

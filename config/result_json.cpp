@@ -1,14 +1,12 @@
+// The result JSON of one run: the registry's scalars (config/result_keys.hpp), then the
+// structured parts (distributions, profiles, exits) and the resolved config.
 #include <optional>
 
+#include "config/result_keys.hpp"
 #include "config/run_config_json.hpp"
 
 namespace clogmap::config {
 namespace {
-
-template <typename T>
-json optional_json(const std::optional<T>& v) {
-  return v ? json(*v) : json(nullptr);
-}
 
 json bond_json(const engine::BondHistogram& h) {
   json edges = json::array();
@@ -42,16 +40,6 @@ json result_to_json(const engine::RunResult& r, const json& resolved_config) {
   for (const auto& v : r.throat_profile.v_m_per_s) profile_v.push_back(optional_json(v));
   json out = {
       {"status", engine::to_string(r.status)},
-      {"n_particles", r.n_particles},
-      {"discharged", r.discharged},
-      {"discharged_fraction", r.discharged_fraction},
-      {"flow_rate_per_s", optional_json(r.flow_rate_per_s)},
-      {"flow_rate_kg_per_s", optional_json(r.flow_rate_kg_per_s)},
-      {"clog_time_s", optional_json(r.clog_time_s)},
-      {"avalanche_size", optional_json(r.avalanche_size)},
-      {"restarts", r.restarts},
-      {"mean_speed_m_per_s", r.speed.mean_m_per_s},
-      {"speed_std_m_per_s", r.speed.std_m_per_s},
       {"speed_percentiles", {{"vy_p5_m_per_s", r.speed.vy_p5_m_per_s}, {"vy_p95_m_per_s", r.speed.vy_p95_m_per_s}}},
       {"speed_histogram",
        {{"max_m_per_s", r.speed.histogram_max_m_per_s}, {"counts", r.speed.histogram}, {"samples", r.speed.samples}}},
@@ -64,22 +52,10 @@ json result_to_json(const engine::RunResult& r, const json& resolved_config) {
       {"bond_number", {{"at_plug_removal", bond_json(r.bond_at_plug_removal)}, {"during_flow", bond_json(r.bond_during_flow)}}},
       {"exit_times_s", exit_times},
       {"exits", {{"x_m", exit_x}, {"vx_m_per_s", exit_vx}, {"vy_m_per_s", exit_vy}, {"radius_m", exit_r}}},
-      {"dt_s", r.dt_s},
-      {"steps", r.steps},
-      {"fill_steps", r.fill_steps},
-      {"sim_time_s", r.sim_time_s},
-      {"fill_time_s", r.fill_time_s},
-      {"fill_settled", r.fill_settled},
-      {"packing_fraction", r.packing_fraction},
-      {"t_drain_estimate_s", r.t_drain_estimate_s},
-      {"max_time_s", r.max_time_s},
-      {"wall_time_s", r.wall_time_s},
-      {"particle_steps", r.particle_steps},
-      {"particle_steps_per_s", r.particle_steps_per_s},
-      {"seed", r.seed},
       {"model_version", engine::kModelVersion},
       {"config", resolved_config},
   };
+  for (const ResultScalar& scalar : kResultScalars) out[scalar.key] = scalar.value(r);
   if (r.status == engine::RunStatus::unstable) out["unstable_reason"] = r.unstable_reason;
   return out;
 }

@@ -351,7 +351,6 @@ engine::RunConfig to_run_config(const json& resolved) {
   return c;
 }
 
-std::string canonical_dump(const json& value) { return value.dump(); }
 
 const char* json_type_name(const json& v) {
   if (v.is_null()) return "null";

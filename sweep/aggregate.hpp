@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "config/result_keys.hpp"
 #include "engine/result.hpp"
 #include "sweep/spec.hpp"
 #include "sweep/tasks.hpp"
@@ -29,21 +30,10 @@ struct Stat {
 };
 Stat summarize(const std::vector<double>& values);
 
-// Per-run scalar observables averaged over repetitions: result JSON key and unit.
-struct Observable {
-  const char* key;
-  const char* units;
-};
-inline constexpr std::array<Observable, 8> kObservables{{
-    {"discharged_fraction", "1"},
-    {"flow_rate_per_s", "1/s"},
-    {"flow_rate_kg_per_s", "kg/s"},
-    {"clog_time_s", "s"},
-    {"avalanche_size", "1"},
-    {"restarts", "1"},
-    {"mean_speed_m_per_s", "m/s"},
-    {"packing_fraction", "1"},
-}};
+// Per-run scalars averaged over repetitions (key and unit from the result-key registry).
+inline constexpr auto kObservables = config::scalars_of_use<config::SweepUse::per_point>();
+// Per-run scalars that are columns of results.h5 /tasks: the observables, then the rest.
+inline constexpr auto kTaskOnlyColumns = config::scalars_of_use<config::SweepUse::per_task>();
 
 struct PooledHistogram {
   std::array<std::uint64_t, engine::BondHistogram::kBins> counts{};

@@ -23,11 +23,6 @@ using config::InputError;
 // Everything a sweep writes into DIR; --restart removes exactly these, nothing else.
 const char* const kOwnedFiles[] = {kSpecFile, kJournalFile, "results.h5", "phase_diagram.csv", "phase_diagram.svg"};
 
-std::string spec_file_text(const SweepSpec& spec) {
-  json saved = spec.canonical;
-  saved["spec_hash"] = spec.hash;
-  return saved.dump(2) + "\n";
-}
 
 // Exclusive flock on DIR itself for the lifetime of a sweep: two sweeps appending to one
 // journal would each skip nothing the other is running. The kernel drops it when the process
@@ -55,6 +50,23 @@ bool is_failure(const json& record) {
 }
 
 }  // namespace
+
+void write_spec_file(const SweepSpec& spec, const fs::path& dir) {
+  json saved = spec.canonical;
+  saved["spec_hash"] = spec.hash;
+  write_file_atomic(dir / kSpecFile, saved.dump(2) + "\n");
+}
+
+std::optional<ShardId> journal_shard(const JournalScan& journal) {
+  if (!journal.header.is_object() || !journal.header.contains("shard")) return std::nullopt;
+  const json& shard = journal.header["shard"];
+  if (!shard.is_object() || !shard.value("index", json()).is_number_unsigned() ||
+      !shard.value("count", json()).is_number_unsigned())
+    return std::nullopt;
+  const std::size_t k = shard["index"].get<std::size_t>(), n = shard["count"].get<std::size_t>();
+  if (k < 1 || k > n) return std::nullopt;
+  return ShardId{k - 1, n};
+}
 
 void check_directory(const SweepSpec& spec, const fs::path& dir, bool restart, bool resume) {
   std::error_code ec;
@@ -109,24 +121,50 @@ std::vector<fs::path> write_sweep_outputs(const SweepSpec& spec, const TaskSet& 
   return write_outputs(dir, SweepData{spec, tasks, records, agg});
 }
 
+namespace {
+
+// A shard's folder keeps its shard: resuming it as another shard (or as the whole sweep)
+// would mix two task lists in one journal and make `status` wrong.
+void check_shard(const fs::path& dir, const SweepOptions& options) {
+  std::error_code ec;
+  if (options.restart || !fs::exists(dir / kJournalFile, ec)) return;
+  const std::optional<ShardId> held = journal_shard(read_journal(dir / kJournalFile));
+  if (!held) return;  // a whole sweep, or a shard folder from before shards were recorded
+  if (held->index != options.shard_index || held->count != options.shard_count)
+    throw InputError("--shard", dir.string() + " holds shard " + std::to_string(held->index + 1) + "/" +
+                                    std::to_string(held->count) + "; run it with --shard " +
+                                    std::to_string(held->index + 1) + "/" + std::to_string(held->count));
+}
+
+}  // namespace
+
 SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepOptions& options) {
   check_directory(spec, options.dir, options.restart, options.resume);
+  check_shard(options.dir, options);
   fs::create_directories(options.dir);
   const DirectoryLock lock(options.dir);
-  if (!options.restart) check_directory(spec, options.dir, false, options.resume);  // as it is now, locked
+  if (!options.restart) {  // as it is now, locked
+    check_directory(spec, options.dir, false, options.resume);
+    check_shard(options.dir, options);
+  }
   std::error_code ec;
   if (options.restart)
     for (const char* name : kOwnedFiles) fs::remove(options.dir / name, ec);
-  if (!fs::exists(options.dir / kSpecFile)) write_file_atomic(options.dir / kSpecFile, spec_file_text(spec));
+  if (!fs::exists(options.dir / kSpecFile)) write_spec_file(spec, options.dir);
 
+  const bool sharded = options.shard_count > 1;
+  json header_fields = json::object();
+  if (sharded) header_fields["shard"] = {{"index", options.shard_index + 1}, {"count", options.shard_count}};
   SweepOutcome outcome;
-  Journal journal(options.dir / kJournalFile, spec.hash);
+  Journal journal(options.dir / kJournalFile, spec.hash, header_fields);
   outcome.discarded = journal.discarded();
   const std::vector<json> done = records_by_task(tasks, journal.records(), &outcome.foreign);
   std::vector<const Task*> pending;
   std::size_t failed_before = 0;
+  const std::vector<std::size_t> shard_of =
+      task_shards(tasks, sharded ? options.shard_count : 1);
   for (const Task& t : tasks.tasks) {
-    if (t.index % options.shard_count != options.shard_index) continue;
+    if (shard_of[t.index] != options.shard_index) continue;
     ++outcome.total;
     if (done[t.index].is_null())
       pending.push_back(&t);
@@ -145,7 +183,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepO
   if (!pending.empty()) outcome.run = run_tasks(tasks, pending, journal, so);
   outcome.failed_total = failed_before + outcome.run.failed;
   outcome.complete = outcome.done_before + outcome.run.finished == outcome.total;
-  if (!outcome.complete || options.shard_count > 1) return outcome;
+  if (!outcome.complete || sharded) return outcome;
 
   const auto t0 = std::chrono::steady_clock::now();
   outcome.outputs = write_sweep_outputs(spec, tasks, options.dir);
@@ -167,7 +205,7 @@ std::size_t merge_sweeps(const fs::path& out, const std::vector<fs::path>& input
   check_directory(spec, out, /*restart=*/false, /*resume=*/false);
   fs::create_directories(out);
   const DirectoryLock lock(out);
-  if (!fs::exists(out / kSpecFile)) write_file_atomic(out / kSpecFile, spec_file_text(spec));
+  if (!fs::exists(out / kSpecFile)) write_spec_file(spec, out);
   std::size_t recorded = 0;
   {
     Journal journal(out / kJournalFile, spec.hash);
@@ -189,30 +227,47 @@ std::size_t merge_sweeps(const fs::path& out, const std::vector<fs::path>& input
 std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const JournalScan& journal) {
   std::size_t foreign = 0;
   const std::vector<json> records = records_by_task(tasks, journal.records, &foreign);
-  std::vector<std::size_t> done(tasks.points.size()), failed(tasks.points.size()), clogged(tasks.points.size());
+  const std::optional<ShardId> shard = journal_shard(journal);
+  const std::vector<std::size_t> shard_of = task_shards(tasks, shard ? shard->count : 1);
+  const std::size_t mine = shard ? shard->index : 0;
+  const std::size_t points = tasks.points.size();
+  std::vector<std::size_t> done(points), pending(points), failed(points), clogged(points), other(points);
   for (const Task& t : tasks.tasks) {
     const json& r = records[t.index];
-    if (r.is_null()) continue;
-    ++done[t.point];
+    if (r.is_null()) {
+      ++(shard_of[t.index] == mine ? pending : other)[t.point];
+      continue;
+    }
+    ++done[t.point];  // a record counts wherever it came from: results are pure functions
     failed[t.point] += is_failure(r) ? 1 : 0;
     clogged[t.point] += r.value("status", std::string()) == "clogged" ? 1 : 0;
   }
-  std::string out = "sweep " + spec.name + " (spec " + spec.hash + "), " + std::to_string(tasks.points.size()) +
-                    " grid points x " + std::to_string(spec.repetitions) + " repetitions\n";
+  std::string out = "sweep " + spec.name + " (spec " + spec.hash + "), " + std::to_string(points) +
+                    " grid points x " + std::to_string(spec.repetitions) + " repetitions";
+  if (shard)
+    out += "; this folder runs shard " + std::to_string(shard->index + 1) + " of " + std::to_string(shard->count);
+  out += "\n";
   for (const Axis& axis : spec.grid) out += axis.path + "\t";
-  out += "done\tpending\tfailed\tclogged\n";
-  std::size_t total_done = 0, total_failed = 0;
-  for (std::size_t p = 0; p < tasks.points.size(); ++p) {
+  out += shard ? "done\tpending\tfailed\tclogged\tother_shards\n" : "done\tpending\tfailed\tclogged\n";
+  std::size_t total_done = 0, total_pending = 0, total_failed = 0, total_other = 0;
+  for (std::size_t p = 0; p < points; ++p) {
     for (std::size_t a = 0; a < spec.grid.size(); ++a)
       out += value_text(spec.grid[a].values[tasks.points[p].axis_index[a]]) + "\t";
-    const std::size_t reps = static_cast<std::size_t>(spec.repetitions);
-    out += std::to_string(done[p]) + "\t" + std::to_string(reps - done[p]) + "\t" + std::to_string(failed[p]) + "\t" +
-           std::to_string(clogged[p]) + "\n";
+    out += std::to_string(done[p]) + "\t" + std::to_string(pending[p]) + "\t" + std::to_string(failed[p]) + "\t" +
+           std::to_string(clogged[p]);
+    if (shard) {
+      out += '\t';
+      out += std::to_string(other[p]);
+    }
+    out += '\n';
     total_done += done[p];
+    total_pending += pending[p];
     total_failed += failed[p];
+    total_other += other[p];
   }
   out += "total: " + std::to_string(total_done) + "/" + std::to_string(tasks.tasks.size()) + " done, " +
-         std::to_string(tasks.tasks.size() - total_done) + " pending, " + std::to_string(total_failed) + " failed";
+         std::to_string(total_pending) + " pending, " + std::to_string(total_failed) + " failed";
+  if (shard) out += ", " + std::to_string(total_other) + " of other shards (not run here)";
   if (foreign > 0)
     out += " (" + std::to_string(foreign) + " journal record(s) of another model version or defaults ignored)";
   if (journal.discarded > 0)

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,8 +22,8 @@ struct SweepOptions {
   bool resume = false;   // DIR must already hold this sweep
   bool show_progress = true;
   std::atomic<bool>* cancel = nullptr;
-  // --shard K/N: run only tasks with index % N == K - 1 (stored as shard_index = K - 1); a
-  // shard writes no outputs: `clogmap merge` joins the shards' journals.
+  // --shard K/N: run only the tasks task_shards() gives shard K (stored as shard_index =
+  // K - 1); a shard writes no outputs: `clogmap merge` joins the shards' journals.
   std::size_t shard_index = 0, shard_count = 1;
 };
 
@@ -42,6 +43,16 @@ struct SweepOutcome {
 // config::InputError with path "--out"; nothing is created or changed before that check.
 void check_directory(const SweepSpec& spec, const std::filesystem::path& dir, bool restart, bool resume);
 
+// DIR/spec.json: the canonical spec with its hash, as every sweep folder holds it.
+void write_spec_file(const SweepSpec& spec, const std::filesystem::path& dir);
+
+// The shard a journal's header says its folder runs ({"index": K, "count": N}, K from 1);
+// nullopt for a whole sweep or a merged folder.
+struct ShardId {
+  std::size_t index = 0, count = 1;  // index from 0
+};
+std::optional<ShardId> journal_shard(const JournalScan& journal);
+
 SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepOptions& options);
 
 // Journal records placed by task index (null where none); records of ids not in the sweep
@@ -60,7 +71,8 @@ std::vector<std::filesystem::path> write_sweep_outputs(const SweepSpec& spec, co
 // of tasks recorded in out; inputs with another spec throw config::InputError.
 std::size_t merge_sweeps(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs);
 
-// `clogmap status`: done / pending / failed per grid point, then totals.
+// `clogmap status`: done / pending / failed per grid point, then totals. A shard's folder
+// counts the tasks of the other shards apart ("other_shards"), not as pending.
 std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const JournalScan& journal);
 
 inline constexpr const char* kJournalFile = "journal.log";

@@ -2,6 +2,8 @@
 
 #include <array>
 
+#include "engine/rng.hpp"
+
 namespace clogmap::sweep {
 namespace {
 
@@ -59,12 +61,7 @@ std::uint32_t crc32(std::string_view bytes) {
   return c ^ 0xFFFFFFFFu;
 }
 
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
+std::uint64_t splitmix64(std::uint64_t x) { return engine::Rng::splitmix64(x); }
 
 std::string hex64(std::uint64_t value) { return hex(value, 16); }
 std::string hex32(std::uint32_t value) { return hex(value, 8); }

@@ -10,6 +10,7 @@ namespace clogmap::sweep {
 
 std::uint64_t fnv1a64(std::string_view bytes);
 std::uint32_t crc32(std::string_view bytes);
+// One SplitMix64 step from state x (the engine's generator seeds itself with the same function).
 std::uint64_t splitmix64(std::uint64_t x);
 
 // Fixed-width lower-case hex (16 digits for 64 bits, 8 for 32 bits).

@@ -95,16 +95,20 @@ JournalScan scan_journal(const std::string& text) {
 
 JournalScan read_journal(const std::filesystem::path& file) { return scan_journal(read_all(file)); }
 
-Journal::Journal(const std::filesystem::path& file, const std::string& spec_hash) : file_(file) {
+Journal::Journal(const std::filesystem::path& file, const std::string& spec_hash, const json& header_fields)
+    : file_(file) {
   const std::string text = read_all(file);
   scan_ = scan_journal(text);
-  const json header = {{"clogmap_journal", 1}, {"spec_hash", spec_hash}};
+  json header = header_fields;
+  header["clogmap_journal"] = 1;
+  header["spec_hash"] = spec_hash;
   if (!scan_.header.is_null() && scan_.header.value("spec_hash", "") != spec_hash)
     throw std::runtime_error("journal " + file.string() + " belongs to spec " +
                              scan_.header.value("spec_hash", std::string("?")) + ", not " + spec_hash);
   if (scan_.header.is_null()) {
     // Nothing trustworthy (a fresh folder, or a crash while the header was being written).
     scan_.records.clear();
+    scan_.header = header;
     write_file_atomic(file, encode_record(header));
   } else if (!scan_.clean) {
     // Damage only at the end (the kill -9 case) is cut off; damage further in keeps the valid

@@ -33,11 +33,13 @@ JournalScan read_journal(const std::filesystem::path& file);
 
 class Journal {
  public:
-  // Opens file for appending, creating it with a header naming spec_hash if absent or empty.
-  // Damaged lines are removed first (a torn tail is truncated; damage further in rewrites the
-  // file from its valid lines, atomically). Throws std::runtime_error if the header names
-  // another spec.
-  Journal(const std::filesystem::path& file, const std::string& spec_hash);
+  // Opens file for appending, creating it with a header naming spec_hash (plus header_fields,
+  // e.g. the shard the folder runs) if absent or empty. Damaged lines are removed first (a
+  // torn tail is truncated; damage further in rewrites the file from its valid lines,
+  // atomically). Throws std::runtime_error if the header names another spec.
+  Journal(const std::filesystem::path& file, const std::string& spec_hash,
+          const json& header_fields = json::object());
+  const json& header() const { return scan_.header; }
   ~Journal();
   Journal(const Journal&) = delete;
   Journal& operator=(const Journal&) = delete;

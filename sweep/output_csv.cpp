@@ -43,7 +43,7 @@ std::string phase_diagram_csv(const SweepData& data) {
   std::string out;
   for (const Axis& axis : data.spec.grid) out += csv_field(axis.path) + ",";
   out += "repetitions,clogged,drained,timeout,unstable,failed,clog_probability,clog_probability_lo,clog_probability_hi";
-  for (const Observable& o : kObservables) out += std::string(",") + o.key + "_mean," + o.key + "_std";
+  for (const config::ResultScalar& o : kObservables) out += std::string(",") + o.key + "_mean," + o.key + "_std";
   out += "\n";
   for (std::size_t p = 0; p < data.tasks.points.size(); ++p) {
     const PointSummary& s = data.aggregate.points[p];

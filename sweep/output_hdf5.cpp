@@ -212,7 +212,7 @@ std::string file_image(const SweepData& d) {
   {
     std::vector<std::uint64_t> point, repetition, seed;
     std::vector<std::string> id, status, error;
-    std::vector<std::vector<double>> observables(kObservables.size());
+    std::vector<std::vector<double>> observables(kObservables.size()), others(kTaskOnlyColumns.size());
     std::vector<double> throat;
     for (const Task& t : d.tasks.tasks) {
       const json& r = d.records[t.index];
@@ -225,6 +225,8 @@ std::string file_image(const SweepData& d) {
       const json& result = r.is_null() ? r : r["result"];
       for (std::size_t o = 0; o < kObservables.size(); ++o)
         observables[o].push_back(number_or_missing(result, kObservables[o].key));
+      for (std::size_t o = 0; o < kTaskOnlyColumns.size(); ++o)
+        others[o].push_back(number_or_missing(result, kTaskOnlyColumns[o].key));
       for (std::size_t b = 0; b < kBins; ++b) {
         double v = kMissing;
         if (result.is_object() && result.contains("throat_profile")) {
@@ -242,6 +244,8 @@ std::string file_image(const SweepData& d) {
     w.strings(tasks, "error", error);
     for (std::size_t o = 0; o < kObservables.size(); ++o)
       w.doubles(tasks, kObservables[o].key, observables[o], kObservables[o].units);
+    for (std::size_t o = 0; o < kTaskOnlyColumns.size(); ++o)
+      w.doubles(tasks, kTaskOnlyColumns[o].key, others[o], kTaskOnlyColumns[o].units);
     w.doubles(tasks, "throat_v_m_per_s", throat, "m/s", kBins);
   }
 

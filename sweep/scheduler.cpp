@@ -148,12 +148,12 @@ SchedulerReport run_tasks(const TaskSet& tasks, std::vector<const Task*> pending
                           const SchedulerOptions& options) {
   // Longest first keeps a long low-g run from starting last and idling the other cores.
   std::stable_sort(pending.begin(), pending.end(), [](const Task* a, const Task* b) {
-    return a->expected_cost != b->expected_cost ? a->expected_cost > b->expected_cost : a->index < b->index;
+    return a->expected_cost_s != b->expected_cost_s ? a->expected_cost_s > b->expected_cost_s : a->index < b->index;
   });
   const int threads =
       std::max(1, std::min<int>(options.threads, static_cast<int>(std::max<std::size_t>(1, pending.size()))));
   double total_cost = 0.0;
-  for (const Task* t : pending) total_cost += t->expected_cost;
+  for (const Task* t : pending) total_cost += t->expected_cost_s;
 
   std::atomic<bool> local_cancel{false};
   std::atomic<bool>* cancel = options.cancel != nullptr ? options.cancel : &local_cancel;
@@ -197,7 +197,7 @@ SchedulerReport run_tasks(const TaskSet& tasks, std::vector<const Task*> pending
     }
     const double journal_s = std::chrono::duration<double>(Clock::now() - t0).count();
     slot->store(0);
-    progress.task_done(task.expected_cost, failed, steps);
+    progress.task_done(task.expected_cost_s, failed, steps);
     std::lock_guard<std::mutex> lock(report_mutex);
     ++report.finished;
     report.failed += failed ? 1 : 0;

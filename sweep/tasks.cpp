@@ -6,7 +6,9 @@
 
 #include "config/run_config_json.hpp"
 #include "engine/config.hpp"
+#include "sweep/cost.hpp"
 #include "sweep/hash.hpp"
+#include "sweep/shards.hpp"
 
 namespace clogmap::sweep {
 namespace {
@@ -83,16 +85,11 @@ std::uint64_t task_seed(std::uint64_t base_seed, std::uint64_t id) {
   return splitmix64(id ^ splitmix64(base_seed)) & kMaxSeed;
 }
 
-double expected_cost(const json& resolved_config) {
-  const engine::RunConfig c = config::to_run_config(resolved_config);
-  double d_min = c.particles.diameter.min_m;
-  if (c.particles.diameter.distribution == engine::SizeDistribution::monodisperse)
-    d_min = c.particles.diameter.median_m;
-  if (c.particles.diameter.distribution == engine::SizeDistribution::table && !c.particles.diameter.table.empty()) {
-    d_min = c.particles.diameter.table.front().first;
-    for (const auto& [d, f] : c.particles.diameter.table) d_min = std::min(d_min, d);
-  }
-  return static_cast<double>(c.particles.count) / std::sqrt(c.gravity_G) / d_min;
+std::vector<std::size_t> task_shards(const TaskSet& tasks, std::size_t shards) {
+  std::vector<double> costs;
+  costs.reserve(tasks.tasks.size());
+  for (const Task& t : tasks.tasks) costs.push_back(t.expected_cost_s);
+  return assign_shards(costs, shards);
 }
 
 json TaskSet::run_config(const Task& task) const {
@@ -133,7 +130,7 @@ TaskSet expand_tasks(const SweepSpec& spec) {
   std::unordered_set<std::uint64_t> seen;
   set.tasks.reserve(count * static_cast<std::size_t>(spec.repetitions));
   for (std::size_t p = 0; p < count; ++p) {
-    const double cost = expected_cost(set.points[p].resolved);
+    const CostEstimate cost = estimate_cost(config::to_run_config(set.points[p].resolved));
     for (int r = 0; r < spec.repetitions; ++r) {
       Task t;
       t.index = set.tasks.size();
@@ -144,7 +141,8 @@ TaskSet expand_tasks(const SweepSpec& spec) {
         throw InputError("grid", "grid points " + describe_point(spec, set.points[p].axis_index) +
                                      " and another resolve to the same run config");
       t.seed = task_seed(spec.seed, t.id);
-      t.expected_cost = cost;
+      t.expected_cost_s = cost.expected_s;
+      t.worst_cost_s = cost.worst_s;
       set.tasks.push_back(std::move(t));
     }
   }

@@ -21,7 +21,8 @@ struct Task {
   int repetition = 0;
   std::uint64_t id = 0;
   std::uint64_t seed = 0;
-  double expected_cost = 0.0;  // relative, for longest-first ordering only
+  double expected_cost_s = 0.0;  // expected wall time on one core (sweep/cost.hpp) [s]
+  double worst_cost_s = 0.0;     // the same if the run ends at its time cap [s]
 };
 
 struct TaskSet {
@@ -37,14 +38,16 @@ struct TaskSet {
 // Throws config::InputError.
 TaskSet expand_tasks(const SweepSpec& spec);
 
-// id = FNV-1a 64 of "<canonical config without seed>\nrepetition=<r>\nmodel=<kModelVersion>".
+// id = FNV-1a 64 of "<canonical config without seed>\nrepetition=<r>\nmodel=<kModelVersion>",
+// the canonical text being config::canonical_dump (our own definition: fixed key order,
+// shortest round-trip doubles).
 std::uint64_t task_id(const json& resolved_config, int repetition);
 
 // Seed in [0, 2^53): SplitMix64 of the id mixed with SplitMix64 of the sweep's base seed.
 std::uint64_t task_seed(std::uint64_t base_seed, std::uint64_t id);
 
-// Cost model for scheduling: N g^-1/2 / d_min (fill and drain times scale as g^-1/2, the
-// step count as 1/dt ~ 1/d_min). Only the ranking matters.
-double expected_cost(const json& resolved_config);
+// Shard k in [0, shards) of every task: expected costs split longest first, each to the
+// lightest shard (sweep/shards.hpp). The same for the same spec and shard count everywhere.
+std::vector<std::size_t> task_shards(const TaskSet& tasks, std::size_t shards);
 
 }  // namespace clogmap::sweep

@@ -1,0 +1,87 @@
+#include "sweep/cluster.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "config/run_config_json.hpp"
+#include "sweep/driver.hpp"
+
+namespace clogmap::sweep {
+
+namespace fs = std::filesystem;
+
+std::string shard_folder_name(std::size_t k, std::size_t n) {
+  return "shard-" + std::to_string(k) + "-of-" + std::to_string(n);
+}
+
+void write_shard_count(const fs::path& dir, std::size_t shards) {
+  write_file_atomic(dir / "slurm" / "shards.json", json({{"shards", shards}}).dump() + "\n");
+}
+
+std::optional<std::size_t> shard_count_in(const fs::path& dir) {
+  std::optional<std::size_t> count;
+  std::error_code ec;
+  if (fs::exists(dir / "slurm" / "shards.json", ec)) {
+    const json saved = config::read_json_file((dir / "slurm" / "shards.json").string());
+    if (!saved.is_object() || !saved.value("shards", json()).is_number_unsigned() || saved["shards"] == 0)
+      throw config::InputError((dir / "slurm" / "shards.json").string(), "expected {\"shards\": N}");
+    count = saved["shards"].get<std::size_t>();
+  }
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir, ec)) {
+    if (!entry.is_directory(ec)) continue;
+    unsigned long k = 0, n = 0;
+    char rest = 0;
+    const std::string name = entry.path().filename().string();
+    if (std::sscanf(name.c_str(), "shard-%lu-of-%lu%c", &k, &n, &rest) != 2 || k < 1 || k > n) continue;
+    if (name != shard_folder_name(k, n)) continue;  // leading zeros, signs: not ours
+    if (count && *count != n)
+      throw config::InputError("--out", dir.string() + " holds shard folders of " + std::to_string(*count) +
+                                            " and of " + std::to_string(n) + " shards");
+    count = n;
+  }
+  return count;
+}
+
+ClusterProgress cluster_progress(const TaskSet& tasks, const fs::path& dir, std::size_t shards) {
+  ClusterProgress out;
+  out.records = records_by_task(tasks, read_journal(dir / kJournalFile).records);
+  std::vector<bool> started(shards, false);
+  for (std::size_t k = 1; k <= shards; ++k) {
+    const fs::path journal = dir / shard_folder_name(k, shards) / kJournalFile;
+    std::error_code ec;
+    if (!fs::exists(journal, ec)) continue;
+    started[k - 1] = true;
+    const std::vector<json> theirs = records_by_task(tasks, read_journal(journal).records);
+    for (std::size_t i = 0; i < theirs.size(); ++i)
+      if (out.records[i].is_null()) out.records[i] = theirs[i];
+  }
+  const std::vector<std::size_t> shard_of = task_shards(tasks, shards);
+  out.shards.resize(shards);
+  std::vector<double> ratios;
+  for (std::size_t k = 0; k < shards; ++k) {
+    out.shards[k].shard = k + 1;
+    out.shards[k].started = started[k];
+  }
+  for (const Task& t : tasks.tasks) {
+    ShardProgress& s = out.shards[shard_of[t.index]];
+    ++s.tasks;
+    s.cost_s += t.expected_cost_s;
+    const json& r = out.records[t.index];
+    if (r.is_null()) {
+      s.pending_cost_s += t.expected_cost_s;
+      s.longest_pending_s = std::max(s.longest_pending_s, t.expected_cost_s);
+      continue;
+    }
+    ++s.done;
+    const std::string status = r.value("status", std::string("failed"));
+    s.failed += status == "failed" || status == "unstable" ? 1 : 0;
+    const json& result = r.value("result", json());
+    if (result.is_object() && result.value("wall_time_s", json()).is_number() && t.expected_cost_s > 0)
+      ratios.push_back(result["wall_time_s"].get<double>() / t.expected_cost_s);
+  }
+  out.measured_tasks = ratios.size();
+  if (ratios.size() >= 3) out.measured_over_expected = *std::max_element(ratios.begin(), ratios.end());
+  return out;
+}
+
+}  // namespace clogmap::sweep
