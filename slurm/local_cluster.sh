@@ -5,7 +5,8 @@
 #   slurm/local_cluster.sh start STATE_DIR   # prints the SLURM_CONF to export; waits until idle
 #   slurm/local_cluster.sh stop STATE_DIR    # stops exactly the daemons that `start` started
 #
-# Needs root and Debian's slurm-wlm and munge. The ports (6817/6818 by default; override with
+# Needs root and Debian's slurm-wlm and munge; every folder above STATE_DIR must be traversable by
+# the munge user. The ports (6817/6818 by default; override with
 # SLURMCTLD_PORT / SLURMD_PORT) must be free: a second cluster on the same machine is refused.
 set -euo pipefail
 

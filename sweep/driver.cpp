@@ -60,12 +60,12 @@ void write_spec_file(const SweepSpec& spec, const fs::path& dir) {
 std::optional<ShardId> journal_shard(const JournalScan& journal) {
   if (!journal.header.is_object() || !journal.header.contains("shard")) return std::nullopt;
   const json& shard = journal.header["shard"];
-  if (!shard.is_object() || !shard.value("index", json()).is_number_unsigned() ||
-      !shard.value("count", json()).is_number_unsigned())
+  if (!shard.is_object() || !shard.value("index", json()).is_number_integer() ||
+      !shard.value("count", json()).is_number_integer())
     return std::nullopt;
-  const std::size_t k = shard["index"].get<std::size_t>(), n = shard["count"].get<std::size_t>();
+  const long long k = shard["index"].get<long long>(), n = shard["count"].get<long long>();
   if (k < 1 || k > n) return std::nullopt;
-  return ShardId{k - 1, n};
+  return ShardId{static_cast<std::size_t>(k - 1), static_cast<std::size_t>(n)};
 }
 
 void check_directory(const SweepSpec& spec, const fs::path& dir, bool restart, bool resume) {

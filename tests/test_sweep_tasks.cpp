@@ -1,8 +1,11 @@
 // Task expansion: Cartesian product order, stable unique ids, seeds derived from base seed + id.
 #include <doctest/doctest.h>
 
+#include <fstream>
 #include <set>
 
+#include "config/run_config_json.hpp"
+#include "engine/rng.hpp"
 #include "sweep/hash.hpp"
 #include "sweep/tasks.hpp"
 
@@ -24,6 +27,12 @@ TEST_CASE("sweep hash: FNV-1a 64 and CRC-32 match their published test vectors")
   CHECK(sw::fnv1a64("a") == 0xaf63dc4c8601ec8cull);
   CHECK(sw::fnv1a64("foobar") == 0x85944171f73967e8ull);
   CHECK(sw::crc32("123456789") == 0xCBF43926u);
+  // SplitMix64's first outputs from state 0 (Vigna's reference), and the engine's generator
+  // seeds itself with the same function.
+  CHECK(sw::splitmix64(0) == 0xe220a8397b1dcdafull);
+  CHECK(sw::splitmix64(0x9e3779b97f4a7c15ull) == 0x6e789e6aa1b965f4ull);
+  std::uint64_t state = 0;
+  CHECK(clogmap::engine::Rng::splitmix64(state) == sw::splitmix64(0));
   CHECK(sw::hex64(0xabcull) == "0000000000000abc");
   std::uint64_t v = 0;
   CHECK(sw::parse_hex64("0000000000000abc", v));
@@ -51,8 +60,10 @@ TEST_CASE("sweep tasks: Cartesian product in point-major order with every task r
     CHECK(set.run_config(t)["seed"].get<std::uint64_t>() == t.seed);
     CHECK(t.seed <= sw::kMaxSeed);
   }
-  // Low gravity runs longer: expected cost ~ g^-1/2.
-  CHECK(set.tasks[9].expected_cost == doctest::Approx(set.tasks[0].expected_cost / std::sqrt(0.16)));
+  // Low gravity runs longer: fill and drain times, so the expected cost, scale as g^-1/2; the
+  // worst case (a run to its time cap) costs more than the expected run.
+  CHECK(set.tasks[9].expected_cost_s == doctest::Approx(set.tasks[0].expected_cost_s / std::sqrt(0.16)));
+  CHECK(set.tasks[0].worst_cost_s > set.tasks[0].expected_cost_s);
 }
 
 TEST_CASE("sweep tasks: ids are stable and unique and seeds follow the base seed and the id") {
@@ -95,4 +106,45 @@ TEST_CASE("sweep tasks: ids are stable and unique and seeds follow the base seed
   json reseeded_config = a.points[0].resolved;
   reseeded_config["seed"] = 12345;
   CHECK(sw::task_id(reseeded_config, 0) == sw::task_id(a.points[0].resolved, 0));
+}
+
+TEST_CASE("canonical text: sorted keys, no spaces, shortest round-trip doubles in a fixed layout") {
+  using clogmap::config::canonical_dump;
+  const json value = json::parse(R"({"b": [1, -2, 18446744073709551615, true, null], "a": {"z": "q\"\\\n\u0001", "y": 0.5}})");
+  CHECK(canonical_dump(value) == R"({"a":{"y":0.5,"z":"q\"\\\n\u0001"},"b":[1,-2,18446744073709551615,true,null]})");
+  const std::pair<double, const char*> doubles[] = {
+      {1.0, "1.0"},         {0.16, "0.16"},       {1e-4, "0.0001"},        {1e-5, "1e-05"},
+      {1.5e20, "1.5e+20"},  {-0.0, "-0.0"},       {0.0, "0.0"},            {123456.0, "123456.0"},
+      {1e14, "100000000000000.0"}, {1e15, "1e+15"}, {0.1 + 0.2, "0.30000000000000004"},
+      {5.284e-9, "5.284e-09"}, {1.7976931348623157e308, "1.7976931348623157e+308"}, {5e-324, "5e-324"}};
+  for (const auto& [number, text] : doubles) {
+    CAPTURE(text);
+    CHECK(canonical_dump(json(number)) == text);
+    CHECK(json::parse(canonical_dump(json(number))).get<double>() == number);  // round trip
+    CHECK(canonical_dump(json(number)) == json(number).dump());  // as the definition ids used before
+  }
+}
+
+TEST_CASE("canonical text: ids of journals written before it existed are unchanged") {
+  // tests/data/task_ids_v1.json: resolved configs (smoke and fig11 grid points, and one with
+  // exponents, 17-digit and integral doubles) with the ids the nlohmann::json dump() gave.
+  std::ifstream in(std::string(CLOGMAP_SOURCE_DIR) + "/tests/data/task_ids_v1.json");
+  const json cases = json::parse(in);
+  REQUIRE(cases.size() == 3);
+  for (const json& c : cases) {
+    std::uint64_t id = 0;
+    REQUIRE(sw::parse_hex64(c["id"].get<std::string>(), id));
+    CHECK(sw::task_id(c["config"], c["repetition"].get<int>()) == id);
+  }
+  // Every task of the shipped examples, against the old definition computed here.
+  for (const char* name : {"default", "fig10", "fig11", "earth-moon", "smoke"}) {
+    const sw::TaskSet set = sw::expand_tasks(sw::load_spec(std::string(CLOGMAP_SOURCE_DIR) + "/examples/" + name + ".json"));
+    for (const sw::Task& t : set.tasks) {
+      json identity = set.points[t.point].resolved;
+      identity.erase("seed");
+      const std::uint64_t old_id = sw::fnv1a64(identity.dump() + "\nrepetition=" + std::to_string(t.repetition) +
+                                               "\nmodel=" + clogmap::engine::kModelVersion);
+      CHECK(t.id == old_id);
+    }
+  }
 }
