@@ -4,9 +4,12 @@
 usage: /usr/bin/python3 tests/check_sweep_outputs.py DIR
 
 Checks: every journal line has a valid CRC-32 and every task is recorded; phase_diagram.csv
-has the required columns and one row per grid point with sane values; phase_diagram.svg
-parses as XML; results.h5 opens with h5py (and h5dump), has a `units` attribute on every
-dataset and tables of the right shapes. Exit status 0 when all hold, 1 otherwise.
+has the required columns and one row per grid point with values in them (counts that add up,
+a clog probability and the means every finished run defines, stds from two runs on, and each
+required column filled in some row); phase_diagram.svg parses as XML; results.h5 opens with
+h5py (and h5dump), has a `units` attribute on every dataset, tables of the right shapes, no
+pending task and finite per-task values for every finished run. Exit status 0 when all hold,
+1 otherwise.
 """
 import csv
 import json
@@ -61,7 +64,22 @@ def main(folder):
     for column in REQUIRED:
         if column not in header:
             fail("CSV lacks column " + column)
+    # Defined by every finished (drained / clogged / timeout) run, so never empty where one exists.
+    always = ["clog_probability", "clog_probability_lo", "clog_probability_hi", "discharged_fraction_mean",
+              "mean_speed_m_per_s_mean", "packing_fraction_mean"]
     for row in rows:
+        for column in ("repetitions", "clogged", "drained", "timeout", "unstable", "failed"):
+            if not row[column].strip():
+                fail("CSV row %s: empty %s" % (row, column))
+        finished = sum(int(row[k]) for k in ("clogged", "drained", "timeout"))
+        for column in always if finished else []:
+            if not row[column].strip():
+                fail("CSV row %s: empty %s with %d finished runs" % (row, column, finished))
+            if not math.isfinite(float(row[column])):
+                fail("CSV row %s: %s is not a finite number" % (row, column))
+        for column in (["discharged_fraction_std", "mean_speed_m_per_s_std"] if finished >= 2 else []):
+            if not row[column].strip():
+                fail("CSV row %s: empty %s with %d finished runs" % (row, column, finished))
         if int(row["repetitions"]) != repetitions:
             fail("CSV row %s: repetitions %s" % (row, row["repetitions"]))
         counts = sum(int(row[k]) for k in ("clogged", "drained", "timeout", "unstable", "failed"))
@@ -71,6 +89,10 @@ def main(folder):
             lo, p, hi = (float(row[k]) for k in ("clog_probability_lo", "clog_probability", "clog_probability_hi"))
             if not 0 <= lo <= p <= hi <= 1:
                 fail("CSV clog probability interval out of order: %s" % row)
+
+    for column in REQUIRED:
+        if not any(row[column].strip() for row in rows):
+            fail("CSV column %s is empty in every row" % column)
 
     svg = ET.parse(os.path.join(folder, "phase_diagram.svg")).getroot()
     if not svg.tag.endswith("svg") or len(list(svg.iter("{http://www.w3.org/2000/svg}circle"))) < 1:
@@ -92,6 +114,20 @@ def main(folder):
             fail("points table has shape %s" % (f["points/clog_probability"].shape,))
         if f["tasks/status"].shape != (points * repetitions,):
             fail("tasks table has shape %s" % (f["tasks/status"].shape,))
+        status = [s.decode() if isinstance(s, bytes) else s for s in f["tasks/status"][()]]
+        if "pending" in status:
+            fail("results.h5 lists %d pending tasks" % status.count("pending"))
+        finished = [i for i, s in enumerate(status) if s in ("drained", "clogged", "timeout")]
+        for column in ("discharged_fraction", "mean_speed_m_per_s", "packing_fraction", "n_particles", "steps",
+                       "fill_steps", "dt_s", "particle_steps", "t_drain_estimate_s", "max_time_s"):
+            values = f["tasks/" + column][()]
+            bad = [i for i in finished if not math.isfinite(values[i])]
+            if bad:
+                fail("results.h5 tasks/%s has no value for finished task(s) %s" % (column, bad))
+        p = f["points/clog_probability"][()]
+        runs = f["points/drained"][()] + f["points/clogged"][()] + f["points/timeout"][()]
+        if any(n > 0 and not math.isfinite(v) for v, n in zip(p, runs)):
+            fail("results.h5 points/clog_probability is empty at a point with finished runs")
     if subprocess.run(["h5dump", "-H", h5], stdout=subprocess.DEVNULL).returncode != 0:
         fail("h5dump cannot read results.h5")
     print("check_sweep_outputs: OK: %s: %d grid points x %d repetitions, journal, CSV, SVG and HDF5 well-formed"
