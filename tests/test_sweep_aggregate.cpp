@@ -144,3 +144,33 @@ TEST_CASE("sweep aggregate: counts and probability and means and profiles and po
   REQUIRE(agg.slices.size() == 1);
   CHECK(agg.slices[0].points.size() == 4);
 }
+
+TEST_CASE("result keys: one registry for the result JSON, the averages and the per-task columns") {
+  namespace cfg = clogmap::config;
+  clogmap::engine::RunResult r;
+  r.discharged_fraction = 0.25;
+  r.flow_rate_per_s = 12.5;
+  r.steps = 123;
+  const json out = cfg::result_to_json(r, json::object());
+  for (const cfg::ResultScalar& s : cfg::kResultScalars) {
+    CAPTURE(s.key);
+    REQUIRE(out.contains(s.key));
+    CHECK(out[s.key] == s.value(r));
+  }
+  CHECK(out["discharged_fraction"] == 0.25);
+  CHECK(out["flow_rate_per_s"] == 12.5);
+  CHECK(out["flow_rate_kg_per_s"].is_null());  // optional and unset: null, not 0
+  CHECK(out["steps"].is_number_integer());
+  // The averaged observables are exactly the per_point entries, in the CSV's column order.
+  std::vector<std::string> averaged;
+  for (const cfg::ResultScalar& s : sw::kObservables) averaged.push_back(s.key);
+  CHECK(averaged == std::vector<std::string>{"discharged_fraction", "flow_rate_per_s", "flow_rate_kg_per_s", "clog_time_s",
+                                             "avalanche_size", "restarts", "mean_speed_m_per_s", "packing_fraction"});
+  // Wall-clock figures never reach the outputs (they would differ from machine to machine).
+  for (const auto& list : {std::vector<cfg::ResultScalar>(sw::kObservables.begin(), sw::kObservables.end()),
+                           std::vector<cfg::ResultScalar>(sw::kTaskOnlyColumns.begin(), sw::kTaskOnlyColumns.end())})
+    for (const cfg::ResultScalar& s : list) {
+      CHECK(std::string(s.key) != "wall_time_s");
+      CHECK(std::string(s.key) != "particle_steps_per_s");
+    }
+}
