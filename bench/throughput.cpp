@@ -41,6 +41,7 @@
 #include "engine/fill.hpp"
 #include "engine/material.hpp"
 #include "engine/run.hpp"
+#include "sweep/hash.hpp"
 
 namespace fs = std::filesystem;
 using namespace clogmap;
@@ -108,12 +109,6 @@ struct State {
   std::string note;
 };
 
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (const unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
 State state_of(const engine::Simulation& sim) {
   const engine::Particles& p = sim.particles();
   const auto copy = [](const engine::HugePageVector<double>& v) { return std::vector<double>(v.begin(), v.end()); };
@@ -172,7 +167,7 @@ State cached_state(const Options& o, const std::string& preset) {
                           " fill_max_overlap=" + std::to_string(o.fill_max_overlap);
   char name[64];
   std::snprintf(name, sizeof name, "fill_%s_%016llx.txt", preset.c_str(),
-                static_cast<unsigned long long>(fnv1a(key)));
+                static_cast<unsigned long long>(sweep::fnv1a64(key)));
   const std::string path = o.cache.empty() ? "" : o.cache + "/" + name;
   if (!path.empty() && fs::exists(path)) {
     std::ifstream in(path);

@@ -13,14 +13,15 @@ struct CostEstimate {
 };
 
 // Simulated time = fill + discharge, with the fill ~ 0.7 T_drain + 1.5 sqrt(2 H / g) (a
-// fit through measured fills of 300 and 1500 disks at 1 and 0.16 G) and the discharge
+// fit through fills of 300 and 1500 disks at 1 and 0.16 G) and the discharge
 // ~ 0.5 T_drain (clogs end near 0.1 T_drain, drains near 1.1, timeouts at the 3 T_drain cap);
 // particle-steps = 0.65 N x steps (the pile grows during the fill and empties in the
 // discharge); seconds = particle-steps x kSecondsPerParticleStep.
 CostEstimate estimate_cost(const engine::RunConfig& config);
 
-// One core's time per particle-step of a whole run (fill, rebuilds and observers included),
-// measured on the development machine at 1500 disks: 18-28 ns.
+// One core's time per particle-step of a whole run (fill, rebuilds and observers included):
+// the figure and the model's measured spread are in docs/sweep.md; bench_cost_model checks
+// them against any finished sweep.
 inline constexpr double kSecondsPerParticleStep = 25e-9;
 
 }  // namespace clogmap::sweep
