@@ -179,7 +179,7 @@ int slurm_main(const SlurmArgs& args) {
     spec = sweep::load_spec(args.spec_path);
     tasks = sweep::expand_tasks(spec);
     dir = fs::absolute(args.out).lexically_normal();
-    if (dir.has_filename() == false) dir = dir.parent_path();
+    if (!dir.has_filename()) dir = dir.parent_path();  // "runs/x/" -> "runs/x"
     check_args(args, tasks.tasks.size(), dir);
     sweep::check_directory(spec, dir, /*restart=*/false, /*resume=*/false);
     if (fs::exists(dir)) {
@@ -224,9 +224,12 @@ int slurm_main(const SlurmArgs& args) {
     std::string cost = "expected cost " + duration_text(total_s) + " of one core in all, " + duration_text(left_s) +
                        " left; heaviest shard to run " + duration_text(heaviest_s) + " on " +
                        std::to_string(args.cpus_per_task) + " CPU(s)";
-    if (progress.measured_over_expected)
-      cost += "; measured/expected up to " + std::to_string(scale).substr(0, 4) + " over " +
-              std::to_string(progress.measured_tasks) + " finished tasks, applied";
+    if (progress.measured_over_expected) {
+      char ratio[32];
+      std::snprintf(ratio, sizeof ratio, "%.2f", scale);
+      cost += "; measured/expected up to " + std::string(ratio) + " over " + std::to_string(progress.measured_tasks) +
+              " finished tasks, applied";
+    }
     if (args.time.empty()) cost += "; --time " + time + " = 3 x that + 10 min";
 
     const fs::path array_file = dir / "slurm" / "array.sbatch", merge_file = dir / "slurm" / "merge.sbatch";
