@@ -7,6 +7,7 @@
 
 #include "config/run_config_json.hpp"
 #include "sweep/aggregate.hpp"
+#include "sweep/cost.hpp"
 #include "sweep/hash.hpp"
 
 namespace clogmap::sweep {
@@ -75,7 +76,9 @@ PointSearch search_point(const SweepSpec& spec, const TaskSet& outer, std::size_
       run.task.index = point * static_cast<std::size_t>(settings.max_runs) + static_cast<std::size_t>(number);
       run.task.id = task_id(run.resolved, number);
       run.task.seed = task_seed(spec.seed, run.task.id);
-      run.task.expected_cost = expected_cost(run.resolved);
+      const CostEstimate cost = estimate_cost(config::to_run_config(run.resolved));
+      run.task.expected_cost_s = cost.expected_s;
+      run.task.worst_cost_s = cost.worst_s;
       const auto it = by_id.find(run.task.id);
       if (it != by_id.end()) {
         run.record = *it->second;
