@@ -68,4 +68,13 @@ if(CLOGMAP_TESTS)
     CLOGMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(clogmap_tests clogmap)
   doctest_discover_tests(clogmap_tests)
+  # The physics laws, the contact law and short whole runs once more on each instruction-set
+  # path forced by CLOGMAP_ISA (the golden test compares the paths' final states bit for bit);
+  # a path this CPU lacks shows as skipped.
+  foreach(isa scalar avx2 avx512)
+    add_test(NAME isa_${isa}_physics
+             COMMAND clogmap_tests "--source-file=*test_physics.cpp,*test_contact.cpp,*test_run.cpp")
+    set_tests_properties(isa_${isa}_physics PROPERTIES ENVIRONMENT CLOGMAP_ISA=${isa}
+                         SKIP_REGULAR_EXPRESSION "CLOGMAP_ISA: this CPU cannot run")
+  endforeach()
 endif()

@@ -1,4 +1,4 @@
-// bench/scaling (issue 4 item 4): cost per particle-step of the flowing hopper at
+// bench/scaling: cost per particle-step of the flowing hopper at
 // N = 1.5e3, 1.5e4, 1.5e5 in a hopper widened with sqrt(N / 1500) (every length of the default
 // hopper scaled, so the pile has the same shape), printed with its ratio to N = 1500.
 //
@@ -15,13 +15,13 @@
 // physics of a taller pile (more contacts per disk) in the widened hopper. Its rows are timed
 // in --bursts rounds taken in turn (this machine is shared: a slow spell then hits every row).
 // --pile FILE keeps the prepared N = 1500 pile, so that two builds are timed on the same one.
-// --steps-per-sweep K1,K2,...: each tiled row once per value of the engine's steps_per_sweep
-// (1: one step per pass over the arrays, the engine's default; at most 16), timed in the same rounds;
-// at the end the states of the rows of one tile count are compared bit for bit.
+// --isa P1,P2,...: each tiled row once per instruction-set path (scalar, avx2, avx512; default
+// the environment's, see engine/instruction_set.hpp), timed in the same rounds; at the end the
+// states of the rows of one tile count are compared bit for bit.
 //
 //   bench_scaling [--sizes 1500,15000,150000] [--tiles 1,10,100] [--settle 400000] [--relax 100000]
-//                 [--warmup 50000] [--steps 10000] [--bursts 10] [--pile FILE] [--steps-per-sweep 1]
-//                 [--verbose 1]   (progress of the preparation on stderr)
+//                 [--warmup 50000] [--steps 10000] [--bursts 10] [--pile FILE] [--isa avx512]
+//                 [--verbose 1]   (progress of the preparation on stderr) [--json] (a JSON line per row)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/support.hpp"
 #include "config/run_config_json.hpp"
 #include "engine/fill.hpp"
 #include "engine/hopper.hpp"
@@ -43,11 +44,7 @@ using namespace clogmap;
 
 namespace {
 
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
+using bench::thread_cpu_s;
 
 // A pile at rest with the plug in, and how it was prepared.
 struct Pile {
@@ -102,9 +99,9 @@ Flow flow(engine::Simulation& sim, double y_removal_m, int warmup, int steps) {
   advance(sim, y_removal_m, warmup);
   const std::uint64_t before = sim.particle_steps();
   const int rebuilds_before = sim.rebuilds();
-  const double start = cpu_seconds();
+  const double start = thread_cpu_s();
   advance(sim, y_removal_m, steps);
-  const double seconds = cpu_seconds() - start;
+  const double seconds = thread_cpu_s() - start;
   const Contacts c = contacts(sim);
   double vmax = 0;
   const engine::Particles& p = sim.particles();
@@ -249,7 +246,7 @@ Pile tile_pile(const std::string& path, int settle, int relax, bool verbose) {
 
 // `tiles` copies of the N = 1500 pile side by side, each in its own hopper (plug out): the same
 // local state at every N, so what changes with N is only the code's (memory, grid, sort).
-std::unique_ptr<engine::Simulation> tiled(const Pile& pile, int tiles, int steps_per_sweep) {
+std::unique_ptr<engine::Simulation> tiled(const Pile& pile, int tiles, engine::InstructionSet path) {
   const engine::RunConfig config = config::to_run_config(config::resolve_run_json(config::json::object()));
   const double pitch = pile.hopper.top_width_m + 1e-3;  // 1 mm of wall between neighbours
   engine::SimulationSetup setup = engine::hopper_simulation_setup(config, pile.hopper);
@@ -264,7 +261,7 @@ std::unique_ptr<engine::Simulation> tiled(const Pile& pile, int tiles, int steps
     }
   const engine::Particles& q = pile.sim->particles();
   setup.capacity = q.size() * static_cast<std::size_t>(tiles);
-  setup.steps_per_sweep = steps_per_sweep;
+  setup.instruction_set = path;
   auto sim = std::make_unique<engine::Simulation>(setup);
   for (int t = 0; t < tiles; ++t)
     for (std::size_t i = 0; i < q.size(); ++i)
@@ -276,20 +273,21 @@ std::unique_ptr<engine::Simulation> tiled(const Pile& pile, int tiles, int steps
 // turn, so that a slow spell of this shared machine hits every row alike; the table gives the
 // cost over all rounds and in the fastest round (the machine's quiet figure).
 struct TiledRow {
-  int tiles, steps_per_sweep;
+  int tiles;
+  engine::InstructionSet path;
   std::unique_ptr<engine::Simulation> sim;
   std::uint64_t particle_steps = 0;
   int rebuilds = 0;
   double seconds = 0, best_ns = 1e300;
 };
 
-void print_tiled(const Pile& pile, const std::vector<int>& tiles, const std::vector<int>& steps_per_sweep, int warmup,
-                 int steps, int bursts) {
+void print_tiled(const Pile& pile, const std::vector<long long>& tiles, const std::vector<engine::InstructionSet>& paths,
+                 int warmup, int steps, int bursts, bool json) {
   const double y_removal = pile.hopper.y_removal_m;
   std::vector<TiledRow> rows;
-  for (const int t : tiles)
-    for (const int k : steps_per_sweep) {
-      rows.push_back({t, k, tiled(pile, t, k)});
+  for (const long long t : tiles)
+    for (const engine::InstructionSet k : paths) {
+      rows.push_back({static_cast<int>(t), k, tiled(pile, static_cast<int>(t), k)});
       advance(*rows.back().sim, y_removal, warmup);
     }
   const int per_burst = std::max(1, steps / std::max(1, bursts));
@@ -297,9 +295,9 @@ void print_tiled(const Pile& pile, const std::vector<int>& tiles, const std::vec
     for (TiledRow& row : rows) {
       const std::uint64_t before = row.sim->particle_steps();
       const int rebuilds_before = row.sim->rebuilds();
-      const double start = cpu_seconds();
+      const double start = thread_cpu_s();
       advance(*row.sim, y_removal, per_burst);
-      const double seconds = cpu_seconds() - start;
+      const double seconds = thread_cpu_s() - start;
       const std::uint64_t done = row.sim->particle_steps() - before;
       row.particle_steps += done;
       row.rebuilds += row.sim->rebuilds() - rebuilds_before;
@@ -308,9 +306,9 @@ void print_tiled(const Pile& pile, const std::vector<int>& tiles, const std::vec
     }
   std::printf("Tiled: copies of the N = 1500 pile at rest, side by side, plugs out (%d rounds of %d steps):\n", bursts,
               per_burst);
-  std::printf("%7s %7s %6s | %8s %10s %8s %8s | %9s %8s %10s | %9s %8s\n", "tiles", "N", "steps/", "pairs/N",
+  std::printf("%7s %7s %6s | %8s %10s %8s %8s | %9s %8s %10s | %9s %8s\n", "tiles", "N", "path", "pairs/N",
               "touching/N", "steps/", "v_max", "ns/part.", "vs", "ns/contact", "fastest", "vs");
-  std::printf("%7s %7s %6s | %8s %10s %8s %8s | %9s %8s %10s | %9s %8s\n", "", "", "sweep", "", "", "rebuild", "[m/s]",
+  std::printf("%7s %7s %6s | %8s %10s %8s %8s | %9s %8s %10s | %9s %8s\n", "", "", "", "", "", "rebuild", "[m/s]",
               "-step", "first", "-step", "round", "first");
   const double first = 1e9 * rows.front().seconds / static_cast<double>(rows.front().particle_steps);
   const double first_best = rows.front().best_ns;
@@ -321,14 +319,23 @@ void print_tiled(const Pile& pile, const std::vector<int>& tiles, const std::vec
     const engine::Particles& p = sim.particles();
     for (std::size_t i = 0; i < p.size(); ++i) vmax = std::max(vmax, std::hypot(p.vx[i], p.vy[i]));
     const double ns = 1e9 * row.seconds / static_cast<double>(row.particle_steps);
-    const std::string sweep = std::to_string(row.steps_per_sweep);
+    const std::string path = engine::to_string(row.path);
     std::printf("%7d %7zu %6s | %8.2f %10.2f %8.0f %8.3f | %9.2f %8.2f %10.2f | %9.2f %8.2f\n", row.tiles,
-                pile.sim->particles().size() * row.tiles, sweep.c_str(),
+                pile.sim->particles().size() * row.tiles, path.c_str(),
                 static_cast<double>(sim.pair_count()) / static_cast<double>(p.size()), c.per_particle,
                 static_cast<double>(per_burst * bursts) / std::max(1, row.rebuilds), vmax, ns, ns / first,
                 ns / c.per_particle, row.best_ns, row.best_ns / first_best);
+    if (json)
+      bench::print_json_row("scaling_tiled", {{"tiles", row.tiles},
+                                              {"n", pile.sim->particles().size() * row.tiles},
+                                              {"path", engine::to_string(row.path)},
+                                              {"ns_per_particle_step", ns},
+                                              {"vs_first", ns / first},
+                                              {"fastest_round_ns", row.best_ns},
+                                              {"touching_per_disk", c.per_particle},
+                                              {"state_fingerprint", bench::hex(bench::state_fingerprint(p))}});
   }
-  // Rows of one tile count differ only in steps per sweep, which must not change a bit.
+  // Rows of one tile count differ only in the instruction-set path, which must not change a bit.
   for (std::size_t a = 0; a < rows.size(); ++a)
     for (std::size_t b = a + 1; b < rows.size(); ++b) {
       if (rows[a].tiles != rows[b].tiles) continue;
@@ -338,46 +345,32 @@ void print_tiled(const Pile& pile, const std::vector<int>& tiles, const std::vec
       for (std::size_t i = 0; same && i < p.size(); ++i)
         same = p.id[i] == q.id[i] && p.x[i] == q.x[i] && p.y[i] == q.y[i] && p.vx[i] == q.vx[i] &&
                p.vy[i] == q.vy[i] && p.omega[i] == q.omega[i];
-      std::printf("%d tiles, steps/sweep %d vs %d: states after %lld steps %s (%zu disks left; sweeps undone: %d, %d)\n",
-                  rows[a].tiles, rows[a].steps_per_sweep, rows[b].steps_per_sweep,
-                  static_cast<long long>(rows[a].sim->steps()), same ? "bit-identical" : "DIFFER", p.size(),
-                  rows[a].sim->sweep_rollbacks(), rows[b].sim->sweep_rollbacks());
+      std::printf("%d tiles, path %s vs %s: states after %lld steps %s (%zu disks left)\n", rows[a].tiles,
+                  engine::to_string(rows[a].path), engine::to_string(rows[b].path),
+                  static_cast<long long>(rows[a].sim->steps()), same ? "bit-identical" : "DIFFER", p.size());
     }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<int> sizes = {1500, 15000, 150000}, tiles, steps_per_sweep = {1};
-  int settle = 400000, relax = 100000, warmup = 50000, steps = 10000, bursts = 10;
-  bool verbose = false;
-  std::string pile_path;
-  for (int a = 1; a + 1 < argc; a += 2) {
-    const std::string flag = argv[a], value = argv[a + 1];
-    if (flag == "--sizes" || flag == "--tiles" || flag == "--steps-per-sweep") {
-      std::vector<int>& list = flag == "--sizes" ? sizes : flag == "--tiles" ? tiles : steps_per_sweep;
-      list.clear();
-      std::stringstream items(value);
-      for (std::string item; std::getline(items, item, ',');) list.push_back(std::stoi(item));
-    } else if (flag == "--settle") {
-      settle = std::stoi(value);
-    } else if (flag == "--verbose") {
-      verbose = value != "0";
-    } else if (flag == "--relax") {
-      relax = std::stoi(value);
-    } else if (flag == "--warmup") {
-      warmup = std::stoi(value);
-    } else if (flag == "--steps") {
-      steps = std::stoi(value);
-    } else if (flag == "--pile") {
-      pile_path = value;
-    } else if (flag == "--bursts") {
-      bursts = std::stoi(value);
-    } else {
-      std::fprintf(stderr, "bench_scaling: unknown option %s\n", flag.c_str());
-      return 2;
-    }
+  bench::Options o(argc, argv,
+                   "bench_scaling [--sizes 1500,15000,150000] [--tiles K,...] [--settle S] [--relax R] [--warmup W] "
+                   "[--steps K] [--bursts B] [--pile FILE] [--isa scalar,avx2,avx512] [--verbose 1] [--json]");
+  const std::vector<long long> sizes = o.integers("--sizes", {1500, 15000, 150000}), tiles = o.integers("--tiles", {});
+  const int settle = static_cast<int>(o.integer("--settle", 400000)), relax = static_cast<int>(o.integer("--relax", 100000));
+  const int warmup = static_cast<int>(o.integer("--warmup", 50000)), steps = static_cast<int>(o.integer("--steps", 10000));
+  const int bursts = static_cast<int>(o.integer("--bursts", 10));
+  const bool verbose = o.integer("--verbose", 0) != 0;
+  const std::string pile_path = o.text("--pile", "");
+  std::vector<engine::InstructionSet> paths;
+  for (const std::string& name : o.list("--isa", {engine::to_string(engine::instruction_set_from_environment())})) {
+    bool known = false;
+    for (const engine::InstructionSet set : engine::available_instruction_sets())
+      if (name == engine::to_string(set)) paths.push_back(set), known = true;
+    if (!known) bench::Options::fail("--isa: '" + name + "' is not a path this CPU runs (scalar, avx2, avx512)");
   }
+  o.check_all_used();
   const engine::RunConfig defaults = config::to_run_config(config::resolve_run_json(config::json::object()));
   const double rest_speed_unit = defaults.fill.settle_speed_factor *
                                  std::sqrt(engine::kStandardGravity * engine::mean_diameter_m(defaults.particles.diameter));
@@ -392,7 +385,8 @@ int main(int argc, char** argv) {
                 "", "rebuild", "[m/s]", "Reff", "-step", "first", "-step");
   }
   double first = 0;
-  for (const int n : sizes) {
+  for (const long long size : sizes) {
+    const int n = static_cast<int>(size);
     Pile pile = prepare(n, settle, relax, verbose);
     pile.sim->set_wall_active(static_cast<std::size_t>(pile.hopper.plug_index), false);
     const Flow f = flow(*pile.sim, pile.hopper.y_removal_m, warmup, steps);
@@ -403,7 +397,14 @@ int main(int argc, char** argv) {
                 f.touching_per_particle, f.steps_per_rebuild, f.max_speed_m_s, f.max_overlap_ratio,
                 f.ns_per_particle_step, f.ns_per_particle_step / first, f.ns_per_particle_step / f.touching_per_particle);
     std::fflush(stdout);
+    if (o.json())
+      bench::print_json_row("scaling_widened", {{"n", n},
+                                                {"ns_per_particle_step", f.ns_per_particle_step},
+                                                {"vs_first", f.ns_per_particle_step / first},
+                                                {"touching_per_disk", f.touching_per_particle},
+                                                {"pairs_per_disk", f.pairs_per_particle}});
   }
-  if (!tiles.empty()) print_tiled(tile_pile(pile_path, settle, relax, verbose), tiles, steps_per_sweep, warmup, steps, bursts);
+  if (!tiles.empty())
+    print_tiled(tile_pile(pile_path, settle, relax, verbose), tiles, paths, warmup, steps, bursts, o.json());
   return 0;
 }

@@ -1,10 +1,9 @@
 // Sweep farm efficiency on 2 cores: tasks/s with 2 threads vs 1 on a sweep of equal tasks
 // (same config, same seed: identical work), and the journal + output overhead as a fraction
-// of the sweep's wall time. Target (issue 3): efficiency >= 95%, overhead < 1%.
+// of the sweep's wall time. Target: efficiency >= 95%, overhead < 1%.
 // Other processes on the cores distort the ratio: the CPU share each run got is printed so a
 // loaded machine shows as such.
-//   usage: bench_sweep_efficiency [tasks=12] [particles=60]
-#include <sys/resource.h>
+//   usage: bench_sweep_efficiency [--tasks 12] [--particles 60] [--json]
 #include <unistd.h>
 
 #include <chrono>
@@ -13,6 +12,7 @@
 #include <filesystem>
 #include <string>
 
+#include "bench/support.hpp"
 #include "sweep/driver.hpp"
 
 namespace {
@@ -25,12 +25,7 @@ struct Timing {
   std::uint64_t particle_steps = 0;
 };
 
-double process_cpu_s() {
-  rusage usage{};
-  ::getrusage(RUSAGE_SELF, &usage);
-  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
+using clogmap::bench::process_cpu_s;
 
 double load_average() {
   double load = 0;
@@ -70,8 +65,10 @@ Timing run_with(const sw::SweepSpec& spec, const sw::TaskSet& tasks, int threads
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int n_tasks = argc > 1 ? std::atoi(argv[1]) : 12;
-  const int particles = argc > 2 ? std::atoi(argv[2]) : 60;
+  clogmap::bench::Options o(argc, argv, "bench_sweep_efficiency [--tasks 12] [--particles 60] [--json]");
+  const int n_tasks = static_cast<int>(o.integer("--tasks", 12));
+  const int particles = static_cast<int>(o.integer("--particles", 60));
+  o.check_all_used();
   const std::string text = R"({"name": "bench", "base": {"particles": {"count": )" + std::to_string(particles) +
                            R"(, "diameter": {"min_m": 0.4e-3, "max_m": 0.6e-3}}, "fill": {"max_time_s": 0.1},
       "max_time_s": 0.3}, "grid": {}, "repetitions": )" +
@@ -105,5 +102,11 @@ int main(int argc, char** argv) {
   const double overhead = (two.journal_s / 2 + two.output_s) / (two.elapsed_s + two.output_s);
   std::printf("  journal %.4f s (summed over threads) + outputs %.4f s = %.3f%% of the 2-thread sweep (target < 1%%)\n",
               two.journal_s, two.output_s, 100.0 * overhead);
+  if (o.json())
+    clogmap::bench::print_json_row("sweep_efficiency", {{"tasks", n_tasks},
+                                                        {"particles", particles},
+                                                        {"efficiency", tps2 / (2 * tps1)},
+                                                        {"farm_utilisation", two.busy_s / (2 * two.elapsed_s)},
+                                                        {"overhead_fraction", overhead}});
   return 0;
 }

@@ -31,7 +31,13 @@ CollisionResult simulate_collision(const RunConfig& config, const CollisionSpec&
   const double angle = spec.angle_deg * std::numbers::pi / 180.0;
   const double vn = -v * std::cos(angle), vt = v * std::sin(angle);
   const double gap = 2.0 * v * out.dt_s;  // touch within a couple of steps
-  SimulationSetup setup{material, out.dt_s, 0.0, {}, 0.5 * r1, 4 * (r1 + r2), 2};
+  SimulationSetup setup = default_simulation_setup(config);
+  setup.material = material;
+  setup.dt_s = out.dt_s;
+  setup.gravity_m_per_s2 = 0.0;
+  setup.skin_m = 0.5 * r1;
+  setup.cell_size_m = 4 * (r1 + r2);
+  setup.capacity = 2;
   if (spec.wall) setup.walls.push_back({-1e3 * r1, 0.0, 1e3 * r1, 0.0, true, true});
   Simulation sim(setup);
   if (spec.wall) {

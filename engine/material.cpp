@@ -29,6 +29,7 @@ DerivedMaterial derive_material(const RunConfig& config) {
   d.density_kg_m3 = config.particles.density_kg_m3;
   d.cohesion_N_per_m = m.cohesion_N_per_m;
   d.wall_cohesion_N_per_m = m.wall_cohesion_N_per_m < 0 ? m.cohesion_N_per_m : m.wall_cohesion_N_per_m;
+  d.law.work_of_adhesion_N_per_m = d.cohesion_N_per_m;
 
   if (config.damping.mode == DampingMode::restitution) {
     d.tsuji_alpha = tsuji_alpha(m.restitution);
@@ -46,19 +47,17 @@ DerivedMaterial derive_material(const RunConfig& config) {
         break;
     }
   }
+  d.wall_law = d.law;
+  d.wall_law.work_of_adhesion_N_per_m = d.wall_cohesion_N_per_m;
   return d;
 }
 
-double damping_coefficient(const DerivedMaterial& material, double m_eff) {
-  return material.law.damping == DampingMode::restitution
-             ? material.tsuji_alpha * std::sqrt(m_eff * material.law.normal_stiffness_Pa)
-             : m_eff * material.gamma_n_per_m_s;
+PairConstants contact_constants(const DerivedMaterial& material, double r_eff, double m_eff) {
+  return contact_constants(material.law, material.tsuji_alpha, material.gamma_n_per_m_s, r_eff, m_eff);
 }
 
 PairConstants pair_constants(const DerivedMaterial& material, double r_i, double r_j, double m_i, double m_j) {
-  const double r_eff = r_i * r_j / (r_i + r_j);
-  const double m_eff = m_i * m_j / (m_i + m_j);
-  return {r_eff, cohesion_per_radius(material.cohesion_N_per_m) * r_eff, damping_coefficient(material, m_eff)};
+  return contact_constants(material, r_i * r_j / (r_i + r_j), m_i * m_j / (m_i + m_j));
 }
 
 double smallest_diameter_m(const SizeParams& s) {
@@ -119,7 +118,9 @@ TimeScales time_scales(const RunConfig& config) {
   t.collision_s = 2.868 * std::pow(m_eff * m_eff / (r_eff * e_star * e_star * v_max), 0.2);
   const double phi = std::max(mat.cohesion_N_per_m, mat.wall_cohesion_N_per_m);
   if (phi > 0) {
-    const double f_c = 2.0 * std::numbers::pi * phi * r_eff;
+    ContactLaw law = mat.law;
+    law.work_of_adhesion_N_per_m = phi;
+    const double f_c = pull_off_force(law, r_eff);
     const double k_n_root_r = mat.law.normal_stiffness_Pa * std::sqrt(r_eff);
     const double overlap = std::pow(f_c / k_n_root_r, 2.0 / 3.0);
     const double stiffness = 1.5 * k_n_root_r * std::sqrt(overlap);  // dF/d delta at equilibrium

@@ -2,8 +2,6 @@
 // law, damping calibration, size statistics, and the stable time step (physics.md §2-3).
 #pragma once
 
-#include <numbers>
-
 #include "engine/config.hpp"
 #include "engine/contact.hpp"
 
@@ -11,7 +9,8 @@ namespace clogmap::engine {
 
 struct DerivedMaterial {
   double shear_modulus_Pa;
-  ContactLaw law;
+  ContactLaw law;       // disk-disk contacts
+  ContactLaw wall_law;  // disk-wall contacts: the same but phi = wall_cohesion_N_per_m
   double tsuji_alpha = 0;        // restitution mode
   double gamma_n_per_m_s = 0;    // lammps_hertz_history mode
   double density_kg_m3;
@@ -21,16 +20,11 @@ struct DerivedMaterial {
 
 DerivedMaterial derive_material(const RunConfig& config);
 
-// F_c / R_eff = 2 pi phi (Eq. 3): a pair's (or wall contact's) cohesion force is this times
-// its R_eff. The pair loop forms F_c from it in the lanes, with these very bits.
-inline double cohesion_per_radius(double cohesion_N_per_m) { return 2.0 * std::numbers::pi * cohesion_N_per_m; }
-
-// Damping coefficient of PairConstants for a pair of effective mass m_eff.
-double damping_coefficient(const DerivedMaterial& material, double effective_mass_kg);
-
-// The constants of a pair of disks (r_i, m_i) and (r_j, m_j): R_eff, F_c = 2 pi phi R_eff and the
-// damping coefficient at m_eff (physics.md §2).
+// The constants of a pair of disks (r_i, m_i) and (r_j, m_j): R_eff and the damping constant of
+// the run's mode at m_eff (physics.md §2).
 PairConstants pair_constants(const DerivedMaterial& material, double r_i, double r_j, double m_i, double m_j);
+// The same at given R_eff and m_eff (a disk and a wall: its own radius and mass).
+PairConstants contact_constants(const DerivedMaterial& material, double effective_radius_m, double effective_mass_kg);
 
 double sphere_mass(double radius_m, double density_kg_m3);  // disks carry sphere mass
 

@@ -5,7 +5,6 @@
 
 #include <immintrin.h>
 
-#include "engine/walls.hpp"
 
 namespace clogmap::engine {
 
@@ -17,83 +16,88 @@ template <DampingMode kDamping, FrictionCap kCap>
   double capped_lanes = 0;
 #pragma omp simd reduction(+ : capped_lanes)
   for (std::size_t l = 0; l < count; ++l) {
-    const double dist = std::sqrt(b.dist_sq[l]);
-    const double overlap = b.radius_sum[l] - dist;
-    const double inv = 1.0 / dist;
-    const double nx = b.dx[l] * inv, ny = b.dy[l] * inv;  // from j to i
-    const double tx = -ny, ty = nx;
-    const double arm_i = b.radius_i[l] - 0.5 * overlap, arm_j = b.radius_j[l] - 0.5 * overlap;
-    const ContactInput in{overlap, b.rvx[l] * nx + b.rvy[l] * ny,
-                          b.rvx[l] * tx + b.rvy[l] * ty - (b.omega_i[l] * arm_i + b.omega_j[l] * arm_j)};
-    const PairConstants constants{b.effective_radius[l], b.cohesion[l], b.damping[l]};
-    double history = b.history[l];
+    const ContactKinematics k = contact_kinematics({b.dx[l], b.dy[l], b.dist_sq[l], b.radius_sum[l], b.radius_i[l],
+                                                    b.radius_j[l], b.rvx[l], b.rvy[l], b.omega_i[l], b.omega_j[l]});
+    // The column holds the mode's damping constant; the law reads only that one.
+    const PairConstants constants{b.effective_radius[l], b.damping[l], b.damping[l]};
+    ContactState state{b.spring[l]};
     SpringRescale rescale;
-    const ContactForce f = contact_force_before_rescale<kDamping, kCap>(law, constants, in, history, dt_s, rescale);
-    b.history[l] = history;
+    const ContactForce f = contact_force_before_rescale<kDamping, kCap>(law, constants, k, state, dt_s, rescale);
+    b.spring[l] = state.tangential_spring_m;
     // Flags as doubles: a byte array would set the loop's vector length to 64 lanes.
     b.capped[l] = rescale.capped ? 1.0 : 0.0;
     b.rescale_numerator[l] = rescale.numerator_N;
     b.rescale_stiffness[l] = rescale.stiffness_N_per_m;
     capped_lanes += b.capped[l];
-    b.force_x[l] = f.normal_N * nx + f.tangential_N * tx;
-    b.force_y[l] = f.normal_N * ny + f.tangential_N * ty;
-    b.torque_i[l] = arm_i * f.tangential_N;
-    b.torque_j[l] = arm_j * f.tangential_N;
-    b.overlap[l] = overlap;
+    const ContactOutcome out = contact_outcome(k, f);
+    b.force_x[l] = out.force_x_N;
+    b.force_y[l] = out.force_y_N;
+    b.torque_i[l] = out.torque_i_N_m;
+    b.torque_j[l] = out.torque_j_N_m;
+    b.overlap[l] = k.overlap_m;
   }
   if (capped_lanes == 0) return;
 #pragma omp simd
   for (std::size_t l = 0; l < count; ++l)
-    b.history[l] = b.capped[l] != 0 ? b.rescale_numerator[l] / b.rescale_stiffness[l] : b.history[l];
+    b.spring[l] = b.capped[l] != 0 ? capped_spring({true, b.rescale_numerator[l], b.rescale_stiffness[l]}) : b.spring[l];
 }
 
-// One clone per instruction set, chosen at load time: 8 lanes with AVX-512, 4 with AVX2,
-// 2 with the baseline SSE2.
-#define CLOGMAP_PAIR_BLOCK_CLONE(name, damping, cap)                                                  \
-  [[gnu::target_clones("avx512f", "avx2", "default")]] void name(const ContactLaw& law, double dt_s, \
-                                                                   PairBlock& b) {                    \
-    evaluate<DampingMode::damping, FrictionCap::cap>(law, dt_s, b);                                   \
+// One instance per instruction set: 8 lanes with AVX-512, 4 with AVX2, 2 with the baseline SSE2.
+template <DampingMode kDamping, FrictionCap kCap>
+[[gnu::target("avx512f")]] void evaluate_avx512(const ContactLaw& law, double dt_s, PairBlock& b) {
+  evaluate<kDamping, kCap>(law, dt_s, b);
+}
+template <DampingMode kDamping, FrictionCap kCap>
+[[gnu::target("avx2")]] void evaluate_avx2(const ContactLaw& law, double dt_s, PairBlock& b) {
+  evaluate<kDamping, kCap>(law, dt_s, b);
+}
+template <DampingMode kDamping, FrictionCap kCap>
+void evaluate_baseline(const ContactLaw& law, double dt_s, PairBlock& b) {
+  evaluate<kDamping, kCap>(law, dt_s, b);
+}
+
+template <DampingMode kDamping, FrictionCap kCap>
+void evaluate_on(InstructionSet set, const ContactLaw& law, double dt_s, PairBlock& b) {
+  switch (set) {
+    case InstructionSet::avx512: return evaluate_avx512<kDamping, kCap>(law, dt_s, b);
+    case InstructionSet::avx2: return evaluate_avx2<kDamping, kCap>(law, dt_s, b);
+    case InstructionSet::scalar: return evaluate_baseline<kDamping, kCap>(law, dt_s, b);
   }
-CLOGMAP_PAIR_BLOCK_CLONE(evaluate_restitution_elastic, restitution, elastic_plus_cohesive)
-CLOGMAP_PAIR_BLOCK_CLONE(evaluate_restitution_total, restitution, total_normal)
-CLOGMAP_PAIR_BLOCK_CLONE(evaluate_lammps_elastic, lammps_hertz_history, elastic_plus_cohesive)
-CLOGMAP_PAIR_BLOCK_CLONE(evaluate_lammps_total, lammps_hertz_history, total_normal)
-#undef CLOGMAP_PAIR_BLOCK_CLONE
+}
 
 }  // namespace
 
-void evaluate_pair_block(const ContactLaw& law, double dt_s, PairBlock& block) {
+void evaluate_pair_block(InstructionSet set, const ContactLaw& law, double dt_s, PairBlock& block) {
   using enum DampingMode;
   using enum FrictionCap;
   if (law.damping == restitution) {
-    law.cap == elastic_plus_cohesive ? evaluate_restitution_elastic(law, dt_s, block)
-                                     : evaluate_restitution_total(law, dt_s, block);
+    law.cap == elastic_plus_cohesive ? evaluate_on<restitution, elastic_plus_cohesive>(set, law, dt_s, block)
+                                     : evaluate_on<restitution, total_normal>(set, law, dt_s, block);
   } else {
-    law.cap == elastic_plus_cohesive ? evaluate_lammps_elastic(law, dt_s, block)
-                                     : evaluate_lammps_total(law, dt_s, block);
+    law.cap == elastic_plus_cohesive ? evaluate_on<lammps_hertz_history, elastic_plus_cohesive>(set, law, dt_s, block)
+                                     : evaluate_on<lammps_hertz_history, total_normal>(set, law, dt_s, block);
   }
 }
 
 namespace {
 
 // The filters' shared steps. Scalar: lane m takes list entry k (disks i, j) with its
-// constants and spring; it stays (m moves on) only if touching, and an open entry's spring is
+// constants and state; it stays (m moves on) only if touching, and an open entry's state is
 // forgotten.
 inline void append_lane(PairBlock& b, std::size_t& m, bool touching, std::size_t k, std::uint32_t i, std::uint32_t j,
                         double dx, double dy, double dist_sq, double radius_sum, ConstantsView constants,
-                        double cohesion_per_radius, double* history) {
+                        double* spring) {
   b.dx[m] = dx;
   b.dy[m] = dy;
   b.dist_sq[m] = dist_sq;
   b.radius_sum[m] = radius_sum;
   b.effective_radius[m] = constants.effective_radius[k];
-  b.cohesion[m] = cohesion_per_radius * constants.effective_radius[k];
   b.damping[m] = constants.damping[k];
-  b.history[m] = history[k];
+  b.spring[m] = spring[k];
   b.pair[m] = static_cast<std::uint32_t>(k);
   b.disk_i[m] = i;
   b.disk_j[m] = j;
-  history[k] = touching ? history[k] : 0.0;
+  spring[k] = state_after_touch_test(touching, spring[k]);
   m += touching;
 }
 
@@ -108,34 +112,27 @@ inline void append_lane(PairBlock& b, std::size_t& m, bool touching, std::size_t
 }
 
 // Eight entries from k on (disks i, j): the touching ones packed at lane m (m + 8 <= kCapacity,
-// since m counts touching entries of the earlier groups only), with their constants and springs
-// loaded as they lie; the open valid ones' springs forgotten. A touching pair's constants are
-// packed rather than gathered: a quarter to a half of the entries are open, and a gather costs
-// several times a compress.
+// since m counts touching entries of the earlier groups only), with their constants and state
+// loaded as they lie; the open valid ones' state forgotten (state_after_touch_test). A touching
+// pair's constants are packed rather than gathered: a quarter to a half of the entries are
+// open, and a gather costs several times a compress.
 [[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline void append_lanes(
     PairBlock& b, std::size_t& m, __mmask8 valid, __mmask8 touching, std::size_t k, __m256i i, __m256i j,
-    __m512d dx, __m512d dy, __m512d dist_sq, __m512d radius_sum, ConstantsView constants, __m512d cohesion_per_radius,
-    double* history) {
+    __m512d dx, __m512d dy, __m512d dist_sq, __m512d radius_sum, ConstantsView constants, double* spring) {
   pack(b.dx + m, touching, dx);
   pack(b.dy + m, touching, dy);
   pack(b.dist_sq + m, touching, dist_sq);
   pack(b.radius_sum + m, touching, radius_sum);
-  const __m512d effective_radius = _mm512_maskz_loadu_pd(touching, constants.effective_radius + k);
-  pack(b.effective_radius + m, touching, effective_radius);
-  pack(b.cohesion + m, touching, _mm512_mul_pd(cohesion_per_radius, effective_radius));
+  pack(b.effective_radius + m, touching, _mm512_maskz_loadu_pd(touching, constants.effective_radius + k));
   pack(b.damping + m, touching, _mm512_maskz_loadu_pd(touching, constants.damping + k));
-  pack(b.history + m, touching, _mm512_maskz_loadu_pd(touching, history + k));
-  _mm512_mask_storeu_pd(history + k, valid & static_cast<__mmask8>(~touching), _mm512_setzero_pd());
+  pack(b.spring + m, touching, _mm512_maskz_loadu_pd(touching, spring + k));
+  _mm512_mask_storeu_pd(spring + k, valid & static_cast<__mmask8>(~touching), _mm512_setzero_pd());
   const __m256i entry = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.pair + m), _mm256_maskz_compress_epi32(touching, entry));
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.disk_i + m), _mm256_maskz_compress_epi32(touching, i));
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.disk_j + m), _mm256_maskz_compress_epi32(touching, j));
   m += static_cast<std::size_t>(std::popcount(static_cast<unsigned>(touching)));
 }
-
-}  // namespace
-
-namespace detail {
 
 void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t end, PairBlock& b) {
   std::size_t m = 0;
@@ -144,8 +141,7 @@ void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t
     const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
     const double dist_sq = dx * dx + dy * dy;
     const double radius_sum = s.radius_sum[k];
-    append_lane(b, m, dist_sq < radius_sum * radius_sum, k, i, j, dx, dy, dist_sq, radius_sum, s.constants,
-                s.cohesion_per_radius_N_per_m, s.history);
+    append_lane(b, m, pairs_touch(dist_sq, radius_sum), k, i, j, dx, dy, dist_sq, radius_sum, s.constants, s.spring);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; ++l) {
@@ -160,12 +156,12 @@ void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t
 }
 
 // The same operations eight pairs at a time: the disks' values by gathers, the touching pairs
-// packed by compress. Indices are taken as signed 32-bit (the gathers' form): lists and disk
+// packed by compress, pairs_touch transcribed. Indices are taken as signed 32-bit (the gathers' form): lists and disk
 // counts stay below 2^31.
 [[gnu::target("avx512f,avx512vl")]] void fill_pair_block_avx512(const PairSources& s, std::size_t begin,
                                                                   std::size_t end, PairBlock& b) {
   static_assert(PairBlock::kCapacity % 8 == 0);
-  const __m512d zero = _mm512_setzero_pd(), cohesion_per_radius = _mm512_set1_pd(s.cohesion_per_radius_N_per_m);
+  const __m512d zero = _mm512_setzero_pd();
   std::size_t m = 0;
   for (std::size_t k = begin; k < end; k += 8) {
     // The last group may be partial: its missing lanes are masked off (never touching).
@@ -180,8 +176,7 @@ void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t
     const __m512d radius_sum = _mm512_maskz_loadu_pd(valid, s.radius_sum + k);
     const __mmask8 touching =
         _mm512_mask_cmp_pd_mask(valid, dist_sq, _mm512_mul_pd(radius_sum, radius_sum), _CMP_LT_OQ);
-    append_lanes(b, m, valid, touching, k, i, j, dx, dy, dist_sq, radius_sum, s.constants, cohesion_per_radius,
-                 s.history);
+    append_lanes(b, m, valid, touching, k, i, j, dx, dy, dist_sq, radius_sum, s.constants, s.spring);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; l += 8) {
@@ -208,8 +203,7 @@ void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
     const double dx = offset.dx_m, dy = offset.dy_m;
     const double dist_sq = dx * dx + dy * dy;
     const double r = s.radius[i];
-    const bool touching = offset.valid && std::sqrt(dist_sq) < r;  // as the lanes' overlap > 0
-    append_lane(b, m, touching, k, i, 0, dx, dy, dist_sq, r, s.constants, s.cohesion_per_radius_N_per_m, s.history);
+    append_lane(b, m, disk_touches_wall(offset.counted, dist_sq, r), k, i, 0, dx, dy, dist_sq, r, s.constants, s.spring);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; ++l) {
@@ -223,11 +217,10 @@ void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
   }
 }
 
-// wall_offset's operations eight entries at a time.
+// wall_offset's and disk_touches_wall's operations eight entries at a time, transcribed.
 [[gnu::target("avx512f,avx512vl")]] void fill_wall_block_avx512(const WallSources& s, std::size_t begin,
                                                                   std::size_t end, PairBlock& b) {
   const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
-  const __m512d cohesion_per_radius = _mm512_set1_pd(s.cohesion_per_radius_N_per_m);
   std::size_t m = 0;
   for (std::size_t k = begin; k < end; k += 8) {
     const __mmask8 valid = first_lanes(end - k);
@@ -252,8 +245,7 @@ void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
     const __m512d dy = _mm512_sub_pd(py, _mm512_add_pd(ay, _mm512_mul_pd(t, ey)));
     const __m512d dist_sq = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
     const __mmask8 touching = _mm512_mask_cmp_pd_mask(counted, _mm512_maskz_sqrt_pd(counted, dist_sq), r, _CMP_LT_OQ);
-    append_lanes(b, m, valid, touching, k, i, _mm256_setzero_si256(), dx, dy, dist_sq, r, s.constants,
-                 cohesion_per_radius, s.history);
+    append_lanes(b, m, valid, touching, k, i, _mm256_setzero_si256(), dx, dy, dist_sq, r, s.constants, s.spring);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; l += 8) {
@@ -268,20 +260,18 @@ void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
   }
 }
 
-bool cpu_has_avx512() { return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl"); }
+}  // namespace
 
-}  // namespace detail
-
-void fill_wall_block(const WallSources& sources, std::size_t begin, std::size_t end, PairBlock& block) {
-  static const bool avx512 = detail::cpu_has_avx512();
-  avx512 ? detail::fill_wall_block_avx512(sources, begin, end, block)
-         : detail::fill_wall_block_scalar(sources, begin, end, block);
+void fill_wall_block(InstructionSet set, const WallSources& sources, std::size_t begin, std::size_t end,
+                     PairBlock& block) {
+  set == InstructionSet::avx512 ? fill_wall_block_avx512(sources, begin, end, block)
+                                : fill_wall_block_scalar(sources, begin, end, block);
 }
 
-void fill_pair_block(const PairSources& sources, std::size_t begin, std::size_t end, PairBlock& block) {
-  static const bool avx512 = detail::cpu_has_avx512();
-  avx512 ? detail::fill_pair_block_avx512(sources, begin, end, block)
-         : detail::fill_pair_block_scalar(sources, begin, end, block);
+void fill_pair_block(InstructionSet set, const PairSources& sources, std::size_t begin, std::size_t end,
+                     PairBlock& block) {
+  set == InstructionSet::avx512 ? fill_pair_block_avx512(sources, begin, end, block)
+                                : fill_pair_block_scalar(sources, begin, end, block);
 }
 
 }  // namespace clogmap::engine

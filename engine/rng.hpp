@@ -5,12 +5,17 @@
 #include <cmath>
 #include <cstdint>
 
+#include "engine/hash.hpp"
+
 namespace clogmap::engine {
 
 class Rng {
  public:
   explicit Rng(std::uint64_t seed) {
-    for (auto& word : state_) word = splitmix64(seed);
+    for (auto& word : state_) {
+      word = splitmix64(seed);
+      seed += kSplitmix64Increment;
+    }
   }
   std::uint64_t next() {
     const std::uint64_t result = rotl(state_[1] * 5, 7) * 9;
@@ -29,13 +34,6 @@ class Rng {
     const double u1 = 1.0 - uniform();
     const double u2 = uniform();
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
-  }
-
-  static std::uint64_t splitmix64(std::uint64_t& x) {
-    std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
   }
 
  private:

@@ -31,16 +31,9 @@ Snapshot take_snapshot(const Simulation& sim, const char* label) {
 }  // namespace
 
 SimulationSetup hopper_simulation_setup(const RunConfig& config, const Hopper& hopper) {
-  SimulationSetup setup{derive_material(config), 0, config.gravity_G * kStandardGravity, hopper.walls, 0, 0, 0};
-  setup.dt_s = config.dt_s > 0 ? config.dt_s : auto_time_step(config);
-  const double d_min = smallest_diameter_m(config.particles.diameter);
-  const double d_mean = mean_diameter_m(config.particles.diameter);
-  // A skin of a tenth of the mean diameter keeps rebuilds rare (a disk at 1 m/s crosses it in
-  // ~100 steps of the fast preset) while adding few pairs.
-  setup.skin_m = std::max(0.1 * d_mean, 0.5 * d_min);
-  setup.cell_size_m = d_mean + setup.skin_m;
+  SimulationSetup setup = default_simulation_setup(config);
+  setup.walls = hopper.walls;
   setup.capacity = static_cast<std::size_t>(config.particles.count);
-  setup.max_overlap_ratio = config.max_overlap_ratio;
   return setup;
 }
 

@@ -1,14 +1,32 @@
 #include "engine/simulation.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <numbers>
 #include <sstream>
-#include <tuple>
-#include <type_traits>
 
 namespace clogmap::engine {
+
+// The per-contact state is one column per field (pair_spring_, wall_spring_, PairBlock::spring,
+// the sources' spring, Carried); a new ContactState field needs its own in each
+// (docs/contact_law.md).
+static_assert(sizeof(ContactState) == sizeof(double), "a new ContactState field needs its columns");
+
+SimulationSetup default_simulation_setup(const RunConfig& config) {
+  const double d_min = smallest_diameter_m(config.particles.diameter);
+  const double d_mean = mean_diameter_m(config.particles.diameter);
+  // A skin of a tenth of the mean diameter keeps rebuilds rare (a disk at 1 m/s crosses it in
+  // ~100 steps of the fast preset) while adding few pairs.
+  const double skin = std::max(0.1 * d_mean, 0.5 * d_min);
+  return {.material = derive_material(config),
+          .dt_s = config.dt_s > 0 ? config.dt_s : auto_time_step(config),
+          .gravity_m_per_s2 = config.gravity_G * kStandardGravity,
+          .walls = {},
+          .skin_m = skin,
+          .cell_size_m = d_mean + skin,
+          .capacity = 0,
+          .max_overlap_ratio = config.max_overlap_ratio,
+          .instruction_set = instruction_set_from_environment()};
+}
 
 void Particles::reserve(std::size_t n) {
   for (auto* v : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &radius, &mass, &inv_mass, &inv_inertia}) v->reserve(n);
@@ -26,11 +44,11 @@ Simulation::Simulation(SimulationSetup setup)
   for (auto* v : {&pair_i_, &pair_j_}) v->reserve(8 * n);
   pair_radius_sum_.reserve(8 * n);
   pair_const_.reserve(8 * n);
-  pair_history_.reserve(8 * n);
+  pair_spring_.reserve(8 * n);
   found_.reserve(8 * n);
   for (auto* v : {&wall_i_, &wall_w_}) v->reserve(n);
   wall_const_.reserve(n);
-  wall_history_.reserve(n);
+  wall_spring_.reserve(n);
   for (auto* v : {&wall_ax_, &wall_ay_, &wall_ex_, &wall_ey_, &wall_length_sq_}) v->reserve(n);
   wall_owns_.reserve(n);
   remap_.reserve(n);
@@ -38,11 +56,6 @@ Simulation::Simulation(SimulationSetup setup)
   scratch_.reserve(n);
   id_scratch_.reserve(n);
   carry_.reserve(8 * n);
-  chunk_need_.reserve(8 * n / PairBlock::kCapacity + 1);
-  fronts_.reserve(kMaxStepsPerSweep + 1);
-  for (auto& v : saved_.arrays) v.reserve(n);
-  saved_.wall_history.reserve(n);
-  saved_.pair_history.reserve(8 * n);
 }
 
 void Simulation::add_particle(double x, double y, double radius, double vx, double vy, double omega) {
@@ -109,9 +122,8 @@ void Simulation::reorder(bool by_cell) {
   if (by_cell) {
     // Cells in rows across the shorter side of the box, rows along the longer: a disk's
     // partners then lie within about one row of it in memory, the fewest disks any such
-    // order allows. That window is what the pair loop's gathers keep in cache, and what lies
-    // between the steps of a sweep (chunk_need_): a wide pile sorted across its width would
-    // put a whole width of disks between vertical neighbours.
+    // order allows. That window is what the pair loop's gathers keep in cache: a wide pile
+    // sorted across its width would put a whole width of disks between vertical neighbours.
     double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
     for (std::size_t i = 0; i < n_old; ++i) {
       xmin = std::min(xmin, p_.x[i]);
@@ -213,13 +225,13 @@ void Simulation::rebuild() {
   // --- particle pairs ---
   carry_.clear();
   for (std::size_t k = 0; k < pair_i_.size(); ++k) {
-    if (pair_history_[k] == 0.0) continue;  // nothing to carry
+    if (pair_spring_[k] == 0.0) continue;  // nothing to carry
     std::int64_t i = remap(pair_i_[k]), j = remap(pair_j_[k]);
     if (i < 0 || j < 0) continue;
     // Swapping i and j reverses n, t and v_i - v_j alike, so the scalar spring along t (and
     // the force it gives on each disk) is the same in either order: it carries over as it is.
     if (i > j) std::swap(i, j);
-    carry_.push_back({static_cast<std::uint64_t>(i) << 32 | static_cast<std::uint64_t>(j), pair_history_[k]});
+    carry_.push_back({static_cast<std::uint64_t>(i) << 32 | static_cast<std::uint64_t>(j), pair_spring_[k]});
   }
   if (resort) std::sort(carry_.begin(), carry_.end(), [](const Carried& a, const Carried& b) { return a.key < b.key; });
   finder_.find_pairs(p_.x.data(), p_.y.data(), p_.radius.data(), n, skin_m_, setup_.cell_size_m, found_);
@@ -227,7 +239,7 @@ void Simulation::rebuild() {
   pair_j_.clear();
   pair_radius_sum_.clear();
   pair_const_.clear();
-  pair_history_.clear();
+  pair_spring_.clear();
   std::size_t cursor = 0;
   for (const PairIndex& pair : found_) {
     const std::uint64_t key = static_cast<std::uint64_t>(pair.i) << 32 | pair.j;
@@ -236,30 +248,24 @@ void Simulation::rebuild() {
     pair_i_.push_back(pair.i);
     pair_j_.push_back(pair.j);
     pair_radius_sum_.push_back(p_.radius[pair.i] + p_.radius[pair.j]);
-    const PairConstants c = pair_constants(mat, p_.radius[pair.i], p_.radius[pair.j], p_.mass[pair.i], p_.mass[pair.j]);
-    pair_const_.push_back(c.effective_radius_m, c.damping_coefficient);  // F_c: formed by the fill
-    pair_history_.push_back(carried ? carry_[cursor].history_m : 0.0);
-  }
-  chunk_need_.clear();
-  std::uint32_t need = 0;
-  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
-    need = std::max(need, std::max(pair_i_[k], pair_j_[k]) + 1);
-    if ((k + 1) % PairBlock::kCapacity == 0 || k + 1 == pair_i_.size()) chunk_need_.push_back(need);
+    pair_const_.push_back(pair_constants(mat, p_.radius[pair.i], p_.radius[pair.j], p_.mass[pair.i], p_.mass[pair.j]),
+                          mat.law.damping);
+    pair_spring_.push_back(carried ? carry_[cursor].spring_m : 0.0);
   }
 
   // --- particle-wall contacts ---
   carry_.clear();
   for (std::size_t k = 0; k < wall_i_.size(); ++k) {
-    if (wall_history_[k] == 0.0) continue;
+    if (wall_spring_[k] == 0.0) continue;
     const std::int64_t i = remap(wall_i_[k]);
     if (i < 0) continue;
-    carry_.push_back({static_cast<std::uint64_t>(i) << 32 | wall_w_[k], wall_history_[k]});
+    carry_.push_back({static_cast<std::uint64_t>(i) << 32 | wall_w_[k], wall_spring_[k]});
   }
   if (resort) std::sort(carry_.begin(), carry_.end(), [](const Carried& a, const Carried& b) { return a.key < b.key; });
   wall_i_.clear();
   wall_w_.clear();
   wall_const_.clear();
-  wall_history_.clear();
+  wall_spring_.clear();
   for (auto* v : {&wall_ax_, &wall_ay_, &wall_ex_, &wall_ey_, &wall_length_sq_}) v->clear();
   wall_owns_.clear();
   cursor = 0;
@@ -278,8 +284,8 @@ void Simulation::rebuild() {
       const double r = p_.radius[i];
       wall_i_.push_back(i);
       wall_w_.push_back(w);
-      wall_const_.push_back(r, damping_coefficient(mat, p_.mass[i]));
-      wall_history_.push_back(carried ? carry_[cursor].history_m : 0.0);
+      wall_const_.push_back(contact_constants(mat, r, p_.mass[i]), mat.law.damping);
+      wall_spring_.push_back(carried ? carry_[cursor].spring_m : 0.0);
       const Segment& segment = setup_.walls[w];
       const double ex = segment.bx - segment.ax, ey = segment.by - segment.ay;
       wall_ax_.push_back(segment.ax);
@@ -295,31 +301,33 @@ void Simulation::rebuild() {
   needs_rebuild_ = false;
 }
 
-void Simulation::pair_chunk(std::size_t chunk, StepFront& front, double* saved_history) {
+std::size_t Simulation::pair_chunks() const {
+  return (pair_i_.size() + PairBlock::kCapacity - 1) / PairBlock::kCapacity;
+}
+
+void Simulation::pair_chunk(std::size_t chunk, StepFlags& flags) {
   // Three passes over the chunk: find and pack the touching pairs with their constants and
   // springs (branch-free compaction), gather their disks' inputs, evaluate the law in vector
   // lanes; then scatter the forces in list order, so the sums are those of a plain loop over
-  // the pairs. R_eff and the damping coefficient come from the rebuild: formed in the lanes
+  // the pairs. R_eff and the damping constant come from the rebuild: formed in the lanes
   // they cost three of the nine square roots and divisions there, and the divider is what the
   // lanes wait on.
   double* __restrict fx = p_.fx.data();
   double* __restrict fy = p_.fy.data();
   double* __restrict tq = p_.torque.data();
-  double* __restrict history = pair_history_.data();
+  double* __restrict spring = pair_spring_.data();
   PairBlock& b = *block_;
   const std::size_t begin = chunk * PairBlock::kCapacity;
   const std::size_t end = std::min(pair_i_.size(), begin + PairBlock::kCapacity);
-  if (saved_history) std::copy(history + begin, history + end, saved_history + begin);
-  const PairSources sources{p_.x.data(),        p_.y.data(),      p_.vx.data(),     p_.vy.data(),
-                            p_.omega.data(),    p_.radius.data(), pair_i_.data(),   pair_j_.data(),
-                            pair_radius_sum_.data(), pair_const_,
-                            cohesion_per_radius(setup_.material.cohesion_N_per_m), history};
-  fill_pair_block(sources, begin, end, b);
-  evaluate_pair_block(setup_.material.law, setup_.dt_s, b);
+  const PairSources sources{p_.x.data(),     p_.y.data(),      p_.vx.data(),   p_.vy.data(),
+                            p_.omega.data(), p_.radius.data(), pair_i_.data(), pair_j_.data(),
+                            pair_radius_sum_.data(), pair_const_, spring};
+  fill_pair_block(setup_.instruction_set, sources, begin, end, b);
+  evaluate_pair_block(setup_.instruction_set, setup_.material.law, setup_.dt_s, b);
   const double limit = setup_.max_overlap_ratio;
   for (std::size_t l = 0; l < b.count; ++l) {
     const std::uint32_t k = b.pair[l], i = b.disk_i[l], j = b.disk_j[l];
-    history[k] = b.history[l];
+    spring[k] = b.spring[l];
     fx[i] += b.force_x[l];
     fy[i] += b.force_y[l];
     fx[j] -= b.force_x[l];
@@ -330,54 +338,49 @@ void Simulation::pair_chunk(std::size_t chunk, StepFront& front, double* saved_h
     // square root in the lanes.
     if (b.overlap[l] > limit * b.effective_radius[l]) {
       const double ratio = b.overlap[l] / b.effective_radius[l];
-      if (ratio > front.worst_ratio) {
-        front.worst_ratio = ratio;
-        front.worst = i;
+      if (ratio > flags.worst_ratio) {
+        flags.worst_ratio = ratio;
+        flags.worst = i;
       }
     }
   }
 }
 
-void Simulation::wall_contacts(std::size_t disk_end, StepFront& front, double* saved_history) {
-  // The pair loop's scheme (fill_wall_block): a wall contact is a pair with a disk of zero
-  // radius, mass and speed at the closest point; the forces are added in list order, so the
-  // bits are those of a scalar loop over the entries with contact_force.
-  std::size_t end = front.wall;
-  while (end < wall_i_.size() && wall_i_[end] < disk_end) ++end;
-  if (saved_history) std::copy(wall_history_.begin() + front.wall, wall_history_.begin() + end, saved_history + front.wall);
-  const WallSources sources{p_.x.data(),      p_.y.data(),       p_.vx.data(),     p_.vy.data(),
-                            p_.omega.data(),  p_.radius.data(),  wall_i_.data(),   wall_ax_.data(),
-                            wall_ay_.data(),  wall_ex_.data(),   wall_ey_.data(),  wall_length_sq_.data(),
-                            wall_owns_.data(), wall_const_,
-                            cohesion_per_radius(setup_.material.wall_cohesion_N_per_m), wall_history_.data()};
+void Simulation::wall_contacts(std::size_t begin, std::size_t end, StepFlags& flags) {
+  // Entries [begin, end) of the wall list, in the pair loop's scheme (fill_wall_block): a wall
+  // contact is a pair with a disk of zero radius, mass and speed at the closest point; the
+  // forces are added in list order, so the bits are those of a scalar loop over the entries.
+  const WallSources sources{p_.x.data(),      p_.y.data(),      p_.vx.data(),    p_.vy.data(),
+                            p_.omega.data(),  p_.radius.data(), wall_i_.data(),  wall_ax_.data(),
+                            wall_ay_.data(),  wall_ex_.data(),  wall_ey_.data(), wall_length_sq_.data(),
+                            wall_owns_.data(), wall_const_,     wall_spring_.data()};
   PairBlock& b = *block_;
-  for (std::size_t begin = front.wall; begin < end; begin += PairBlock::kCapacity) {
-    fill_wall_block(sources, begin, std::min(end, begin + PairBlock::kCapacity), b);
-    evaluate_pair_block(setup_.material.law, setup_.dt_s, b);
+  for (std::size_t first = begin; first < end; first += PairBlock::kCapacity) {
+    fill_wall_block(setup_.instruction_set, sources, first, std::min(end, first + PairBlock::kCapacity), b);
+    evaluate_pair_block(setup_.instruction_set, setup_.material.wall_law, setup_.dt_s, b);
     for (std::size_t l = 0; l < b.count; ++l) {
       const std::uint32_t entry = b.pair[l], i = b.disk_i[l];
-      wall_history_[entry] = b.history[l];
+      wall_spring_[entry] = b.spring[l];
       p_.fx[i] += b.force_x[l];
       p_.fy[i] += b.force_y[l];
       p_.torque[i] -= b.torque_i[l];
-      if (b.overlap[l] > setup_.max_overlap_ratio * b.radius_i[l] && !front.wall_flagged) {
-        front.wall_flagged = true;
-        front.wall_flag_particle = i;
-        front.wall_flag_ratio = b.overlap[l] / b.radius_i[l];
+      if (b.overlap[l] > setup_.max_overlap_ratio * b.radius_i[l] && !flags.wall_flagged) {
+        flags.wall_flagged = true;
+        flags.wall_flag_particle = i;
+        flags.wall_flag_ratio = b.overlap[l] / b.radius_i[l];
       }
     }
   }
-  front.wall = end;
 }
 
-void Simulation::flag_step(const StepFront& front) {
-  // The order of the plain step: the worst pair overlap first, then the first wall in the list.
-  // The message is built only for the first instability: the bench goes on past overlap flags.
-  if (front.worst_ratio > setup_.max_overlap_ratio && !unstable())
-    flag_instability("overlap above " + overlap_limit_text() + " of R_eff", front.worst, front.worst_ratio);
-  if (front.wall_flagged && !unstable())
-    flag_instability("wall overlap above " + overlap_limit_text() + " of R", front.wall_flag_particle,
-                     front.wall_flag_ratio);
+void Simulation::flag_step(const StepFlags& flags) {
+  // The worst pair overlap first, then the first wall in the list. The message is built only
+  // for the first instability: the bench goes on past overlap flags.
+  if (flags.worst_ratio > setup_.max_overlap_ratio && !unstable())
+    flag_instability("overlap above " + overlap_limit_text() + " of R_eff", flags.worst, flags.worst_ratio);
+  if (flags.wall_flagged && !unstable())
+    flag_instability("wall overlap above " + overlap_limit_text() + " of R", flags.wall_flag_particle,
+                     flags.wall_flag_ratio);
 }
 
 void Simulation::compute_forces() {
@@ -385,10 +388,10 @@ void Simulation::compute_forces() {
   std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
   std::fill(p_.torque.begin(), p_.torque.end(), 0.0);
   if (needs_rebuild_) rebuild();
-  StepFront front;
-  for (std::size_t c = 0; c < chunk_need_.size(); ++c) pair_chunk(c, front, nullptr);
-  wall_contacts(p_.size(), front, nullptr);
-  flag_step(front);
+  StepFlags flags;
+  for (std::size_t c = 0; c < pair_chunks(); ++c) pair_chunk(c, flags);
+  wall_contacts(0, wall_i_.size(), flags);
+  flag_step(flags);
   forces_valid_ = true;
 }
 
@@ -440,17 +443,30 @@ template <int kKicks, bool kDrift>
   return vmax_sq;
 }
 
-// One clone per instruction set, as the pair block's law: the kicks stream ten arrays, and
-// the baseline's two lanes cost 8 % of a step (bench/RESULTS.md section 11).
-#define CLOGMAP_KICK_CLONE(name, kicks, drift)                                                                  \
-  [[gnu::target_clones("avx512f", "avx2", "default")]] double name(const KickArrays& a, double dt, double g, \
-                                                                   std::size_t begin, std::size_t end) {      \
-    return kick_disks<kicks, drift>(a, dt, g, begin, end);                                                    \
+// One instance per instruction set, as the pair block's law: the kicks stream ten arrays, and
+// the baseline's two lanes cost 8 % of a step (bench/HISTORY.md).
+template <int kKicks, bool kDrift>
+[[gnu::target("avx512f")]] double kick_avx512(const KickArrays& a, double dt, double g, std::size_t begin,
+                                              std::size_t end) {
+  return kick_disks<kKicks, kDrift>(a, dt, g, begin, end);
+}
+template <int kKicks, bool kDrift>
+[[gnu::target("avx2")]] double kick_avx2(const KickArrays& a, double dt, double g, std::size_t begin, std::size_t end) {
+  return kick_disks<kKicks, kDrift>(a, dt, g, begin, end);
+}
+template <int kKicks, bool kDrift>
+double kick_baseline(const KickArrays& a, double dt, double g, std::size_t begin, std::size_t end) {
+  return kick_disks<kKicks, kDrift>(a, dt, g, begin, end);
+}
+template <int kKicks, bool kDrift>
+double kick_on(InstructionSet set, const KickArrays& a, double dt, double g, std::size_t begin, std::size_t end) {
+  switch (set) {
+    case InstructionSet::avx512: return kick_avx512<kKicks, kDrift>(a, dt, g, begin, end);
+    case InstructionSet::avx2: return kick_avx2<kKicks, kDrift>(a, dt, g, begin, end);
+    case InstructionSet::scalar: break;
   }
-CLOGMAP_KICK_CLONE(kick_open, 1, true)
-CLOGMAP_KICK_CLONE(kick_close_and_open, 2, true)
-CLOGMAP_KICK_CLONE(kick_close, 1, false)
-#undef CLOGMAP_KICK_CLONE
+  return kick_baseline<kKicks, kDrift>(a, dt, g, begin, end);
+}
 
 }  // namespace
 
@@ -461,161 +477,64 @@ double Simulation::kick(Kick kind, std::size_t begin, std::size_t end) {
   const KickArrays a{p_.x.data(),  p_.y.data(),      p_.vx.data(),       p_.vy.data(),        p_.omega.data(),
                      p_.fx.data(), p_.fy.data(),     p_.torque.data(),   p_.inv_mass.data(),  p_.inv_inertia.data()};
   const double dt = setup_.dt_s, g = setup_.gravity_m_per_s2;
+  const InstructionSet set = setup_.instruction_set;
   switch (kind) {
-    case Kick::open: return kick_open(a, dt, g, begin, end);
-    case Kick::close_and_open: return kick_close_and_open(a, dt, g, begin, end);
-    case Kick::close: return kick_close(a, dt, g, begin, end);
+    case Kick::open: return kick_on<1, true>(set, a, dt, g, begin, end);
+    case Kick::close_and_open: return kick_on<2, true>(set, a, dt, g, begin, end);
+    case Kick::close: return kick_on<1, false>(set, a, dt, g, begin, end);
   }
   return 0;
 }
 
-bool Simulation::end_of_drift(double vmax_sq) {
+void Simulation::end_of_drift(double vmax_sq) {
   time_ += setup_.dt_s;
-  last_vmax_sq_ = vmax_sq;
   drift_since_rebuild_m_ += std::sqrt(vmax_sq) * setup_.dt_s;
-  if (2.0 * drift_since_rebuild_m_ < skin_m_) return false;  // NaN: rebuild, which flags it
+  if (2.0 * drift_since_rebuild_m_ < skin_m_) return;  // NaN: rebuild, which flags it
   needs_rebuild_ = true;
   adapt_skin();
-  return true;
 }
 
-int Simulation::steps_for_next_sweep(int remaining, bool opens) const {
-  // Once the arrays outgrow the inner caches every step streams them from further out; a sweep
-  // that does several steps streams them once (section 9 of bench/RESULTS.md: -13 % at 150000
-  // disks on session 5's engine; since the vector gathers of session 6, +0.4 to +10 % here, so
-  // one step per pass is the default). A rebuild must fall at a sweep's end: the drift
-  // bound at the fastest disk's present speed (2% margin) says how many drifts are sure to
-  // need none; a sweep that is wrong is undone and redone shorter (sweep()).
-  // A rebuild pending before the forces: at the call's start (removals) the opening drift goes
-  // alone and the rebuild follows it; after a failed rebuild (non-finite state) one step at a
-  // time, each retrying it, as plain steps do.
-  if (needs_rebuild_) return opens ? 0 : 1;
-  int steps = setup_.steps_per_sweep;
-  if (steps <= 1) return opens ? 0 : 1;  // one step per pass, the opening kick a pass of its own
-  steps = std::min({steps, remaining, kMaxStepsPerSweep});
-  const double step_drift = 1.02 * std::sqrt(last_vmax_sq_) * setup_.dt_s;
-  const double room = 0.5 * skin_m_ - drift_since_rebuild_m_;
-  // Drifts before the sweep's last one that must not reach the rebuild: the opening one and
-  // those of all steps but the last.
-  if (step_drift > 0 && room < steps * step_drift) {
-    const int quiet = static_cast<int>(std::max(0.0, room / step_drift));
-    steps = std::max(opens ? 0 : 1, std::min(steps, quiet + (opens ? 0 : 1)));
+double Simulation::forces_and_kick(Kick kind) {
+  // The forces of every listed pair and wall contact, summed in list order; each disk is kicked
+  // as soon as its forces are complete, while its data is still in cache. The list is sorted
+  // by i (i < j), so after the chunks before chunk c every disk below that chunk's first i is
+  // complete: its pairs as i and as j, and (walls are sorted by disk) its wall contacts.
+  constexpr std::size_t kChunksPerKick = 8;
+  const std::size_t n = p_.size(), chunks = pair_chunks();
+  StepFlags flags;
+  double vmax_sq = 0;
+  std::size_t chunk = 0, kicked = 0, wall = 0;
+  while (kicked < n) {
+    for (const std::size_t stop = std::min(chunks, chunk + kChunksPerKick); chunk < stop; ++chunk)
+      pair_chunk(chunk, flags);
+    const std::size_t complete = chunk < chunks ? pair_i_[chunk * PairBlock::kCapacity] : n;
+    if (complete <= kicked) continue;
+    const std::size_t wall_end = static_cast<std::size_t>(
+        std::lower_bound(wall_i_.begin() + static_cast<std::ptrdiff_t>(wall), wall_i_.end(), complete) - wall_i_.begin());
+    wall_contacts(wall, wall_end, flags);
+    wall = wall_end;
+    vmax_sq = std::max(vmax_sq, kick(kind, kicked, complete));
+    kicked = complete;
   }
-  return steps;
-}
-
-void Simulation::save(bool with_forces) {
-  // The arrays themselves are kept by the sweep's leading fronts, range by range as they first
-  // change them, while the data is in cache: here only their room and the counters.
-  const std::size_t n = p_.size();
-  for (auto& a : saved_.arrays)
-    if (a.size() < n) a.resize(n);
-  if (saved_.pair_history.size() < pair_history_.size()) saved_.pair_history.resize(pair_history_.size());
-  if (saved_.wall_history.size() < wall_history_.size()) saved_.wall_history.resize(wall_history_.size());
-  saved_.with_forces = with_forces;
-  // Counters must hold exactly the types counters() ties, or a copy would convert silently.
-  static_assert(std::is_same_v<Counters, decltype(std::apply(
-                                             [](auto&... c) { return std::tuple{c...}; }, counters()))>);
-  saved_.counters = counters();
-}
-
-std::array<HugePageVector<double>*, 8> Simulation::kept_arrays() {
-  return {&p_.x, &p_.y, &p_.vx, &p_.vy, &p_.omega, &p_.fx, &p_.fy, &p_.torque};
-}
-
-void Simulation::save_disks(std::size_t begin, std::size_t end) {
-  const auto kept = kept_arrays();
-  const std::size_t count = saved_.with_forces ? kept.size() : 5;
-  for (std::size_t a = 0; a < count; ++a)
-    std::copy(kept[a]->begin() + begin, kept[a]->begin() + end, saved_.arrays[a].begin() + begin);
-}
-
-void Simulation::restore() {
-  const std::size_t n = p_.size();
-  const auto kept = kept_arrays();
-  for (std::size_t a = 0; a < kept.size(); ++a) {
-    if (a < 5 || saved_.with_forces)
-      std::copy(saved_.arrays[a].begin(), saved_.arrays[a].begin() + n, kept[a]->begin());
-    else  // a sweep that does not open starts with the forces zeroed (every opening kick zeroes them)
-      std::fill(kept[a]->begin(), kept[a]->end(), 0.0);
-  }
-  std::copy(saved_.pair_history.begin(), saved_.pair_history.begin() + pair_history_.size(), pair_history_.begin());
-  std::copy(saved_.wall_history.begin(), saved_.wall_history.begin() + wall_history_.size(), wall_history_.begin());
-  counters() = saved_.counters;
-}
-
-int Simulation::sweep(int steps, bool opens, bool last_closes) {
-  // `steps` steps (after the opening half-kick and drift of the call's first, if `opens`) in
-  // one pass over the pair list and the disks (temporal blocking): a step does a chunk of pairs
-  // once the step before it has moved every disk the chunk reads (chunk_need_), and kicks a
-  // disk once its forces are complete, so that between the leading and the trailing step lie
-  // only steps x (highest j - i) disks, which stay in cache. Each disk sees exactly the
-  // operations of separate steps, in the same order: the same bits as steps of one.
-  const std::size_t n = p_.size();
-  const std::size_t chunks = chunk_need_.size();
-  const int first = opens ? 0 : 1;  // front 0: the opening kick, no forces
-  const int fronts = steps + 1;
-  const bool speculative = steps > 1 || (opens && steps > 0);
-  if (speculative) save(opens);
-  fronts_.assign(static_cast<std::size_t>(fronts), StepFront{});
-  const auto complete_below = [&](std::size_t chunk) { return chunk < chunks ? pair_i_[chunk * PairBlock::kCapacity] : n; };
-  // The leading front's stride between the others' turns.
-  constexpr std::size_t kLeadChunks = 8, kLeadDisks = 512;
-  while (fronts_.back().disk < n) {
-    for (int s = first; s < fronts; ++s) {
-      StepFront& front = fronts_[static_cast<std::size_t>(s)];
-      if (front.disk == n) continue;
-      const std::size_t moved = s == first ? n : fronts_[static_cast<std::size_t>(s) - 1].disk;
-      std::size_t ready = std::min(n, front.disk + kLeadDisks);
-      if (s > 0) {
-        // The first step with forces is the first to change the springs: it keeps them.
-        double* const pair_saved = speculative && s == 1 ? saved_.pair_history.data() : nullptr;
-        double* const wall_saved = speculative && s == 1 ? saved_.wall_history.data() : nullptr;
-        for (std::size_t budget = s == first ? kLeadChunks : chunks;
-             budget > 0 && front.chunk < chunks && chunk_need_[front.chunk] <= moved; --budget)
-          pair_chunk(front.chunk++, front, pair_saved);
-        ready = std::min(complete_below(front.chunk), moved);
-        if (ready <= front.disk) continue;
-        wall_contacts(ready, front, wall_saved);
-      }
-      if (speculative && s == first) save_disks(front.disk, ready);
-      const Kick kind = s == 0 ? Kick::open : last_closes && s == steps ? Kick::close : Kick::close_and_open;
-      front.vmax_sq = std::max(front.vmax_sq, kick(kind, front.disk, ready));
-      front.disk = ready;
-    }
-  }
-  // The bookkeeping of separate steps, in their order; a drift that calls for a rebuild before
-  // the sweep's last means the steps after it used a stale list: they are undone and redone.
-  if (opens && end_of_drift(fronts_[0].vmax_sq) && steps > 0) {
-    restore();
-    ++sweep_rollbacks_;
-    return sweep(0, true, false);
-  }
-  for (int s = 1; s <= steps; ++s) {
-    const StepFront& front = fronts_[static_cast<std::size_t>(s)];
-    flag_step(front);
-    ++steps_;
-    particle_steps_ += n;
-    if (last_closes && s == steps) break;
-    if (end_of_drift(front.vmax_sq) && s < steps) {
-      restore();
-      ++sweep_rollbacks_;
-      return sweep(s, opens, false);
-    }
-  }
-  return steps;
+  flag_step(flags);
+  return vmax_sq;
 }
 
 void Simulation::step(int count) {
+  // Velocity Verlet (LAMMPS fix nve/sphere): half-kick and drift on the forces at hand, new
+  // forces, second half-kick. One step's closing half-kick and the next one's opening half-kick
+  // and drift go in one pass over the disks, added one after the other as two passes would.
+  // A list marked for a rebuild (removals, the drift bound) is rebuilt after a drift.
   if (count <= 0) return;
   if (!forces_valid_) compute_forces();
-  // The call's first step opens with a half-kick and a drift on the forces at hand; a list
-  // marked for a rebuild (removals) is rebuilt after that drift, as every rebuild is.
-  bool opened = false;
-  for (int done = 0; done < count; opened = true) {
-    if (opened && needs_rebuild_) rebuild();  // a rebuild may remove disks: sizes and pointers are taken afresh
-    const int steps = steps_for_next_sweep(count - done, !opened);
-    done += sweep(steps, !opened, done + steps == count);
+  end_of_drift(kick(Kick::open, 0, p_.size()));
+  for (int s = 0; s < count; ++s) {
+    if (needs_rebuild_) rebuild();  // may remove disks: sizes are taken afresh
+    const bool last = s + 1 == count;
+    const double vmax_sq = forces_and_kick(last ? Kick::close : Kick::close_and_open);
+    ++steps_;
+    particle_steps_ += p_.size();
+    if (!last) end_of_drift(vmax_sq);
   }
   forces_valid_ = true;
 }

@@ -3,15 +3,14 @@
 // (as LAMMPS fix nve/sphere, 2D). Knows no hopper protocol: fill and run drive it.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
-#include <tuple>
 #include <vector>
 
 #include "engine/contact.hpp"
 #include "engine/huge_pages.hpp"
+#include "engine/instruction_set.hpp"
 #include "engine/material.hpp"
 #include "engine/neighbors.hpp"
 #include "engine/pair_block.hpp"
@@ -28,6 +27,7 @@ struct Particles {
   void reserve(std::size_t n);
 };
 
+// What a simulation is made of. Start from default_simulation_setup() and set fields by name.
 struct SimulationSetup {
   DerivedMaterial material;
   double dt_s;
@@ -35,14 +35,16 @@ struct SimulationSetup {
   std::vector<Segment> walls;
   double skin_m;       // Verlet skin; grows up to 4x when rebuilds come too often
   double cell_size_m;  // broad-phase cell, ~ mean diameter + skin
-  std::size_t capacity = 0;  // particles expected, to reserve every buffer up front
-  double max_overlap_ratio = 0.05;  // overlap / R_eff (wall: / R) flagged as an instability
-  // Steps advanced per sweep over the particle arrays (temporal blocking, same bits at any
-  // value, up to 16). One by default: on this project's machine several no longer pay at any N
-  // (bench/RESULTS.md section 11); a host whose outer cache cannot hold a large state may
-  // differ (bench_scaling --steps-per-sweep 1,16 tells).
-  int steps_per_sweep = 1;
+  std::size_t capacity;  // particles expected, to reserve every buffer up front
+  double max_overlap_ratio;  // overlap / R_eff (wall: / R) flagged as an instability
+  InstructionSet instruction_set;  // the hot loops' path (every path gives the same bits)
 };
+
+// The setup of `config` (by default the built-in run config): its material, dt (auto unless
+// set), gravity and max_overlap_ratio, a skin and cell for its sizes; no walls, no reserve; the
+// environment's instruction-set path (instruction_set_from_environment: throws for a bad
+// CLOGMAP_ISA). Callers set the rest by name.
+SimulationSetup default_simulation_setup(const RunConfig& config = {});
 
 class Simulation {
  public:
@@ -57,6 +59,7 @@ class Simulation {
   // Advances `count` steps of velocity Verlet; the state is synchronised (positions and
   // velocities at the same time) only on return, so callers step in chunks between looks.
   void step(int count = 1);
+  InstructionSet instruction_set() const { return setup_.instruction_set; }
 
   const Particles& particles() const { return p_; }
   Particles& particles_mutable() { return p_; }
@@ -67,8 +70,6 @@ class Simulation {
   std::int64_t steps() const { return steps_; }
   std::uint64_t particle_steps() const { return particle_steps_; }
   int rebuilds() const { return rebuilds_; }
-  // Multi-step sweeps undone and redone shorter because the list had to be rebuilt inside.
-  int sweep_rollbacks() const { return sweep_rollbacks_; }
   // First instability seen (NaN or overlap > max_overlap_ratio R_eff), empty if none.
   const std::string& instability() const { return instability_; }
   bool unstable() const { return !instability_.empty(); }
@@ -90,51 +91,27 @@ class Simulation {
   void compute_forces();
 
  private:
-  // One step's progress through the pair list and the disks within a sweep: pair chunks done,
-  // disks whose forces are complete and that have been kicked (and drifted), wall contacts done,
-  // and what the step saw (fastest disk, worst overlaps) for its end-of-step bookkeeping.
-  struct StepFront {
-    std::size_t chunk = 0, disk = 0, wall = 0;
-    double vmax_sq = 0, worst_ratio = 0, wall_flag_ratio = 0;
+  // What one step's force pass saw, for its end-of-step bookkeeping: the worst pair overlap
+  // and the first wall overlap beyond the limit.
+  struct StepFlags {
+    double worst_ratio = 0, wall_flag_ratio = 0;
     std::size_t worst = 0, wall_flag_particle = 0;
     bool wall_flagged = false;
   };
   enum class Kick { open, close_and_open, close };
-  // Everything besides the arrays that a sweep changes, in one list, so that undoing a sweep
-  // cannot miss one: time, drift bound, skin, fastest disk, steps, particle-steps, instability,
-  // pending rebuild.
-  using Counters = std::tuple<double, double, double, double, std::int64_t, std::uint64_t, std::string, bool>;
-  auto counters() {
-    return std::tie(time_, drift_since_rebuild_m_, skin_m_, last_vmax_sq_, steps_, particle_steps_, instability_,
-                    needs_rebuild_);
-  }
-  // What a sweep that has to be undone restores.
-  struct Saved {
-    HugePageVector<double> arrays[8];  // x, y, vx, vy, omega, then the forces fx, fy, torque
-    // sized for the largest state seen, so that keeping a sweep's start allocates nothing
-    HugePageVector<double> pair_history;
-    std::vector<double> wall_history;
-    bool with_forces = false;
-    Counters counters;
-  };
 
   void rebuild();
   void bin_walls();
   void reorder(bool by_cell);
   void adapt_skin();
-  int steps_for_next_sweep(int remaining, bool opens) const;
-  int sweep(int steps, bool opens, bool last_closes);
-  // `saved_history`: where to keep the springs before changing them (nullptr: not kept).
-  void pair_chunk(std::size_t chunk, StepFront& front, double* saved_history);
-  void wall_contacts(std::size_t disk_end, StepFront& front, double* saved_history);
+  std::size_t pair_chunks() const;
+  void pair_chunk(std::size_t chunk, StepFlags& flags);
+  void wall_contacts(std::size_t begin, std::size_t end, StepFlags& flags);
+  double forces_and_kick(Kick kind);
   // Kicks (and drifts) disks [begin, end); returns the fastest |v|^2 after the drift (0: none).
   double kick(Kick kind, std::size_t begin, std::size_t end);
-  bool end_of_drift(double vmax_sq);
-  void flag_step(const StepFront& front);
-  void save(bool with_forces);
-  void save_disks(std::size_t begin, std::size_t end);
-  std::array<HugePageVector<double>*, 8> kept_arrays();  // as Saved::arrays
-  void restore();
+  void end_of_drift(double vmax_sq);
+  void flag_step(const StepFlags& flags);
   void flag_instability(const std::string& what, std::size_t particle, double value);
   std::string overlap_limit_text() const;
 
@@ -147,7 +124,6 @@ class Simulation {
   bool forces_valid_ = false;
   double skin_m_;
   double drift_since_rebuild_m_ = 0;  // bound on any particle's displacement since the rebuild
-  double last_vmax_sq_ = 0;           // fastest disk of the last step [m^2/s^2]
   std::int64_t steps_at_rebuild_ = 0;
   static constexpr std::int64_t kFewestStepsPerRebuild = 64;
 
@@ -157,19 +133,12 @@ class Simulation {
   HugePageVector<std::uint32_t> pair_i_, pair_j_;
   HugePageVector<double> pair_radius_sum_;  // R_i + R_j, the filter's touching test
   ConstantColumns pair_const_;
-  HugePageVector<double> pair_history_;
+  HugePageVector<double> pair_spring_;  // ContactState::tangential_spring_m per pair
   std::unique_ptr<PairBlock> block_ = std::make_unique<PairBlock>();  // scratch of pair_chunk
-  // Per chunk of PairBlock::kCapacity listed pairs: 1 + the highest disk index in it or before
-  // it. A later step of a sweep may do the chunk once the earlier step has moved those disks.
-  std::vector<std::uint32_t> chunk_need_;
-  static constexpr int kMaxStepsPerSweep = 16;
-  std::vector<StepFront> fronts_;
-  Saved saved_;
-  int sweep_rollbacks_ = 0;
   // Particle-wall contacts (sorted by particle, wall).
   std::vector<std::uint32_t> wall_i_, wall_w_;
   ConstantColumns wall_const_;
-  std::vector<double> wall_history_;
+  std::vector<double> wall_spring_;
   // Each entry's segment (WallSources): a, b - a, |b - a|^2, owned end vertices (bit 0 a, bit 1 b).
   std::vector<double> wall_ax_, wall_ay_, wall_ex_, wall_ey_, wall_length_sq_;
   std::vector<std::uint32_t> wall_owns_;
@@ -179,7 +148,7 @@ class Simulation {
   // Springs of the previous lists, keyed (i << 32 | j or wall), carried across a rebuild.
   struct Carried {
     std::uint64_t key;
-    double history_m;
+    double spring_m;
   };
   std::vector<Carried> carry_;
   // Reordering: survivors of removals, every kSortEveryRebuilds-th time sorted by grid cell

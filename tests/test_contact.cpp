@@ -19,11 +19,29 @@ RunConfig base_config() {
   return c;
 }
 
-PairConstants pair_for(const DerivedMaterial& m, double r1, double r2, double phi) {
+// The constants of a pair of disks r1, r2 as physics.md §2 defines them.
+PairConstants pair_for(const DerivedMaterial& m, double r1, double r2) {
   const double rho = m.density_kg_m3;
   const double m1 = sphere_mass(r1, rho), m2 = sphere_mass(r2, rho);
   const double r_eff = r1 * r2 / (r1 + r2), m_eff = m1 * m2 / (m1 + m2);
-  return {r_eff, 2.0 * std::numbers::pi * phi * r_eff, damping_coefficient(m, m_eff)};
+  if (m.law.damping == DampingMode::restitution)
+    return {r_eff, m.tsuji_alpha * std::sqrt(m_eff * m.law.normal_stiffness_Pa), 0};
+  return {r_eff, 0, m_eff * m.gamma_n_per_m_s};
+}
+
+// The run's law with work of adhesion phi.
+ContactLaw law_with(const DerivedMaterial& m, double phi) {
+  ContactLaw law = m.law;
+  law.work_of_adhesion_N_per_m = phi;
+  return law;
+}
+
+ContactForce force(const ContactLaw& law, const PairConstants& pc, double overlap, double vn, double vt, double& spring,
+                   double dt) {
+  ContactState state{spring};
+  const ContactForce f = contact_force(law, pc, head_on(overlap, vn, vt), state, dt);
+  spring = state.tangential_spring_m;
+  return f;
 }
 
 }  // namespace
@@ -41,9 +59,9 @@ TEST_CASE("moduli follow the LAMMPS gran/hertz/history relations (physics.md §2
 TEST_CASE("normal force at rest is K_n sqrt(R_eff delta) delta minus the DMT pull 2 pi phi R_eff") {
   const DerivedMaterial m = derive_material(base_config());
   const double r = 1e-4, overlap = 1e-7, phi = 0.05;
-  const PairConstants pc = pair_for(m, r, r, phi);
+  const PairConstants pc = pair_for(m, r, r);
   double history = 0;
-  const ContactForce f = contact_force(m.law, pc, {overlap, 0.0, 0.0}, history, 1e-7);
+  const ContactForce f = force(law_with(m, phi), pc, overlap, 0.0, 0.0, history, 1e-7);
   const double r_eff = 0.5 * r;
   const double expected = m.law.normal_stiffness_Pa * std::sqrt(r_eff * overlap) * overlap -
                           2.0 * std::numbers::pi * phi * r_eff;
@@ -54,19 +72,19 @@ TEST_CASE("normal force at rest is K_n sqrt(R_eff delta) delta minus the DMT pul
 TEST_CASE("pull-off: at vanishing overlap the force tends to -2 pi phi R_eff") {
   const DerivedMaterial m = derive_material(base_config());
   const double phi = 0.01;
-  const PairConstants pc = pair_for(m, 1e-4, 3e-4, phi);
+  const PairConstants pc = pair_for(m, 1e-4, 3e-4);
   double history = 0;
-  const ContactForce f = contact_force(m.law, pc, {1e-15, 0.0, 0.0}, history, 1e-7);
+  const ContactForce f = force(law_with(m, phi), pc, 1e-15, 0.0, 0.0, history, 1e-7);
   CHECK(f.normal_N == doctest::Approx(-2.0 * std::numbers::pi * phi * pc.effective_radius_m).epsilon(1e-6));
 }
 
 TEST_CASE("damping opposes approach and its restitution-mode coefficient is alpha sqrt(m_eff K_n a)") {
   const DerivedMaterial m = derive_material(base_config());
-  const PairConstants pc = pair_for(m, 1e-4, 1e-4, 0.0);
+  const PairConstants pc = pair_for(m, 1e-4, 1e-4);
   const double overlap = 1e-7, v = -0.1;
   double h = 0;
-  const ContactForce approaching = contact_force(m.law, pc, {overlap, v, 0.0}, h, 1e-7);
-  const ContactForce resting = contact_force(m.law, pc, {overlap, 0.0, 0.0}, h, 1e-7);
+  const ContactForce approaching = force(m.law, pc, overlap, v, 0.0, h, 1e-7);
+  const ContactForce resting = force(m.law, pc, overlap, 0.0, 0.0, h, 1e-7);
   const double a = std::sqrt(pc.effective_radius_m * overlap);
   const double m_eff = 0.5 * sphere_mass(1e-4, m.density_kg_m3);
   const double eta = m.tsuji_alpha * std::sqrt(m_eff * m.law.normal_stiffness_Pa * a);
@@ -76,64 +94,74 @@ TEST_CASE("damping opposes approach and its restitution-mode coefficient is alph
 TEST_CASE("Coulomb cap mu (K_n a delta + F_c) and the LAMMPS spring rescale") {
   const DerivedMaterial m = derive_material(base_config());
   const double phi = 0.02, overlap = 2e-8, vt = 0.05, dt = 1e-7;
-  const PairConstants pc = pair_for(m, 1e-4, 2e-4, phi);
+  const PairConstants pc = pair_for(m, 1e-4, 2e-4);
+  const ContactLaw law = law_with(m, phi);
+  const double f_c = 2.0 * std::numbers::pi * phi * pc.effective_radius_m;
   const double a = std::sqrt(pc.effective_radius_m * overlap);
   double history = 1e-5;  // far beyond the elastic limit
-  const ContactForce f = contact_force(m.law, pc, {overlap, 0.0, vt}, history, dt);
+  const ContactForce f = force(law, pc, overlap, 0.0, vt, history, dt);
   const double elastic = m.law.normal_stiffness_Pa * a * overlap;
-  const double cap = m.law.friction * (elastic + pc.cohesion_force_N);
+  const double cap = m.law.friction * (elastic + f_c);
   CHECK(f.tangential_N == doctest::Approx(-cap).epsilon(1e-12));
   // After the rescale the spring + dashpot reproduce exactly the capped force.
-  const double eta_t = 0.5 * pc.damping_coefficient * std::sqrt(a);
+  const double eta_t = 0.5 * pc.tsuji_damping * std::sqrt(a);
   CHECK(-(m.law.tangential_stiffness_Pa * a * history + eta_t * vt) == doctest::Approx(f.tangential_N).epsilon(1e-12));
 
   SUBCASE("the paper-literal cap mu |F_n| vanishes at a resting cohesive contact") {
-    DerivedMaterial literal = m;
-    literal.law.cap = FrictionCap::total_normal;
+    ContactLaw literal = law;
+    literal.cap = FrictionCap::total_normal;
     const double k_n_root = m.law.normal_stiffness_Pa * std::sqrt(pc.effective_radius_m);
-    const double rest_overlap = std::pow(pc.cohesion_force_N / k_n_root, 2.0 / 3.0);  // F_n = 0
+    const double rest_overlap = std::pow(f_c / k_n_root, 2.0 / 3.0);  // F_n = 0
     double s = 1e-6;
-    const ContactForce g = contact_force(literal.law, pc, {rest_overlap, 0.0, 0.0}, s, dt);
-    CHECK(std::fabs(g.normal_N) < 1e-9 * pc.cohesion_force_N);
-    CHECK(std::fabs(g.tangential_N) < 1e-9 * pc.cohesion_force_N);
+    const ContactForce g = force(literal, pc, rest_overlap, 0.0, 0.0, s, dt);
+    CHECK(std::fabs(g.normal_N) < 1e-9 * f_c);
+    CHECK(std::fabs(g.tangential_N) < 1e-9 * f_c);
   }
 }
 
 TEST_CASE("below the cap the tangential spring accumulates v_t dt") {
   const DerivedMaterial m = derive_material(base_config());
-  const PairConstants pc = pair_for(m, 1e-4, 1e-4, 0.0);
+  const PairConstants pc = pair_for(m, 1e-4, 1e-4);
   double history = 0;
   const double vt = 1e-3, dt = 1e-7, overlap = 1e-7;
-  contact_force(m.law, pc, {overlap, 0.0, vt}, history, dt);
+  force(m.law, pc, overlap, 0.0, vt, history, dt);
   CHECK(history == doctest::Approx(vt * dt));
-  contact_force(m.law, pc, {overlap, 0.0, vt}, history, dt);
+  force(m.law, pc, overlap, 0.0, vt, history, dt);
   CHECK(history == doctest::Approx(2 * vt * dt));
 }
 
 namespace {
 
 SimulationSetup bare_setup(const RunConfig& c) {
-  return {derive_material(c), 1e-8, 0.0, {}, 1e-5, 1e-3, 4};
+  SimulationSetup s = default_simulation_setup(c);
+  s.dt_s = 1e-8;
+  s.gravity_m_per_s2 = 0.0;
+  s.skin_m = 1e-5;
+  s.cell_size_m = 1e-3;
+  s.capacity = 4;
+  return s;
 }
 
 }  // namespace
 
 TEST_CASE("pair constants formed at the list's rebuild are bit for bit those of the definitions") {
-  // The rebuild forms R_eff, F_c and the damping coefficient of every listed pair from its two
-  // disks; they must be exactly physics.md's definitions, in both modes.
+  // The rebuild forms R_eff and the damping constant of every listed pair from its two disks;
+  // they must be exactly physics.md's definitions, in both modes; F_c is the law's.
   for (const DampingMode mode : {DampingMode::restitution, DampingMode::lammps_hertz_history}) {
     RunConfig c = base_config();
     c.material.cohesion_N_per_m = 0.037;
     c.damping.mode = mode;
     const DerivedMaterial m = derive_material(c);
     for (const auto& [r1, r2] : {std::pair{1e-4, 1e-4}, std::pair{5.3e-5, 1.49e-4}, std::pair{1e-3, 1e-5}}) {
-      const PairConstants expected = pair_for(m, r1, r2, c.material.cohesion_N_per_m);
+      const PairConstants expected = pair_for(m, r1, r2);
       const double m1 = sphere_mass(r1, m.density_kg_m3), m2 = sphere_mass(r2, m.density_kg_m3);
       const PairConstants got = pair_constants(m, r1, r2, m1, m2);
       CHECK(got.effective_radius_m == expected.effective_radius_m);
-      CHECK(got.cohesion_force_N == expected.cohesion_force_N);
-      CHECK(expected.damping_coefficient > 0);
-      CHECK(got.damping_coefficient == expected.damping_coefficient);
+      CHECK(pull_off_force(m.law, got.effective_radius_m) ==
+            2.0 * std::numbers::pi * c.material.cohesion_N_per_m * expected.effective_radius_m);
+      CHECK(expected.tsuji_damping + expected.hertz_damping > 0);
+      CHECK(got.tsuji_damping == expected.tsuji_damping);
+      CHECK(got.hertz_damping == expected.hertz_damping);
     }
   }
 }
@@ -197,20 +225,17 @@ TEST_CASE("a pair's tangential spring is the same whichever disk is i: re-sortin
   }
 }
 
-TEST_CASE("stepping in chunks and several steps per sweep is bit-identical to stepping one step at a time") {
+TEST_CASE("stepping in chunks is bit-identical to stepping one step at a time") {
   // step(k) does each step's closing half-kick in the same pass as the next step's opening
-  // one, and with steps_per_sweep > 1 several steps in one pass over the arrays, undoing a
-  // sweep that a rebuild falls inside; the arithmetic must be exactly that of k single steps,
-  // across list rebuilds, removals (which re-index the disks) and wall contacts.
+  // one, disk range by disk range as the forces complete; the arithmetic must be exactly that
+  // of k single steps, across list rebuilds, removals (which re-index the disks) and wall
+  // contacts.
   RunConfig c = base_config();
   c.material.cohesion_N_per_m = 0.05;
   SimulationSetup setup = bare_setup(c);
   setup.gravity_m_per_s2 = 2e4;
   setup.walls = {{-2e-3, 0.0, 2e-3, 0.0}};
-  setup.steps_per_sweep = 1;
-  Simulation single(setup), chunked(setup);
-  setup.steps_per_sweep = 8;
-  Simulation swept(setup);
+  Simulation single(setup), chunked(setup), swept(setup);
   std::uint64_t state = 12345;
   auto uniform = [&] {
     state = state * 6364136223846793005ull + 1442695040888963407ull;
@@ -228,15 +253,13 @@ TEST_CASE("stepping in chunks and several steps per sweep is bit-identical to st
     for (Simulation* sim : {&single, &chunked, &swept}) sim->remove_particle(static_cast<std::size_t>(round * 3));
   }
   CHECK(single.wall_contact_count() > 0);
-  // Lifted from rest by a huge upward gravity, the fastest disk gains several % of its speed
-  // per step, faster than the sweep plan's margin: sweeps get undone and redone shorter.
+  // Lifted from rest by a huge upward gravity: rebuilds every few steps, inside the chunks.
   for (Simulation* sim : {&single, &chunked, &swept}) sim->set_gravity(-1e8);
   for (int s = 0; s < 200; ++s) single.step();
   for (int s = 0; s < 40; ++s) chunked.step(5);
   for (int s = 0; s < 4; ++s) swept.step(50);
   for (Simulation* sim : {&single, &chunked, &swept}) sim->step();
   CHECK(single.rebuilds() > 40);  // the chunks crossed rebuilds, not only the removals'
-  CHECK(swept.sweep_rollbacks() > 0);  // some sweeps were undone: the redo is checked too
   for (const Simulation* other : {&chunked, &swept}) {
     CHECK(single.rebuilds() == other->rebuilds());
     CHECK(single.steps() == other->steps());

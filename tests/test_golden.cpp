@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <stdlib.h>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -18,6 +19,7 @@
 
 #include "config/run_config_json.hpp"
 #include "engine/hash.hpp"
+#include "engine/instruction_set.hpp"
 #include "engine/run.hpp"
 
 using namespace clogmap;
@@ -52,11 +54,16 @@ std::string hex(std::uint64_t v) {
   return out.str();
 }
 
-GoldenOutcome golden_run() {
+// The golden run on instruction-set path `path` (CLOGMAP_ISA, read when the simulation is set up).
+GoldenOutcome golden_run(engine::InstructionSet path) {
   const config::json resolved = golden_config();
   engine::RunHooks hooks;
   hooks.capture_snapshots = true;
+  const char* before = std::getenv("CLOGMAP_ISA");
+  const std::string saved = before ? before : "";
+  ::setenv("CLOGMAP_ISA", engine::to_string(path), 1);
   const engine::RunResult r = engine::run(config::to_run_config(resolved), hooks);
+  before ? ::setenv("CLOGMAP_ISA", saved.c_str(), 1) : ::unsetenv("CLOGMAP_ISA");
   REQUIRE(r.snapshots.size() == 2);
   const engine::Snapshot& end = r.snapshots.back();
   // FNV-1a of the bits of every disk's x, then y, vx, vy, omega, in index order.
@@ -111,14 +118,14 @@ void write_pinned(const std::map<std::string, GoldenOutcome>& outcomes) {
   std::ofstream(kPinnedResult) << outcomes.begin()->second.result;
 }
 
-// The instruction-set paths this CPU runs.
-std::vector<std::string> paths() { return {"default"}; }
-
 }  // namespace
 
 TEST_CASE("golden run: final state and result are the pinned ones, on every instruction-set path") {
   std::map<std::string, GoldenOutcome> outcomes;
-  for (const std::string& path : paths()) outcomes[path] = golden_run();
+  for (const engine::InstructionSet path : engine::available_instruction_sets())
+    outcomes[engine::to_string(path)] = golden_run(path);
+  for (const char* path : {"scalar", "avx2", "avx512"})
+    if (!outcomes.count(path)) MESSAGE("skipped: this CPU cannot run the " << path << " path");
   const Pinned pinned = read_pinned();
   const bool repin = std::getenv("CLOGMAP_REPIN_GOLDEN") != nullptr;
   bool same = pinned.result == outcomes.begin()->second.result;

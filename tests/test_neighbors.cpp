@@ -73,12 +73,16 @@ TEST_CASE("the re-sort puts a disk's partners within about one row across the pi
   // A 60 x 6 lattice of touching disks, entered in a scrambled order, lying and standing. The
   // first list build sorts the disks by cell; a disk's partners must then lie within a few
   // rows of cells across the short side of it in memory (here <= 24 places), not a row across
-  // the long side (>= 60): that window is what the pair loop keeps in cache and what lies
-  // between the steps of a sweep, and the sweeps lose their gain if it spans a wide pile.
+  // the long side (>= 60): that window is what the pair loop's gathers keep in cache.
   constexpr int kLong = 60, kShort = 6;
   constexpr double kRadius = 1e-4, kSpacing = 1.99e-4;  // 2 % of R_eff overlap: every neighbour touches
   RunConfig config;
-  SimulationSetup setup{derive_material(config), 1e-8, 0.0, {}, 1e-5, 2.2e-4, kLong * kShort};
+  SimulationSetup setup = default_simulation_setup(config);
+  setup.dt_s = 1e-8;
+  setup.gravity_m_per_s2 = 0.0;
+  setup.skin_m = 1e-5;
+  setup.cell_size_m = 2.2e-4;
+  setup.capacity = kLong * kShort;
   for (const bool wide : {true, false}) {
     CAPTURE(wide);
     Simulation sim(setup);

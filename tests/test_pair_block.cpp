@@ -1,6 +1,7 @@
 // The pair block: the AVX-512 filter and gather (gathers, compress) fill it with
 // exactly the scalar path's bits, for every chunk length, and both forget the same springs; the
-// law in its lanes is contact.hpp's, bit for bit, capped lanes included.
+// law in its lanes is contact.hpp's, bit for bit, capped lanes included, on every
+// instruction-set path this CPU has.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -19,18 +20,26 @@ using namespace clogmap::engine;
 
 namespace {
 
-// F_c / R_eff of the scenes' entries (2 pi phi at phi = 0.013 N/m).
-constexpr double kCohesionPerRadius = 2.0 * std::numbers::pi * 0.013;
-
 struct Scene {
   std::vector<double> x, y, vx, vy, omega, radius, radius_sum, history;
   std::vector<std::uint32_t> pair_i, pair_j;
   ConstantColumns constants;
   PairSources sources() {
     return {x.data(),      y.data(),      vx.data(),         vy.data(), omega.data(), radius.data(),
-            pair_i.data(), pair_j.data(), radius_sum.data(), constants, kCohesionPerRadius, history.data()};
+            pair_i.data(), pair_j.data(), radius_sum.data(), constants, history.data()};
   }
 };
+
+bool cpu_has_avx512() {
+  for (const InstructionSet set : available_instruction_sets())
+    if (set == InstructionSet::avx512) return true;
+  return false;
+}
+
+void push_constants(ConstantColumns& c, double effective_radius, double damping) {
+  c.effective_radius.push_back(effective_radius);
+  c.damping.push_back(damping);
+}
 
 // Disks on a jittered lattice, listed with the neighbours of a Verlet list: about half touch.
 Scene scene(std::size_t disks, std::uint64_t seed) {
@@ -52,7 +61,8 @@ Scene scene(std::size_t disks, std::uint64_t seed) {
       s.pair_i.push_back(i);
       s.pair_j.push_back(j);
       s.radius_sum.push_back(s.radius[i] + s.radius[j]);
-      s.constants.push_back(rng.uniform(4e-5, 6e-5), rng.uniform(1e-3, 2e-3));
+      const double effective_radius = rng.uniform(4e-5, 6e-5);
+      push_constants(s.constants, effective_radius, rng.uniform(1e-3, 2e-3));
       s.history.push_back(rng.uniform(-1e-6, 1e-6));
     }
   return s;
@@ -71,16 +81,16 @@ void check_same_lanes(const PairBlock& a, const PairBlock& b) {
   CHECK(same_bits(a.disk_j, b.disk_j, a.count));
   for (const auto member : {&PairBlock::dx, &PairBlock::dy, &PairBlock::dist_sq, &PairBlock::radius_sum,
                             &PairBlock::radius_i, &PairBlock::radius_j, &PairBlock::effective_radius,
-                            &PairBlock::cohesion, &PairBlock::damping, &PairBlock::rvx, &PairBlock::rvy,
-                            &PairBlock::omega_i, &PairBlock::omega_j, &PairBlock::history})
+                            &PairBlock::damping, &PairBlock::rvx, &PairBlock::rvy, &PairBlock::omega_i,
+                            &PairBlock::omega_j, &PairBlock::spring})
     CHECK(same_bits(a.*member, b.*member, a.count));
 }
 
 }  // namespace
 
 TEST_CASE("the AVX-512 filter and gather give the scalar path's block bit for bit, at every chunk length") {
-  if (!detail::cpu_has_avx512()) {
-    MESSAGE("this CPU has no AVX-512 F + VL: only the scalar path runs here");
+  if (!cpu_has_avx512()) {
+    MESSAGE("skipped: this CPU has no AVX-512 F + VL, so the AVX-512 fill is not compared with the scalar one");
     return;
   }
   Scene base = scene(400, 7);
@@ -92,8 +102,8 @@ TEST_CASE("the AVX-512 filter and gather give the scalar path's block bit for bi
     const std::size_t begin = (length * 37) % (base.pair_i.size() - PairBlock::kCapacity);
     Scene a = base, b = base;
     auto block_a = std::make_unique<PairBlock>(), block_b = std::make_unique<PairBlock>();
-    detail::fill_pair_block_scalar(a.sources(), begin, begin + length, *block_a);
-    detail::fill_pair_block_avx512(b.sources(), begin, begin + length, *block_b);
+    fill_pair_block(InstructionSet::scalar, a.sources(), begin, begin + length, *block_a);
+    fill_pair_block(InstructionSet::avx512, b.sources(), begin, begin + length, *block_b);
     REQUIRE(block_a->count == block_b->count);
     const std::size_t m = block_a->count;
     touching_total += m;
@@ -116,9 +126,8 @@ TEST_CASE("the AVX-512 filter and gather give the scalar path's block bit for bi
       CHECK(block_a->disk_i[l] == base.pair_i[k]);
       CHECK(block_a->disk_j[l] == base.pair_j[k]);
       CHECK(block_a->effective_radius[l] == base.constants.effective_radius[k]);
-      CHECK(block_a->cohesion[l] == kCohesionPerRadius * base.constants.effective_radius[k]);
       CHECK(block_a->damping[l] == base.constants.damping[k]);
-      CHECK(block_a->history[l] == base.history[k]);
+      CHECK(block_a->spring[l] == base.history[k]);
       CHECK(block_a->radius_j[l] == base.radius[base.pair_j[k]]);
       CHECK(block_a->rvx[l] == base.vx[base.pair_i[k]] - base.vx[base.pair_j[k]]);
     }
@@ -128,67 +137,69 @@ TEST_CASE("the AVX-512 filter and gather give the scalar path's block bit for bi
 }
 
 TEST_CASE("the block's lanes give contact_force's forces and springs bit for bit, capped lanes included") {
-  // The lanes form n, t, the lever arms and the contact-point speed from the block's inputs and
-  // leave the capped springs' division to a second pass; every lane must still be exactly the
-  // scalar law of contact.hpp, in every damping mode and friction cap.
-  for (const DampingMode damping : {DampingMode::restitution, DampingMode::lammps_hertz_history})
-    for (const FrictionCap cap : {FrictionCap::elastic_plus_cohesive, FrictionCap::total_normal})
-      for (const double phi : {0.0, 0.02}) {
-        ContactLaw law{43.6e6, 50e6, 0.5, cap, damping};
-        Rng rng(11);
-        auto block = std::make_unique<PairBlock>();
-        PairBlock& b = *block;
-        b.count = 61;  // a partial last vector
-        for (std::size_t l = 0; l < b.count; ++l) {
-          b.radius_i[l] = rng.uniform(0.5e-4, 1.5e-4);
-          b.radius_j[l] = rng.uniform(0.5e-4, 1.5e-4);
-          b.radius_sum[l] = b.radius_i[l] + b.radius_j[l];
-          const double dist = b.radius_sum[l] * (1.0 - rng.uniform(1e-4, 2e-2));
-          const double angle = rng.uniform(0, 6.283);
-          b.dx[l] = dist * std::cos(angle);
-          b.dy[l] = dist * std::sin(angle);
-          b.dist_sq[l] = b.dx[l] * b.dx[l] + b.dy[l] * b.dy[l];
-          b.effective_radius[l] = b.radius_i[l] * b.radius_j[l] / b.radius_sum[l];
-          b.cohesion[l] = 2.0 * std::numbers::pi * phi * b.effective_radius[l];
-          b.damping[l] = rng.uniform(1e-4, 1e-3);
-          b.rvx[l] = rng.uniform(-0.2, 0.2);
-          b.rvy[l] = rng.uniform(-0.2, 0.2);
-          b.omega_i[l] = rng.uniform(-500, 500);
-          b.omega_j[l] = rng.uniform(-500, 500);
-          b.history[l] = rng.uniform(-3e-6, 3e-6);  // about half beyond the cap
+  // The lanes form the kinematics from the block's inputs and leave the capped springs'
+  // division to a second pass; every lane must still be exactly the scalar law of contact.hpp,
+  // in every damping mode and friction cap, on every instruction-set path.
+  for (const InstructionSet set : available_instruction_sets())
+    for (const DampingMode damping : {DampingMode::restitution, DampingMode::lammps_hertz_history})
+      for (const FrictionCap cap : {FrictionCap::elastic_plus_cohesive, FrictionCap::total_normal})
+        for (const double phi : {0.0, 0.02}) {
+          CAPTURE(to_string(set));
+          const ContactLaw law{.normal_stiffness_Pa = 43.6e6,
+                               .tangential_stiffness_Pa = 50e6,
+                               .friction = 0.5,
+                               .work_of_adhesion_N_per_m = phi,
+                               .cap = cap,
+                               .damping = damping};
+          Rng rng(11);
+          auto block = std::make_unique<PairBlock>();
+          PairBlock& b = *block;
+          b.count = 61;  // a partial last vector
+          for (std::size_t l = 0; l < b.count; ++l) {
+            b.radius_i[l] = rng.uniform(0.5e-4, 1.5e-4);
+            b.radius_j[l] = rng.uniform(0.5e-4, 1.5e-4);
+            b.radius_sum[l] = b.radius_i[l] + b.radius_j[l];
+            const double dist = b.radius_sum[l] * (1.0 - rng.uniform(1e-4, 2e-2));
+            const double angle = rng.uniform(0, 6.283);
+            b.dx[l] = dist * std::cos(angle);
+            b.dy[l] = dist * std::sin(angle);
+            b.dist_sq[l] = b.dx[l] * b.dx[l] + b.dy[l] * b.dy[l];
+            b.effective_radius[l] = b.radius_i[l] * b.radius_j[l] / b.radius_sum[l];
+            b.damping[l] = rng.uniform(1e-4, 1e-3);
+            b.rvx[l] = rng.uniform(-0.2, 0.2);
+            b.rvy[l] = rng.uniform(-0.2, 0.2);
+            b.omega_i[l] = rng.uniform(-500, 500);
+            b.omega_j[l] = rng.uniform(-500, 500);
+            b.spring[l] = rng.uniform(-3e-6, 3e-6);  // about half beyond the cap
+          }
+          const PairBlock before = b;
+          const double dt = 1e-7;
+          evaluate_pair_block(set, law, dt, b);
+          int capped = 0;
+          for (std::size_t l = 0; l < b.count; ++l) {
+            const ContactKinematics k = contact_kinematics(
+                {before.dx[l], before.dy[l], before.dist_sq[l], before.radius_sum[l], before.radius_i[l],
+                 before.radius_j[l], before.rvx[l], before.rvy[l], before.omega_i[l], before.omega_j[l]});
+            ContactState state{before.spring[l]};
+            const double uncapped = state.tangential_spring_m + k.tangential_speed_m_per_s * dt;
+            const PairConstants constants{before.effective_radius[l], before.damping[l], before.damping[l]};
+            const ContactOutcome out = contact_outcome(k, contact_force(law, constants, k, state, dt));
+            capped += state.tangential_spring_m != uncapped;
+            CHECK(b.spring[l] == state.tangential_spring_m);
+            CHECK(b.force_x[l] == out.force_x_N);
+            CHECK(b.force_y[l] == out.force_y_N);
+            CHECK(b.torque_i[l] == out.torque_i_N_m);
+            CHECK(b.torque_j[l] == out.torque_j_N_m);
+            CHECK(b.overlap[l] == k.overlap_m);
+          }
+          CHECK(capped > 5);  // both kinds of lane present
+          CHECK(capped < static_cast<int>(b.count) - 5);
         }
-        const PairBlock before = b;
-        const double dt = 1e-7;
-        evaluate_pair_block(law, dt, b);
-        int capped = 0;
-        for (std::size_t l = 0; l < b.count; ++l) {
-          const double dist = std::sqrt(before.dist_sq[l]);
-          const double overlap = before.radius_sum[l] - dist;
-          const double nx = before.dx[l] * (1.0 / dist), ny = before.dy[l] * (1.0 / dist);
-          const double arm_i = before.radius_i[l] - 0.5 * overlap, arm_j = before.radius_j[l] - 0.5 * overlap;
-          const ContactInput in{overlap, before.rvx[l] * nx + before.rvy[l] * ny,
-                                before.rvx[l] * -ny + before.rvy[l] * nx -
-                                    (before.omega_i[l] * arm_i + before.omega_j[l] * arm_j)};
-          double spring = before.history[l];
-          const double uncapped = spring + in.tangential_speed_m_per_s * dt;
-          const ContactForce f = contact_force(
-              law, {before.effective_radius[l], before.cohesion[l], before.damping[l]}, in, spring, dt);
-          capped += spring != uncapped;
-          CHECK(b.history[l] == spring);
-          CHECK(b.force_x[l] == f.normal_N * nx + f.tangential_N * -ny);
-          CHECK(b.force_y[l] == f.normal_N * ny + f.tangential_N * nx);
-          CHECK(b.torque_i[l] == arm_i * f.tangential_N);
-          CHECK(b.torque_j[l] == arm_j * f.tangential_N);
-          CHECK(b.overlap[l] == overlap);
-        }
-        CHECK(capped > 5);  // both kinds of lane present
-        CHECK(capped < static_cast<int>(b.count) - 5);
-      }
 }
 
 TEST_CASE("the AVX-512 wall fill gives the scalar one's block bit for bit; its lanes are wall_proximity's contacts") {
-  if (!detail::cpu_has_avx512()) {
-    MESSAGE("this CPU has no AVX-512 F + VL: only the scalar path runs here");
+  if (!cpu_has_avx512()) {
+    MESSAGE("skipped: this CPU has no AVX-512 F + VL, so the AVX-512 fill is not compared with the scalar one");
     return;
   }
   // A zigzag of segments whose end vertices are owned in every combination, and disks scattered
@@ -222,7 +233,7 @@ TEST_CASE("the AVX-512 wall fill gives the scalar one's block bit for bit; its l
       ey.push_back(s.by - s.ay);
       length_sq.push_back(ex.back() * ex.back() + ey.back() * ey.back());
       owns.push_back((s.owns_a ? 1u : 0u) | (s.owns_b ? 2u : 0u));
-      constants.push_back(radius.back(), rng.uniform(1e-3, 2e-3));
+      push_constants(constants, radius.back(), rng.uniform(1e-3, 2e-3));
       history.push_back(rng.uniform(-1e-6, 1e-6));
     }
   }
@@ -233,11 +244,11 @@ TEST_CASE("the AVX-512 wall fill gives the scalar one's block bit for bit; its l
     const auto sources = [&](std::vector<double>& h) {
       return WallSources{x.data(),  y.data(),  vx.data(), vy.data(),        omega.data(), radius.data(),
                          disk.data(), ax.data(), ay.data(), ex.data(),      ey.data(),    length_sq.data(),
-                         owns.data(), constants,     kCohesionPerRadius, h.data()};
+                         owns.data(), constants,     h.data()};
     };
     auto block_a = std::make_unique<PairBlock>(), block_b = std::make_unique<PairBlock>();
-    detail::fill_wall_block_scalar(sources(history_a), begin, begin + length, *block_a);
-    detail::fill_wall_block_avx512(sources(history_b), begin, begin + length, *block_b);
+    fill_wall_block(InstructionSet::scalar, sources(history_a), begin, begin + length, *block_a);
+    fill_wall_block(InstructionSet::avx512, sources(history_b), begin, begin + length, *block_b);
     REQUIRE(block_a->count == block_b->count);
     const std::size_t m = block_a->count;
     touching_total += m;
@@ -256,8 +267,8 @@ TEST_CASE("the AVX-512 wall fill gives the scalar one's block bit for bit; its l
       const std::uint32_t k = block_a->pair[l];
       CHECK(block_a->disk_i[l] == disk[k]);
       CHECK(block_a->damping[l] == constants.damping[k]);
-      CHECK(block_a->cohesion[l] == kCohesionPerRadius * radius[disk[k]]);
-      CHECK(block_a->history[l] == history[k]);
+      CHECK(block_a->effective_radius[l] == radius[disk[k]]);
+      CHECK(block_a->spring[l] == history[k]);
     }
   }
   CHECK(touching_total > 1000);

@@ -96,7 +96,13 @@ namespace {
 
 // A disk on a flat wall (y = 0) under gravity, started at `overlap` at rest.
 Simulation disk_on_floor(const RunConfig& c, double r, double overlap, double g, double dt) {
-  SimulationSetup s{derive_material(c), dt, g, {{-1.0, 0.0, 1.0, 0.0, true, true}}, 0.5 * r, 4 * r, 1};
+  SimulationSetup s = default_simulation_setup(c);
+  s.dt_s = dt;
+  s.gravity_m_per_s2 = g;
+  s.walls = {{-1.0, 0.0, 1.0, 0.0, true, true}};
+  s.skin_m = 0.5 * r;
+  s.cell_size_m = 4 * r;
+  s.capacity = 1;
   Simulation sim(s);
   sim.add_particle(0.0, r - overlap, r);
   return sim;
@@ -139,7 +145,14 @@ TEST_CASE("§7.3 cohesion: quasi-static pull-off force 2 pi phi R within 1% (a d
     // Start at the equilibrium overlap when one exists (F_c > m g), else at a small overlap.
     const double net = std::max(f_c - mass * g, 1e-3 * mass * g);
     const double overlap = std::pow(net / (m.law.normal_stiffness_Pa * std::sqrt(r)), 2.0 / 3.0);
-    SimulationSetup s{m, hertz_dt(c, r), g, {{1.0, 0.0, -1.0, 0.0, true, true}}, 0.5 * r, 4 * r, 1};
+    SimulationSetup s = default_simulation_setup(c);
+    s.material = m;
+    s.dt_s = hertz_dt(c, r);
+    s.gravity_m_per_s2 = g;
+    s.walls = {{1.0, 0.0, -1.0, 0.0, true, true}};
+    s.skin_m = 0.5 * r;
+    s.cell_size_m = 4 * r;
+    s.capacity = 1;
     Simulation sim(s);
     sim.add_particle(0.0, -(r - overlap), r);
     for (int k = 0; k < 20000; ++k) sim.step();
@@ -175,7 +188,14 @@ InclineMotion roll_down(double theta_deg, double mu) {
   // Slope descending towards +x; start at the static normal overlap.
   const double ux = std::cos(theta), uy = -std::sin(theta), nx = std::sin(theta), ny = std::cos(theta);
   const double overlap = std::pow(mass * g * std::cos(theta) / (m.law.normal_stiffness_Pa * std::sqrt(r)), 2.0 / 3.0);
-  SimulationSetup s{m, hertz_dt(c, r), g, {{-0.1 * ux, -0.1 * uy, 0.1 * ux, 0.1 * uy, true, true}}, 0.5 * r, 4 * r, 1};
+  SimulationSetup s = default_simulation_setup(c);
+  s.material = m;
+  s.dt_s = hertz_dt(c, r);
+  s.gravity_m_per_s2 = g;
+  s.walls = {{-0.1 * ux, -0.1 * uy, 0.1 * ux, 0.1 * uy, true, true}};
+  s.skin_m = 0.5 * r;
+  s.cell_size_m = 4 * r;
+  s.capacity = 1;
   Simulation sim(s);
   sim.add_particle(nx * (r - overlap), ny * (r - overlap), r);
   const Particles& p = sim.particles();
@@ -219,7 +239,14 @@ TEST_CASE("§7.5 energy: e = 1, mu = 0, phi = 0 in a closed box drifts < 1e-4 ov
                                     {side, 0, side, side, true, true},
                                     {side, side, 0, side, true, true},
                                     {0, side, 0, 0, true, true}};
-  SimulationSetup s{m, auto_time_step(c), 0.0, box, 2e-5, 3e-4, 64};
+  SimulationSetup s = default_simulation_setup(c);
+  s.material = m;
+  s.dt_s = auto_time_step(c);
+  s.gravity_m_per_s2 = 0.0;
+  s.walls = box;
+  s.skin_m = 2e-5;
+  s.cell_size_m = 3e-4;
+  s.capacity = 64;
   Simulation sim(s);
   Rng rng(7);
   for (int row = 0; row < 8; ++row)

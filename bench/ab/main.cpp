@@ -15,8 +15,10 @@ std::string fingerprint_A(void*);
 std::string fingerprint_B(void*);
 
 int main(int argc, char** argv) {
+  const bool json = argc > 1 && std::string(argv[1]) == "--json";
+  if (json) --argc, ++argv;
   if (argc < 5) {
-    std::fprintf(stderr, "usage: ab STATE_FILE ROUNDS BURST_STEPS WARMUP_STEPS [key=value ...]\n");
+    std::fprintf(stderr, "usage: ab [--json] STATE_FILE ROUNDS BURST_STEPS WARMUP_STEPS [key=value ...]\n");
     return 2;
   }
   const std::string state = argv[1];
@@ -46,4 +48,8 @@ int main(int argc, char** argv) {
   std::printf("  B/A: mean %.3f, fastest %.3f\n", mean[1] / mean[0], fastest[1] / fastest[0]);
   const std::string fa = fingerprint_A(a), fb = fingerprint_B(b);
   std::printf("A: %s\nB: %s\nsame bits: %s\n", fa.c_str(), fb.c_str(), fa == fb ? "yes" : "no");
+  if (json)
+    std::printf("{\"bench\":\"ab\",\"rounds\":%d,\"burst_steps\":%ld,\"a_mean_ns\":%.4f,\"b_mean_ns\":%.4f,"
+                "\"b_over_a_mean\":%.4f,\"b_over_a_fastest\":%.4f,\"same_bits\":%s}\n",
+                rounds, burst, mean[0], mean[1], mean[1] / mean[0], fastest[1] / fastest[0], fa == fb ? "true" : "false");
 }

@@ -1,16 +1,15 @@
 // One side of bench/ab: a tree's engine, compiled with its top namespace renamed
 // (-Dclogmap=clogmap_A or clogmap_B, -DSIDE=A or B) so that two versions link into one binary.
+// It uses only the engine interface that every version since the A/B began has had; headers
+// an older tree lacks (engine/hash.hpp) come from this tree (run.sh's include order).
 #include <algorithm>
-#include <cstdint>
-#include <cstring>
-#include <ctime>
-#include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "../support.hpp"
 #include "config/run_config_json.hpp"
 #include "engine/fill.hpp"
 #include "engine/hopper.hpp"
@@ -28,11 +27,7 @@ struct Side {
   std::unique_ptr<clogmap::engine::Simulation> sim;
 };
 
-double thread_cpu_s() {
-  timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
+using clogmap::bench::thread_cpu_s;
 
 // Steps with exits removed every ~1 us of simulated time, as bench/throughput does.
 void advance(Side& s, long steps) {
@@ -60,11 +55,10 @@ void* AB_SIDE(make_)(const std::vector<std::string>& sets, const std::string& st
   s->config = config::to_run_config(config::resolve_run_json(config::json::object(), sets));
   s->hopper = clogmap::engine::make_hopper(s->config.hopper);
   s->sim = std::make_unique<clogmap::engine::Simulation>(clogmap::engine::hopper_simulation_setup(s->config, s->hopper));
-  std::ifstream in(state_path);
-  std::string header;
-  std::getline(in, header);
-  double v[6];
-  while (in >> v[0] >> v[1] >> v[2] >> v[3] >> v[4] >> v[5]) s->sim->add_particle(v[0], v[1], v[2], v[3], v[4], v[5]);
+  clogmap::bench::CachedState state;
+  clogmap::bench::read_state(state_path, state);
+  for (std::size_t i = 0; i < state.size(); ++i)
+    s->sim->add_particle(state.x[i], state.y[i], state.r[i], state.vx[i], state.vy[i], state.omega[i]);
   s->sim->set_wall_active(static_cast<std::size_t>(s->hopper.plug_index), false);
   advance(*s, warmup);
   return s;
@@ -79,22 +73,16 @@ std::pair<double, double> AB_SIDE(burst_)(void* side, long steps) {
   return {thread_cpu_s() - t0, static_cast<double>(s.sim->particle_steps()) - ps0};
 }
 
-// FNV-1a of the bits of every disk's position, velocity and spin, with the list's counts.
+// The state's fingerprint (bench::state_fingerprint), with the list's counts.
 std::string AB_SIDE(fingerprint_)(void* side) {
   Side& s = *static_cast<Side*>(side);
   const auto& p = s.sim->particles();
-  std::uint64_t h = 1469598103934665603ull;
-  for (const auto* v : {&p.x, &p.y, &p.vx, &p.vy, &p.omega})
-    for (const double d : *v) {
-      std::uint64_t bits;
-      std::memcpy(&bits, &d, sizeof bits);
-      for (int b = 0; b < 8; ++b) h = (h ^ ((bits >> (8 * b)) & 0xff)) * 1099511628211ull;
-    }
+  const std::uint64_t h = clogmap::bench::state_fingerprint(p);
   std::size_t touching = 0;
   s.sim->for_each_touching_pair([&](std::uint32_t, std::uint32_t, double) { ++touching; });
   std::ostringstream o;
   o << "disks " << p.size() << ", listed pairs " << s.sim->pair_count() << " (touching " << touching << "), wall entries "
-    << s.sim->wall_contact_count() << ", steps " << s.sim->steps() << ", state hash " << std::hex << h
+    << s.sim->wall_contact_count() << ", steps " << s.sim->steps() << ", state hash " << clogmap::bench::hex(h)
     << (s.sim->unstable() ? ", unstable: " + s.sim->instability() : "");
   return o.str();
 }
