@@ -1,6 +1,6 @@
 // What the benchmarks share: `--name value` options with --json, CPU timers, the cached filled
 // states (one line of text, then x y r vx vy omega per disk), the state fingerprint, and one
-// JSON line of figures per benchmark row for scripts (bench/RESULTS.md's table is made from them).
+// JSON line of figures per benchmark row (--json), for scripts.
 #pragma once
 
 #include <sys/resource.h>

@@ -4,7 +4,8 @@
 // LAMMPS gran/hertz/history), the contact-only DMT pull-off, Coulomb friction with tangential
 // history and its capped-spring rescale, the torques, and the disk-wall closest point.
 // The pair loop (pair_block.cpp) only moves data to and from these functions: the law's lanes
-// call them, so one edit here changes every instruction-set path. How to change the law:
+// call them, so one edit here changes every instruction-set path. The ones the lanes call are
+// always inlined: the loop vectorises only with the law inside it. How to change the law:
 // docs/contact_law.md.
 #pragma once
 
@@ -45,7 +46,7 @@ inline PairConstants contact_constants(const ContactLaw& law, double tsuji_alpha
 }
 
 // Pull-off force F_c of a contact: DMT, 2 pi phi R_eff (Eq. 3), acting only while it touches.
-inline double pull_off_force(const ContactLaw& law, double effective_radius_m) noexcept {
+[[gnu::always_inline]] inline double pull_off_force(const ContactLaw& law, double effective_radius_m) noexcept {
   return 2.0 * std::numbers::pi * law.work_of_adhesion_N_per_m * effective_radius_m;
 }
 
@@ -105,7 +106,7 @@ struct ContactKinematics {
   double tangential_speed_m_per_s;  // contact-point relative velocity . t, t = z x n, rotation included
 };
 
-inline ContactKinematics contact_kinematics(const ContactGeometry& g) noexcept {
+[[gnu::always_inline]] inline ContactKinematics contact_kinematics(const ContactGeometry& g) noexcept {
   const double dist = std::sqrt(g.dist_sq_m2);
   const double overlap = g.radius_sum_m - dist;
   const double inv = 1.0 / dist;
@@ -145,12 +146,12 @@ struct SpringRescale {
   double stiffness_N_per_m;  // k_t
 };
 
-inline double capped_spring(const SpringRescale& r) noexcept { return r.numerator_N / r.stiffness_N_per_m; }
+[[gnu::always_inline]] inline double capped_spring(const SpringRescale& r) noexcept { return r.numerator_N / r.stiffness_N_per_m; }
 
 // Advances the spring by one step of length dt_s, up to the cap's rescale, which `rescale`
 // describes. Damping and cap are template arguments so that the hot loop has no branch on them.
 template <DampingMode kDamping, FrictionCap kCap>
-inline ContactForce contact_force_before_rescale(const ContactLaw& law, const PairConstants& pair,
+[[gnu::always_inline]] inline ContactForce contact_force_before_rescale(const ContactLaw& law, const PairConstants& pair,
                                                  const ContactKinematics& k, ContactState& state, double dt_s,
                                                  SpringRescale& rescale) noexcept {
   const double overlap = k.overlap_m, vn = k.normal_speed_m_per_s, vt = k.tangential_speed_m_per_s;
@@ -184,7 +185,7 @@ struct ContactOutcome {
   double torque_i_N_m, torque_j_N_m;
 };
 
-inline ContactOutcome contact_outcome(const ContactKinematics& k, const ContactForce& f) noexcept {
+[[gnu::always_inline]] inline ContactOutcome contact_outcome(const ContactKinematics& k, const ContactForce& f) noexcept {
   const double tx = -k.ny, ty = k.nx;
   return {f.normal_N * k.nx + f.tangential_N * tx, f.normal_N * k.ny + f.tangential_N * ty,
           k.arm_i_m * f.tangential_N, k.arm_j_m * f.tangential_N};

@@ -1,6 +1,6 @@
 // FNV-1a 64 and SplitMix64 with fixed, platform-independent definitions: the one copy of each,
-// for the run's generator (rng.hpp), state fingerprints (fingerprint.hpp) and the sweep's ids
-// and seeds.
+// for the run's generator (rng.hpp), state fingerprints (tests, bench/support.hpp) and the
+// sweep's task ids and seeds.
 #pragma once
 
 #include <cstddef>

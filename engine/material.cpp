@@ -60,31 +60,27 @@ PairConstants pair_constants(const DerivedMaterial& material, double r_i, double
   return contact_constants(material, r_i * r_j / (r_i + r_j), m_i * m_j / (m_i + m_j));
 }
 
-double smallest_diameter_m(const SizeParams& s) {
+namespace {
+
+// The smallest (`largest` false) or largest diameter a distribution can draw: its bounds, or a
+// sieve table's extreme rows with a positive fraction.
+double extreme_diameter_m(const SizeParams& s, bool largest) {
   switch (s.distribution) {
     case SizeDistribution::monodisperse: return s.median_m;
     case SizeDistribution::table: {
-      double d = std::numeric_limits<double>::infinity();
+      double d = largest ? 0.0 : std::numeric_limits<double>::infinity();
       for (const auto& [diameter, fraction] : s.table)
-        if (fraction > 0) d = std::min(d, diameter);
+        if (fraction > 0) d = largest ? std::max(d, diameter) : std::min(d, diameter);
       return d;
     }
-    default: return s.min_m;
+    default: return largest ? s.max_m : s.min_m;
   }
 }
 
-double largest_diameter_m(const SizeParams& s) {
-  switch (s.distribution) {
-    case SizeDistribution::monodisperse: return s.median_m;
-    case SizeDistribution::table: {
-      double d = 0;
-      for (const auto& [diameter, fraction] : s.table)
-        if (fraction > 0) d = std::max(d, diameter);
-      return d;
-    }
-    default: return s.max_m;
-  }
-}
+}  // namespace
+
+double smallest_diameter_m(const SizeParams& s) { return extreme_diameter_m(s, false); }
+double largest_diameter_m(const SizeParams& s) { return extreme_diameter_m(s, true); }
 
 double mean_diameter_m(const SizeParams& s) {
   switch (s.distribution) {

@@ -10,32 +10,39 @@ namespace clogmap::engine {
 
 namespace {
 
+// Lane l: its inputs through contact.hpp's law, its outputs and spring written back; 1 if the
+// friction cap binds (its spring rescale then waits for the second pass), else 0. A function of
+// its own so that the lane's structs are locals of an inlined body, not per-lane arrays of the
+// `omp simd` loop (which would keep it from vectorising).
+template <DampingMode kDamping, FrictionCap kCap>
+[[gnu::always_inline]] inline double evaluate_lane(const ContactLaw& law, double dt_s, PairBlock& b, std::size_t l) {
+  const ContactKinematics k = contact_kinematics({b.dx[l], b.dy[l], b.dist_sq[l], b.radius_sum[l], b.radius_i[l],
+                                                  b.radius_j[l], b.rvx[l], b.rvy[l], b.omega_i[l], b.omega_j[l]});
+  // The column holds the mode's damping constant; the law reads only that one.
+  const PairConstants constants{b.effective_radius[l], b.damping[l], b.damping[l]};
+  ContactState state{b.spring[l]};
+  SpringRescale rescale;
+  const ContactForce f = contact_force_before_rescale<kDamping, kCap>(law, constants, k, state, dt_s, rescale);
+  b.spring[l] = state.tangential_spring_m;
+  // Flags as doubles: a byte array would set the loop's vector length to 64 lanes.
+  b.capped[l] = rescale.capped ? 1.0 : 0.0;
+  b.rescale_numerator[l] = rescale.numerator_N;
+  b.rescale_stiffness[l] = rescale.stiffness_N_per_m;
+  const ContactOutcome out = contact_outcome(k, f);
+  b.force_x[l] = out.force_x_N;
+  b.force_y[l] = out.force_y_N;
+  b.torque_i[l] = out.torque_i_N_m;
+  b.torque_j[l] = out.torque_j_N_m;
+  b.overlap[l] = k.overlap_m;
+  return b.capped[l];
+}
+
 template <DampingMode kDamping, FrictionCap kCap>
 [[gnu::always_inline]] inline void evaluate(const ContactLaw& law, double dt_s, PairBlock& b) {
   const std::size_t count = b.count;
   double capped_lanes = 0;
 #pragma omp simd reduction(+ : capped_lanes)
-  for (std::size_t l = 0; l < count; ++l) {
-    const ContactKinematics k = contact_kinematics({b.dx[l], b.dy[l], b.dist_sq[l], b.radius_sum[l], b.radius_i[l],
-                                                    b.radius_j[l], b.rvx[l], b.rvy[l], b.omega_i[l], b.omega_j[l]});
-    // The column holds the mode's damping constant; the law reads only that one.
-    const PairConstants constants{b.effective_radius[l], b.damping[l], b.damping[l]};
-    ContactState state{b.spring[l]};
-    SpringRescale rescale;
-    const ContactForce f = contact_force_before_rescale<kDamping, kCap>(law, constants, k, state, dt_s, rescale);
-    b.spring[l] = state.tangential_spring_m;
-    // Flags as doubles: a byte array would set the loop's vector length to 64 lanes.
-    b.capped[l] = rescale.capped ? 1.0 : 0.0;
-    b.rescale_numerator[l] = rescale.numerator_N;
-    b.rescale_stiffness[l] = rescale.stiffness_N_per_m;
-    capped_lanes += b.capped[l];
-    const ContactOutcome out = contact_outcome(k, f);
-    b.force_x[l] = out.force_x_N;
-    b.force_y[l] = out.force_y_N;
-    b.torque_i[l] = out.torque_i_N_m;
-    b.torque_j[l] = out.torque_j_N_m;
-    b.overlap[l] = k.overlap_m;
-  }
+  for (std::size_t l = 0; l < count; ++l) capped_lanes += evaluate_lane<kDamping, kCap>(law, dt_s, b, l);
   if (capped_lanes == 0) return;
 #pragma omp simd
   for (std::size_t l = 0; l < count; ++l)

@@ -144,7 +144,7 @@ TEST_CASE("the block's lanes give contact_force's forces and springs bit for bit
     for (const DampingMode damping : {DampingMode::restitution, DampingMode::lammps_hertz_history})
       for (const FrictionCap cap : {FrictionCap::elastic_plus_cohesive, FrictionCap::total_normal})
         for (const double phi : {0.0, 0.02}) {
-          CAPTURE(to_string(set));
+          CAPTURE(std::string(to_string(set)));
           const ContactLaw law{.normal_stiffness_Pa = 43.6e6,
                                .tangential_stiffness_Pa = 50e6,
                                .friction = 0.5,
