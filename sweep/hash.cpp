@@ -2,7 +2,7 @@
 
 #include <array>
 
-#include "engine/rng.hpp"
+#include "engine/hash.hpp"
 
 namespace clogmap::sweep {
 namespace {
@@ -45,14 +45,7 @@ bool parse_hex(std::string_view text, std::size_t digits, T& value) {
 
 }  // namespace
 
-std::uint64_t fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char ch : bytes) {
-    h ^= ch;
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
+std::uint64_t fnv1a64(std::string_view bytes) { return engine::fnv1a64(bytes); }
 
 std::uint32_t crc32(std::string_view bytes) {
   static const std::array<std::uint32_t, 256> table = make_crc_table();
@@ -61,7 +54,7 @@ std::uint32_t crc32(std::string_view bytes) {
   return c ^ 0xFFFFFFFFu;
 }
 
-std::uint64_t splitmix64(std::uint64_t x) { return engine::Rng::splitmix64(x); }
+std::uint64_t splitmix64(std::uint64_t x) { return engine::splitmix64(x); }
 
 std::string hex64(std::uint64_t value) { return hex(value, 16); }
 std::string hex32(std::uint32_t value) { return hex(value, 8); }
