@@ -5,7 +5,7 @@
 #include <set>
 
 #include "config/run_config_json.hpp"
-#include "engine/rng.hpp"
+#include "engine/hash.hpp"
 #include "sweep/hash.hpp"
 #include "sweep/tasks.hpp"
 
@@ -31,8 +31,7 @@ TEST_CASE("sweep hash: FNV-1a 64 and CRC-32 match their published test vectors")
   // seeds itself with the same function.
   CHECK(sw::splitmix64(0) == 0xe220a8397b1dcdafull);
   CHECK(sw::splitmix64(0x9e3779b97f4a7c15ull) == 0x6e789e6aa1b965f4ull);
-  std::uint64_t state = 0;
-  CHECK(clogmap::engine::Rng::splitmix64(state) == sw::splitmix64(0));
+  CHECK(clogmap::engine::splitmix64(0) == sw::splitmix64(0));
   CHECK(sw::hex64(0xabcull) == "0000000000000abc");
   std::uint64_t v = 0;
   CHECK(sw::parse_hex64("0000000000000abc", v));
