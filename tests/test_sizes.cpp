@@ -60,7 +60,7 @@ SizeParams lognormal(double median_m, double sigma, double min_m, double max_m) 
 
 }  // namespace
 
-TEST_CASE("uniform diameters lie in [min, max) with mean (min + max) / 2") {
+TEST_CASE("uniform diameters lie from min up to max with mean (min + max) / 2") {
   for (const SizeDistribution kind : {SizeDistribution::uniform_diameter, SizeDistribution::uniform_radius}) {
     SizeParams s;
     s.distribution = kind;
@@ -97,7 +97,7 @@ TEST_CASE("lognormal: median and log-spread as given when the clip is far out") 
   CHECK(std::fabs(std_dev(logs(d)) - s.sigma) < 0.008);
 }
 
-TEST_CASE("lognormal: draws are clipped to [min, max] by rejection, keeping the shape inside") {
+TEST_CASE("lognormal: draws are clipped to min..max by rejection, keeping the shape inside") {
   // Clip at median / 1.5 and median x 1.5 (+-1.35 sigma): symmetric in ln d, so the median
   // stays; the clipped spread is that of a normal truncated at +-1.35 sigma (0.716 sigma).
   const SizeParams s = lognormal(0.2e-3, 0.3, 0.2e-3 / 1.5, 0.2e-3 * 1.5);
