@@ -38,6 +38,7 @@
 
 #include "config/lammps_export.hpp"
 #include "config/run_config_json.hpp"
+#include "engine/discharge.hpp"
 #include "engine/fill.hpp"
 #include "engine/material.hpp"
 #include "engine/run.hpp"
@@ -222,36 +223,48 @@ struct Measured {
   double wall_rate() const { return seconds > 0 ? particle_steps / seconds : 0; }
 };
 
-std::unique_ptr<engine::Simulation> build(const engine::RunConfig& cfg, const engine::Hopper& hopper, const State& s) {
-  auto sim = std::make_unique<engine::Simulation>(engine::hopper_simulation_setup(cfg, hopper));
-  for (std::size_t i = 0; i < s.x.size(); ++i) sim->add_particle(s.x[i], s.y[i], s.r[i], s.vx[i], s.vy[i], s.w[i]);
-  sim->set_wall_active(static_cast<std::size_t>(hopper.plug_index), false);
-  return sim;
+// The row's simulation from the state, plug removed, driven by the engine's discharge loop
+// (exits logged and removed, samples, stop criteria: what engine::run does per check interval).
+struct Flow {
+  std::unique_ptr<engine::Simulation> sim;
+  std::unique_ptr<engine::DischargeObserver> observer;
+  std::unique_ptr<engine::Discharge> discharge;
+};
+
+Flow build(const engine::RunConfig& cfg, const engine::Hopper& hopper, const State& s) {
+  Flow f;
+  f.sim = std::make_unique<engine::Simulation>(engine::hopper_simulation_setup(cfg, hopper));
+  for (std::size_t i = 0; i < s.x.size(); ++i) f.sim->add_particle(s.x[i], s.y[i], s.r[i], s.vx[i], s.vy[i], s.w[i]);
+  const int n = static_cast<int>(s.x.size());
+  const double g = cfg.gravity_G * engine::kStandardGravity;
+  f.observer = std::make_unique<engine::DischargeObserver>(hopper, n, g, engine::derive_material(cfg).cohesion_N_per_m,
+                                                           cfg.particles.density_kg_m3);
+  f.observer->start(*f.sim);
+  // The stop criteria run but do not stop the bench: it times a fixed number of steps.
+  f.discharge = std::make_unique<engine::Discharge>(
+      *f.sim, hopper, *f.observer, engine::DischargeSetup{n, 1.0, 1e300, engine::mean_diameter_m(cfg.particles.diameter)},
+      nullptr);
+  return f;
 }
 
-// Steps with exits removed as engine::run does (every ~1 us of simulated time).
-void advance(engine::Simulation& sim, const engine::Hopper& hopper, std::int64_t steps) {
-  const std::int64_t check_every = std::max<std::int64_t>(1, static_cast<std::int64_t>(1e-6 / sim.dt()));
+void advance(Flow& f, std::int64_t steps) {
+  const std::int64_t check_every = f.discharge->check_every();
   for (std::int64_t k = 0; k < steps;) {
-    const std::int64_t chunk = std::min(check_every - k % check_every, steps - k);
-    sim.step(static_cast<int>(chunk));
+    const std::int64_t chunk = std::min(check_every, steps - k);
+    f.discharge->advance(static_cast<int>(chunk));
     k += chunk;
-    if (k % check_every == 0) {
-      const engine::Particles& p = sim.particles();
-      for (std::size_t i = 0; i < p.size(); ++i)
-        if (p.y[i] < hopper.y_removal_m) sim.remove_particle(i);
-    }
   }
-  check_finite(sim, "flow");
+  check_finite(*f.sim, "flow");
 }
 
-Measured time_clogmap(engine::Simulation& sim, const engine::Hopper& hopper, std::int64_t steps) {
+Measured time_clogmap(Flow& f, std::int64_t steps) {
+  engine::Simulation& sim = *f.sim;
   Measured m;
   m.n_start = sim.particles().size();
   const std::uint64_t ps0 = sim.particle_steps();
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
-  advance(sim, hopper, steps);
+  advance(f, steps);
   m.cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   m.particle_steps = static_cast<double>(sim.particle_steps() - ps0);
@@ -373,25 +386,25 @@ int run_bench(const Options& o) {
     }
     const engine::RunConfig cfg = make_config(o, row.preset, row.phi, row.hertz_history);
     const engine::Hopper hopper = engine::make_hopper(cfg.hopper);
-    auto sim = build(cfg, hopper, state);
+    Flow flow = build(cfg, hopper, state);
     const std::int64_t warmup = o.warmup >= 0 ? o.warmup : (o.quick ? 2000 : 20000);
-    advance(*sim, hopper, warmup);
+    advance(flow, warmup);
     std::int64_t steps = o.steps;
     if (steps <= 0) {  // calibrate K on a short timed stretch (part of the warm-up)
-      const Measured probe = time_clogmap(*sim, hopper, o.quick ? 500 : 2000);
+      const Measured probe = time_clogmap(flow, o.quick ? 500 : 2000);
       const double target = o.quick ? 1.0 : o.seconds;
       steps = round2(target * static_cast<double>(probe.steps) / std::max(probe.seconds, 1e-9));
     }
-    const std::int64_t lammps_warmup = sim->steps();  // same state at the start of the timed run
-    Line line{row, sim->particles().size(), sim->dt(), time_clogmap(*sim, hopper, steps), {}, ""};
+    const std::int64_t lammps_warmup = flow.sim->steps();  // same state at the start of the timed run
+    Line line{row, flow.sim->particles().size(), flow.sim->dt(), time_clogmap(flow, steps), {}, ""};
     std::fprintf(stderr, "%s: clogmap %.3g particle-steps/s over %lld steps\n", row.name.c_str(), line.c.rate(),
                  static_cast<long long>(steps));
     if (use_lammps) {
       // The state at the start of the warm-up, exported by the same code path as export-lammps.
-      auto fresh = build(cfg, hopper, state);
+      const Flow fresh = build(cfg, hopper, state);
       config::LammpsExportOptions eo;
       eo.provenance = "bench_throughput row " + row.name + ", seed " + std::to_string(o.seed);
-      const config::LammpsExport ex = config::export_lammps(cfg, hopper, fresh->particles(), eo);
+      const config::LammpsExport ex = config::export_lammps(cfg, hopper, fresh.sim->particles(), eo);
       line.style = ex.pair_style;
       const std::string dir = work + "/" + row.name;
       fs::create_directories(dir);

@@ -171,6 +171,15 @@ int sweep_main(const SweepArgs& args) {
                  outcome.run.elapsed_s + outcome.output_s, overhead,
                  100.0 * overhead / (outcome.run.elapsed_s + outcome.output_s));
   }
+  if (!outcome.outputs.empty()) {
+    const sweep::CostLedger& c = outcome.particle_steps;
+    const double sum = c.total() > 0 ? c.total() : 1.0;
+    std::fprintf(stderr,
+                 "clogmap sweep: particle-steps %.4g: fill %.4g (%.0f%%), discharge %.4g (%.0f%%), tail after the last "
+                 "exit %.4g (%.0f%%)\n",
+                 c.total(), c.fill, 100 * c.fill / sum, c.discharge, 100 * c.discharge / sum, c.tail,
+                 100 * c.tail / sum);
+  }
   if (shard_count > 1)
     std::printf("shard %s done in %s; join the shards with: clogmap merge --out DIR SHARD_DIR...\n", args.shard.c_str(),
                 options.dir.c_str());

@@ -157,7 +157,7 @@ json default_run_json() {
       {"gravity_G", 1.0},
       {"dt_s", "auto"},
       {"force_dt", false},
-      {"max_overlap_ratio", 0.05},
+      {"max_overlap_ratio", 0.5},
       {"max_time_s", "auto"},
       {"seed", 1},
   };

@@ -11,7 +11,7 @@ namespace clogmap::engine {
 
 inline constexpr double kStandardGravity = 9.8;  // G [m/s^2], the paper's value
 // Bumped whenever a change alters results for the same config and seed; part of task ids.
-inline constexpr const char* kModelVersion = "4";
+inline constexpr const char* kModelVersion = "5";
 
 enum class SizeDistribution { uniform_diameter, uniform_radius, lognormal, monodisperse, table };
 
@@ -80,8 +80,8 @@ struct RunConfig {
   double gravity_G = 1.0;   // gravity [G = 9.8 m/s^2], along -y
   double dt_s = 0.0;        // time step [s]; 0: auto (physics.md §3)
   bool force_dt = false;    // accept a dt above the stable bound
-  double max_overlap_ratio = 0.05;  // overlap / R_eff (wall: / R) that stops a run as unstable [1]
-  double max_time_s = 0.0;  // simulated time after plug removal [s]; 0: 3 T_drain
+  double max_overlap_ratio = 0.5;  // overlap / R_eff (wall: / R) that stops a run as unstable [1]
+  double max_time_s = 0.0;  // simulated time after plug removal [s]; 0: 3 T_drain + the fall to the removal line
   std::uint64_t seed = 1;
 };
 

@@ -100,6 +100,13 @@ struct RunResult {
   double max_time_s = 0.0;
   double wall_time_s = 0.0;
   std::uint64_t particle_steps = 0;  // sum over steps of particles present, fill included
+  // The cost ledger: particle_steps split into the fill, the discharge up to the last exit,
+  // and the tail after it (the clog criterion's wait, or a timeout's end without exits).
+  std::uint64_t fill_particle_steps = 0;
+  std::uint64_t discharge_particle_steps = 0;
+  std::uint64_t tail_particle_steps = 0;
+  double tail_time_s = 0.0;          // simulated time after the last exit (from plug removal if none)
+  double max_overlap_ratio_seen = 0.0;  // largest overlap / R_eff (wall: / R) of any step, fill included
   double particle_steps_per_s = 0.0;
   std::uint64_t seed = 0;
   std::vector<Snapshot> snapshots;  // only when asked for

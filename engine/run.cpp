@@ -1,11 +1,13 @@
 #include "engine/run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
 #include "engine/beverloo.hpp"
+#include "engine/discharge.hpp"
 #include "engine/fill.hpp"
 #include "engine/hopper.hpp"
 #include "engine/material.hpp"
@@ -102,78 +104,44 @@ RunResult run(const RunConfig& config, const RunHooks& hooks) {
   result.fill_settled = fill.settled;
   result.packing_fraction = fill.packing_fraction;
 
-  double diameter_sum = 0, area_sum = 0;
-  for (const double r : sim.particles().radius) {
-    diameter_sum += 2 * r;
-    area_sum += std::numbers::pi * r * r;
+  double diameter_sum = 0, area_sum = 0, pile_top = hopper.y_exit_m;
+  const Particles& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    diameter_sum += 2 * p.radius[i];
+    area_sum += std::numbers::pi * p.radius[i] * p.radius[i];
+    pile_top = std::max(pile_top, p.y[i] + p.radius[i]);
   }
   const double mean_d = diameter_sum / n;
   const double t_drain = n / beverloo_rate_per_s(g, config.hopper.orifice_m, mean_d, area_sum / n);
   result.t_drain_estimate_s = t_drain;
-  result.max_time_s = config.max_time_s > 0 ? config.max_time_s : 3.0 * t_drain;
+  result.max_time_s =
+      config.max_time_s > 0 ? config.max_time_s : default_max_time_s(t_drain, pile_top, hopper.y_removal_m, g);
 
   DischargeObserver observer(hopper, n, g, derive_material(config).cohesion_N_per_m, config.particles.density_kg_m3);
   if (hooks.capture_snapshots) result.snapshots.push_back(take_snapshot(sim, "plug_removal"));
   observer.sample_bond(sim, result.bond_at_plug_removal);
   observer.start(sim);
+  result.fill_particle_steps = sim.particle_steps();
 
   if (!sim.unstable()) {
-    sim.set_wall_active(static_cast<std::size_t>(hopper.plug_index), false);
     phase = "discharge";
     phase_limit = result.max_time_s;
     next_progress = 0;
-    const double t0 = sim.time();
-    // Observers every ~1 us of simulated time (>= 1 step); samples every 2 ms.
-    const int check_every = std::max(1, static_cast<int>(1e-6 / sim.dt()));
-    const double sample_interval = 2e-3;
-    double next_sample = 0;
-    const int drained_count = (19 * n + 19) / 20;  // >= 95% of N
-    const double still_speed = 0.01 * std::sqrt(g * mean_d);
-    // Pause that counts as a clog (and, when flow resumes after it, as a restart): physics.md §4.
-    auto tau_for = [&](double mean_interval) { return std::max(0.1 * t_drain, 20.0 * mean_interval); };
-    double last_exit = 0, first_exit = -1;
-    result.status = RunStatus::timeout;
-    while (true) {
-      sim.step(check_every);
-      const double t = sim.time() - t0;
-      if (sim.unstable()) {
-        result.status = RunStatus::unstable;
-        break;
-      }
-      const std::size_t before = observer.exits().size();
-      if (observer.check(sim, t) > 0) {
-        const auto& exits = observer.exits();
-        for (std::size_t k = before; k < exits.size(); ++k) {
-          const double mean_interval = exits.size() >= 2 && first_exit >= 0
-                                           ? (exits[k].time_s - first_exit) / static_cast<double>(k)
-                                           : 0.0;
-          if (k > 0 && exits[k].time_s - last_exit > tau_for(mean_interval)) ++result.restarts;
-          if (first_exit < 0) first_exit = exits[k].time_s;
-          last_exit = exits[k].time_s;
-        }
-        discharged = static_cast<int>(exits.size());
-      }
-      if (t >= next_sample) {
-        next_sample += sample_interval;
-        observer.sample_speeds(sim);
-        observer.sample_bond(sim, result.bond_during_flow);
-      }
-      if (discharged >= drained_count) {
-        result.status = RunStatus::drained;
-        break;
-      }
-      const double mean_interval = discharged >= 2 ? (last_exit - first_exit) / (discharged - 1) : 0.0;
-      if (t - last_exit >= tau_for(mean_interval) && observer.remaining_above_exit(sim) * 20 >= n &&
-          observer.mean_speed_above_exit(sim) < still_speed) {
-        result.status = RunStatus::clogged;
-        result.clog_time_s = last_exit;
-        result.avalanche_size = discharged;
-        break;
-      }
-      if (t >= result.max_time_s) break;
-      check(t);
+    Discharge discharge(sim, hopper, observer, {n, t_drain, result.max_time_s, mean_d}, &result.bond_during_flow);
+    while (discharge.advance()) {
+      discharged = discharge.criteria().exits();
+      check(discharge.time_s());
     }
-    result.sim_time_s = sim.time() - t0;
+    result.status = discharge.status();
+    result.restarts = discharge.criteria().restarts();
+    if (result.status == RunStatus::clogged) {
+      result.clog_time_s = discharge.criteria().last_exit_s();
+      result.avalanche_size = discharge.criteria().exits();
+    }
+    result.sim_time_s = discharge.time_s();
+    result.discharge_particle_steps = discharge.discharge_particle_steps();
+    result.tail_particle_steps = discharge.tail_particle_steps();
+    result.tail_time_s = result.sim_time_s - discharge.criteria().last_exit_s();
   } else {
     result.status = RunStatus::unstable;
   }
@@ -184,6 +152,7 @@ RunResult run(const RunConfig& config, const RunHooks& hooks) {
   if (hooks.capture_snapshots) result.snapshots.push_back(take_snapshot(sim, "end"));
   result.steps = sim.steps();
   result.particle_steps = sim.particle_steps();
+  result.max_overlap_ratio_seen = sim.max_overlap_ratio_seen();
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   result.particle_steps_per_s = result.wall_time_s > 0 ? static_cast<double>(result.particle_steps) / result.wall_time_s : 0;
   return result;

@@ -316,7 +316,8 @@ void Simulation::pair_chunk(std::size_t chunk, StepFront& front, double* saved_h
                             cohesion_per_radius(setup_.material.cohesion_N_per_m), history};
   fill_pair_block(sources, begin, end, b);
   evaluate_pair_block(setup_.material.law, setup_.dt_s, b);
-  const double limit = setup_.max_overlap_ratio;
+  // Below the running maximum no ratio is needed: neither a flag nor a new maximum.
+  const double limit = std::min(setup_.max_overlap_ratio, max_overlap_ratio_seen_);
   for (std::size_t l = 0; l < b.count; ++l) {
     const std::uint32_t k = b.pair[l], i = b.disk_i[l], j = b.disk_j[l];
     history[k] = b.history[l];
@@ -326,8 +327,8 @@ void Simulation::pair_chunk(std::size_t chunk, StepFront& front, double* saved_h
     fy[j] -= b.force_y[l];
     tq[i] -= b.torque_i[l];
     tq[j] -= b.torque_j[l];
-    // The ratio only where it may be the step's flag: a division per pair costs as much as a
-    // square root in the lanes.
+    // The ratio only where it may be the step's flag or a new maximum: a division per pair
+    // costs as much as a square root in the lanes.
     if (b.overlap[l] > limit * b.effective_radius[l]) {
       const double ratio = b.overlap[l] / b.effective_radius[l];
       if (ratio > front.worst_ratio) {
@@ -351,6 +352,7 @@ void Simulation::wall_contacts(std::size_t disk_end, StepFront& front, double* s
                             wall_owns_.data(), wall_const_,
                             cohesion_per_radius(setup_.material.wall_cohesion_N_per_m), wall_history_.data()};
   PairBlock& b = *block_;
+  const double wall_limit = std::min(setup_.max_overlap_ratio, max_overlap_ratio_seen_);
   for (std::size_t begin = front.wall; begin < end; begin += PairBlock::kCapacity) {
     fill_wall_block(sources, begin, std::min(end, begin + PairBlock::kCapacity), b);
     evaluate_pair_block(setup_.material.law, setup_.dt_s, b);
@@ -360,6 +362,8 @@ void Simulation::wall_contacts(std::size_t disk_end, StepFront& front, double* s
       p_.fx[i] += b.force_x[l];
       p_.fy[i] += b.force_y[l];
       p_.torque[i] -= b.torque_i[l];
+      if (b.overlap[l] > wall_limit * b.radius_i[l])
+        front.wall_worst_ratio = std::max(front.wall_worst_ratio, b.overlap[l] / b.radius_i[l]);
       if (b.overlap[l] > setup_.max_overlap_ratio * b.radius_i[l] && !front.wall_flagged) {
         front.wall_flagged = true;
         front.wall_flag_particle = i;
@@ -371,6 +375,7 @@ void Simulation::wall_contacts(std::size_t disk_end, StepFront& front, double* s
 }
 
 void Simulation::flag_step(const StepFront& front) {
+  max_overlap_ratio_seen_ = std::max({max_overlap_ratio_seen_, front.worst_ratio, front.wall_worst_ratio});
   // The order of the plain step: the worst pair overlap first, then the first wall in the list.
   // The message is built only for the first instability: the bench goes on past overlap flags.
   if (front.worst_ratio > setup_.max_overlap_ratio && !unstable())

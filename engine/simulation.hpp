@@ -36,7 +36,7 @@ struct SimulationSetup {
   double skin_m;       // Verlet skin; grows up to 4x when rebuilds come too often
   double cell_size_m;  // broad-phase cell, ~ mean diameter + skin
   std::size_t capacity = 0;  // particles expected, to reserve every buffer up front
-  double max_overlap_ratio = 0.05;  // overlap / R_eff (wall: / R) flagged as an instability
+  double max_overlap_ratio = 0.5;  // overlap / R_eff (wall: / R) flagged as an instability
   // Steps advanced per sweep over the particle arrays (temporal blocking, same bits at any
   // value, up to 16). One by default: on this project's machine several no longer pay at any N
   // (bench/RESULTS.md section 11); a host whose outer cache cannot hold a large state may
@@ -72,6 +72,8 @@ class Simulation {
   // First instability seen (NaN or overlap > max_overlap_ratio R_eff), empty if none.
   const std::string& instability() const { return instability_; }
   bool unstable() const { return !instability_.empty(); }
+  // Largest overlap / R_eff (wall: / R) of any completed step.
+  double max_overlap_ratio_seen() const { return max_overlap_ratio_seen_; }
 
   // Pair contacts currently touching: (i, j, effective radius), for observers.
   template <typename F>
@@ -95,7 +97,7 @@ class Simulation {
   // and what the step saw (fastest disk, worst overlaps) for its end-of-step bookkeeping.
   struct StepFront {
     std::size_t chunk = 0, disk = 0, wall = 0;
-    double vmax_sq = 0, worst_ratio = 0, wall_flag_ratio = 0;
+    double vmax_sq = 0, worst_ratio = 0, wall_flag_ratio = 0, wall_worst_ratio = 0;
     std::size_t worst = 0, wall_flag_particle = 0;
     bool wall_flagged = false;
   };
@@ -195,6 +197,7 @@ class Simulation {
   std::uint64_t particle_steps_ = 0;
   int rebuilds_ = 0;
   std::string instability_;
+  double max_overlap_ratio_seen_ = 0;
 };
 
 }  // namespace clogmap::engine

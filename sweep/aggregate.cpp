@@ -46,6 +46,12 @@ const json& bond_of(const json& result, const char* when) {
 
 }  // namespace
 
+void CostLedger::add(const CostLedger& other) {
+  fill += other.fill;
+  discharge += other.discharge;
+  tail += other.tail;
+}
+
 Interval wilson_interval(std::size_t k, std::size_t n, double z) {
   const double nn = static_cast<double>(n);
   const double p = static_cast<double>(k) / nn;
@@ -142,8 +148,18 @@ Aggregate aggregate(const SweepSpec& spec, const TaskSet& tasks, const std::vect
       ++point.unstable;
     else
       ++point.failed;
+    static const json kNoResult;
+    const json& result = record.contains("result") ? record["result"] : kNoResult;
+    if (result.is_object()) {
+      CostLedger run;
+      double* parts[3] = {&run.fill, &run.discharge, &run.tail};
+      for (std::size_t k = 0; k < kLedgerKeys.size(); ++k) *parts[k] = number_at(result, kLedgerKeys[k]).value_or(0.0);
+      point.particle_steps.add(run);
+      out.particle_steps.add(run);
+      if (const auto v = number_at(result, "max_overlap_ratio_seen"))
+        point.max_overlap_ratio_seen = std::max(point.max_overlap_ratio_seen.value_or(0.0), *v);
+    }
     if (status != "drained" && status != "clogged" && status != "timeout") continue;
-    const json& result = record["result"];
     for (std::size_t o = 0; o < kObservables.size(); ++o)
       if (const auto v = number_at(result, kObservables[o].key)) values[task.point][o].push_back(*v);
     if (result.contains("throat_profile")) {

@@ -50,6 +50,15 @@ struct PooledHistogram {
   std::uint64_t zero = 0, below = 0, above = 0, samples = 0;
 };
 
+// The cost ledger: particle-steps summed over runs, split as in the result JSON.
+struct CostLedger {
+  double fill = 0, discharge = 0, tail = 0;
+  double total() const { return fill + discharge + tail; }
+  void add(const CostLedger& other);
+};
+inline constexpr std::array<const char*, 3> kLedgerKeys{
+    {"fill_particle_steps", "discharge_particle_steps", "tail_particle_steps"}};
+
 struct PointSummary {
   std::size_t recorded = 0;  // repetitions in the journal
   std::size_t drained = 0, clogged = 0, timeout = 0, unstable = 0, failed = 0;
@@ -58,6 +67,8 @@ struct PointSummary {
   std::array<Stat, kObservables.size()> observables;        // over drained, clogged and timeout runs
   std::array<Stat, engine::ThroatProfile::kBins> throat_v;  // per-bin mean -v_y [m/s]
   PooledHistogram bond_at_plug_removal, bond_during_flow;
+  CostLedger particle_steps;                    // over every run with a result, unstable included
+  std::optional<double> max_overlap_ratio_seen;  // largest of its runs
 };
 
 // log10 phi_c = intercept + slope log10 g, through the P_clog = 0.5 crossings.
@@ -84,6 +95,7 @@ struct Aggregate {
   std::array<double, engine::ThroatProfile::kBins> throat_x_m{};  // bin centres, first run's
   std::optional<std::size_t> gravity_axis, cohesion_axis;         // index into spec.grid
   std::vector<Slice> slices;                                      // empty unless both axes exist
+  CostLedger particle_steps;                                      // the whole sweep
 };
 
 inline constexpr const char* kGravityAxis = "gravity_G";

@@ -102,10 +102,12 @@ std::vector<json> records_by_task(const TaskSet& tasks, const std::vector<json>&
   return by_task;
 }
 
-std::vector<fs::path> write_sweep_outputs(const SweepSpec& spec, const TaskSet& tasks, const fs::path& dir) {
+std::vector<fs::path> write_sweep_outputs(const SweepSpec& spec, const TaskSet& tasks, const fs::path& dir,
+                                          CostLedger* particle_steps) {
   // Re-read the journal so an uninterrupted run and a resumed one aggregate the same bytes.
   const std::vector<json> records = records_by_task(tasks, read_journal(dir / kJournalFile).records);
   const Aggregate agg = aggregate(spec, tasks, records);
+  if (particle_steps) *particle_steps = agg.particle_steps;
   return write_outputs(dir, SweepData{spec, tasks, records, agg});
 }
 
@@ -148,7 +150,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepO
   if (!outcome.complete || options.shard_count > 1) return outcome;
 
   const auto t0 = std::chrono::steady_clock::now();
-  outcome.outputs = write_sweep_outputs(spec, tasks, options.dir);
+  outcome.outputs = write_sweep_outputs(spec, tasks, options.dir, &outcome.particle_steps);
   outcome.output_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return outcome;
 }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "sweep/aggregate.hpp"
 #include "sweep/journal.hpp"
 #include "sweep/scheduler.hpp"
 #include "sweep/spec.hpp"
@@ -36,6 +37,7 @@ struct SweepOutcome {
   bool complete = false;         // every task (of the shard) recorded; outputs written unless sharded
   double output_s = 0.0;         // aggregation + writing the outputs
   std::vector<std::filesystem::path> outputs;
+  CostLedger particle_steps;     // the cost ledger of every recorded run, when outputs were written
 };
 
 // Refusals (a different spec in DIR, --resume of nothing, DIR not a folder) throw
@@ -51,9 +53,11 @@ SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepO
 std::vector<json> records_by_task(const TaskSet& tasks, const std::vector<json>& journal_records,
                                   std::size_t* foreign = nullptr);
 
-// Aggregates the journal of a complete sweep and writes results.h5, CSV and SVG.
+// Aggregates the journal of a complete sweep and writes results.h5, CSV and SVG; the sweep's
+// cost ledger goes to `particle_steps` when given.
 std::vector<std::filesystem::path> write_sweep_outputs(const SweepSpec& spec, const TaskSet& tasks,
-                                                       const std::filesystem::path& dir);
+                                                       const std::filesystem::path& dir,
+                                                       CostLedger* particle_steps = nullptr);
 
 // `clogmap merge`: copies the records of every input folder's journal (same spec required)
 // into out's journal, then writes the outputs if the union is complete. Returns the number

@@ -44,7 +44,8 @@ std::string phase_diagram_csv(const SweepData& data) {
   for (const Axis& axis : data.spec.grid) out += csv_field(axis.path) + ",";
   out += "repetitions,clogged,drained,timeout,unstable,failed,clog_probability,clog_probability_lo,clog_probability_hi";
   for (const Observable& o : kObservables) out += std::string(",") + o.key + "_mean," + o.key + "_std";
-  out += "\n";
+  for (const char* key : kLedgerKeys) out += std::string(",") + key;
+  out += ",max_overlap_ratio_seen\n";
   for (std::size_t p = 0; p < data.tasks.points.size(); ++p) {
     const PointSummary& s = data.aggregate.points[p];
     for (std::size_t a = 0; a < data.spec.grid.size(); ++a)
@@ -62,6 +63,12 @@ std::string phase_diagram_csv(const SweepData& data) {
         out += ',';
         out += optional_text(*v);
       }
+    for (const double steps : {s.particle_steps.fill, s.particle_steps.discharge, s.particle_steps.tail}) {
+      out += ',';
+      out += optional_text(std::optional<double>(steps));
+    }
+    out += ',';
+    out += optional_text(s.max_overlap_ratio_seen);
     out += "\n";
   }
   return out;

@@ -212,8 +212,8 @@ std::string file_image(const SweepData& d) {
   {
     std::vector<std::uint64_t> point, repetition, seed;
     std::vector<std::string> id, status, error;
-    std::vector<std::vector<double>> observables(kObservables.size());
-    std::vector<double> throat;
+    std::vector<std::vector<double>> observables(kObservables.size()), ledger(kLedgerKeys.size());
+    std::vector<double> throat, overlap;
     for (const Task& t : d.tasks.tasks) {
       const json& r = d.records[t.index];
       point.push_back(t.point);
@@ -225,6 +225,8 @@ std::string file_image(const SweepData& d) {
       const json& result = r.is_null() ? r : r["result"];
       for (std::size_t o = 0; o < kObservables.size(); ++o)
         observables[o].push_back(number_or_missing(result, kObservables[o].key));
+      for (std::size_t k = 0; k < kLedgerKeys.size(); ++k) ledger[k].push_back(number_or_missing(result, kLedgerKeys[k]));
+      overlap.push_back(number_or_missing(result, "max_overlap_ratio_seen"));
       for (std::size_t b = 0; b < kBins; ++b) {
         double v = kMissing;
         if (result.is_object() && result.contains("throat_profile")) {
@@ -243,6 +245,8 @@ std::string file_image(const SweepData& d) {
     for (std::size_t o = 0; o < kObservables.size(); ++o)
       w.doubles(tasks, kObservables[o].key, observables[o], kObservables[o].units);
     w.doubles(tasks, "throat_v_m_per_s", throat, "m/s", kBins);
+    for (std::size_t k = 0; k < kLedgerKeys.size(); ++k) w.doubles(tasks, kLedgerKeys[k], ledger[k], "1");
+    w.doubles(tasks, "max_overlap_ratio_seen", overlap, "1");
   }
 
   const hid_t points = w.group(root, "points");
@@ -256,7 +260,12 @@ std::string file_image(const SweepData& d) {
     std::vector<double> p, lo, hi;
     std::vector<std::vector<double>> mean(kObservables.size()), sd(kObservables.size());
     std::vector<std::uint64_t> n_runs;
+    std::vector<double> ledger[3], overlap;
     for (const PointSummary& s : d.aggregate.points) {
+      ledger[0].push_back(s.particle_steps.fill);
+      ledger[1].push_back(s.particle_steps.discharge);
+      ledger[2].push_back(s.particle_steps.tail);
+      overlap.push_back(or_missing(s.max_overlap_ratio_seen));
       counts[0].push_back(s.recorded);
       counts[1].push_back(s.drained);
       counts[2].push_back(s.clogged);
@@ -280,6 +289,8 @@ std::string file_image(const SweepData& d) {
       w.doubles(points, std::string(kObservables[o].key) + "_mean", mean[o], kObservables[o].units);
       w.doubles(points, std::string(kObservables[o].key) + "_std", sd[o], kObservables[o].units);
     }
+    for (std::size_t k = 0; k < kLedgerKeys.size(); ++k) w.doubles(points, kLedgerKeys[k], ledger[k], "1");
+    w.doubles(points, "max_overlap_ratio_seen", overlap, "1");
 
     const hid_t profile = w.group(points, "throat_profile");
     std::vector<double> x(d.aggregate.throat_x_m.begin(), d.aggregate.throat_x_m.end()), vm, vs;

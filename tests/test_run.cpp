@@ -99,3 +99,30 @@ TEST_CASE("the same config and seed give bit-identical result files across proce
   };
   CHECK(load("a") == load("b"));
 }
+
+TEST_CASE("max_overlap_ratio_seen is the largest overlap / R_eff (wall: / R) of the run") {
+  engine::RunConfig c;
+  engine::SimulationSetup setup{engine::derive_material(c), 1e-8, 0.0, {}, 1e-5, 1e-3, 4};
+  setup.walls.push_back({-1e-2, 0.0, 1e-2, 0.0});  // a floor at y = 0
+  engine::Simulation sim(setup);
+  // Two equal disks (R_eff = R / 2) overlapping by 2% of R_eff; one disk 1% of R into the floor.
+  const double r = 1e-4, pair_overlap = 0.02 * 0.5 * r, wall_overlap = 0.01 * r;
+  sim.add_particle(0.0, 5e-3, r);
+  sim.add_particle(2 * r - pair_overlap, 5e-3, r);
+  sim.add_particle(5e-3, r - wall_overlap, r);
+  sim.compute_forces();
+  CHECK(sim.max_overlap_ratio_seen() == doctest::Approx(0.02).epsilon(1e-9));
+  // Pressed harder into the floor, the wall contact becomes the largest; the maximum keeps it.
+  engine::Simulation wall_first(setup);
+  wall_first.add_particle(0.0, 5e-3, r);
+  wall_first.add_particle(2 * r - pair_overlap, 5e-3, r);
+  wall_first.add_particle(5e-3, r - 0.03 * r, r);
+  wall_first.compute_forces();
+  CHECK(wall_first.max_overlap_ratio_seen() == doctest::Approx(0.03).epsilon(1e-9));
+  // Its result key: a whole run reports the running maximum, below the stop limit.
+  const engine::RunResult run = engine::run(small_hopper(0.0, 100));
+  CHECK(run.max_overlap_ratio_seen > 0);
+  CHECK(run.max_overlap_ratio_seen < 0.5);
+  CHECK(config::result_to_json(run, config::json::object()).at("max_overlap_ratio_seen").get<double>() ==
+        run.max_overlap_ratio_seen);
+}

@@ -1,0 +1,89 @@
+#include "engine/discharge.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace clogmap::engine {
+
+double default_max_time_s(double t_drain_s, double pile_top_m, double removal_line_m, double gravity_m_per_s2) {
+  return 3.0 * t_drain_s + std::sqrt(2.0 * std::max(pile_top_m - removal_line_m, 0.0) / gravity_m_per_s2);
+}
+
+StopCriteria::StopCriteria(int n_particles, double t_drain_s)
+    : n_(n_particles), drained_count_((19 * n_particles + 19) / 20), t_drain_(t_drain_s) {}
+
+namespace {
+double tau_for(double t_drain_s, double mean_interval_s) { return std::max(0.1 * t_drain_s, 20.0 * mean_interval_s); }
+}  // namespace
+
+void StopCriteria::on_exit(double time_s) {
+  if (exits_ > 0) {
+    // The mean interval including the pause that ends now: a pause long against the flow so far.
+    const double mean_interval = (time_s - first_exit_) / static_cast<double>(exits_);
+    if (time_s - last_exit_ > tau_for(t_drain_, mean_interval)) ++restarts_;
+  } else {
+    first_exit_ = time_s;
+  }
+  last_exit_ = time_s;
+  ++exits_;
+}
+
+double StopCriteria::tau_s() const {
+  return tau_for(t_drain_, exits_ >= 2 ? (last_exit_ - first_exit_) / (exits_ - 1) : 0.0);
+}
+
+bool StopCriteria::clogged(double t, int remaining_above_exit, bool still) const {
+  return t - last_exit_ >= tau_s() && remaining_above_exit * 20 >= n_ && still;
+}
+
+Discharge::Discharge(Simulation& sim, const Hopper& hopper, DischargeObserver& observer, const DischargeSetup& setup,
+                     BondHistogram* bond_during_flow)
+    : sim_(sim),
+      observer_(observer),
+      setup_(setup),
+      bond_(bond_during_flow),
+      criteria_(setup.n_particles, setup.t_drain_s),
+      t0_(sim.time()),
+      still_speed_(0.01 * std::sqrt(sim.gravity() * setup.mean_diameter_m)),
+      // Observers every ~1 us of simulated time (>= 1 step); samples every 2 ms.
+      check_every_(std::max(1, static_cast<int>(1e-6 / sim.dt()))),
+      steps_at_start_(sim.particle_steps()),
+      steps_at_last_exit_(sim.particle_steps()) {
+  sim_.set_wall_active(static_cast<std::size_t>(hopper.plug_index), false);
+}
+
+double Discharge::time_s() const { return sim_.time() - t0_; }
+
+std::uint64_t Discharge::discharge_particle_steps() const { return steps_at_last_exit_ - steps_at_start_; }
+std::uint64_t Discharge::tail_particle_steps() const { return sim_.particle_steps() - steps_at_last_exit_; }
+
+bool Discharge::advance(int steps) {
+  constexpr double kSampleInterval = 2e-3;
+  sim_.step(steps > 0 ? steps : check_every_);
+  const double t = time_s();
+  auto stop = [&](RunStatus status) {
+    if (!stopped_) status_ = status;
+    stopped_ = true;
+    return false;
+  };
+  if (sim_.unstable()) return stop(RunStatus::unstable);
+  const std::size_t before = observer_.exits().size();
+  if (observer_.check(sim_, t) > 0) {
+    const auto& exits = observer_.exits();
+    for (std::size_t k = before; k < exits.size(); ++k) criteria_.on_exit(exits[k].time_s);
+    steps_at_last_exit_ = sim_.particle_steps();
+  }
+  if (t >= next_sample_) {
+    next_sample_ += kSampleInterval;
+    observer_.sample_speeds(sim_);
+    if (bond_) observer_.sample_bond(sim_, *bond_);
+  }
+  if (criteria_.drained()) return stop(RunStatus::drained);
+  if (t - criteria_.last_exit_s() >= criteria_.tau_s() &&
+      criteria_.clogged(t, observer_.remaining_above_exit(sim_), observer_.mean_speed_above_exit(sim_) < still_speed_))
+    return stop(RunStatus::clogged);
+  if (t >= setup_.max_time_s) return stop(RunStatus::timeout);
+  return !stopped_;
+}
+
+}  // namespace clogmap::engine

@@ -1,0 +1,88 @@
+// The discharge after plug removal (physics.md §4), one loop for run() and the benchmarks:
+// step in check intervals, log and remove the disks past the removal line, sample, and stop on
+// drained / clogged / timeout / unstable, counting restarts of intermittent flow. The stop
+// criteria are apart (StopCriteria) so that they can be tested on synthetic exit sequences.
+#pragma once
+
+#include <cstdint>
+
+#include "engine/hopper.hpp"
+#include "engine/observe.hpp"
+#include "engine/result.hpp"
+#include "engine/simulation.hpp"
+
+namespace clogmap::engine {
+
+// The default time cap after plug removal: 3 T_drain (Beverloo) plus the free fall of the
+// pile's top disk to the removal line, so that a small pile whose T_drain is shorter than its
+// fall can still drain.
+double default_max_time_s(double t_drain_s, double pile_top_m, double removal_line_m, double gravity_m_per_s2);
+
+// Drained / clogged / restarts from the exit times alone, plus the two state tests of the clog
+// criterion given by the caller. Times from plug removal.
+class StopCriteria {
+ public:
+  StopCriteria(int n_particles, double t_drain_s);
+
+  // Exit times in order. Counts a restart when the pause before it exceeded tau.
+  void on_exit(double time_s);
+  // tau = max(0.1 T_drain, 20 mean inter-exit intervals): the pause that counts as a clog.
+  double tau_s() const;
+  bool drained() const { return exits_ >= drained_count_; }
+  // No exit for tau, >= 5% of N still above the exit, and those at rest (mean speed below
+  // 0.01 sqrt(g <d>)): the caller says the last two.
+  bool clogged(double t, int remaining_above_exit, bool still) const;
+
+  int exits() const { return exits_; }
+  int restarts() const { return restarts_; }
+  double last_exit_s() const { return last_exit_; }
+
+ private:
+  int n_, drained_count_;
+  double t_drain_;
+  int exits_ = 0, restarts_ = 0;
+  double first_exit_ = 0, last_exit_ = 0;
+};
+
+struct DischargeSetup {
+  int n_particles;         // N of the run
+  double t_drain_s;        // Beverloo estimate
+  double max_time_s;       // time cap after plug removal
+  double mean_diameter_m;  // <d>, for the still-speed of the clog criterion
+};
+
+class Discharge {
+ public:
+  // Removes the plug; `bond_during_flow` (may be null) collects the Bond numbers sampled in flow.
+  Discharge(Simulation& sim, const Hopper& hopper, DischargeObserver& observer, const DischargeSetup& setup,
+            BondHistogram* bond_during_flow);
+
+  // One check interval (about 1 us of simulated time, at least one step) or `steps` if given:
+  // steps, exits, samples, criteria. Returns false once the run has stopped.
+  bool advance(int steps = 0);
+  int check_every() const { return check_every_; }
+
+  bool stopped() const { return stopped_; }
+  RunStatus status() const { return status_; }  // timeout while running
+  double time_s() const;                        // since plug removal
+  const StopCriteria& criteria() const { return criteria_; }
+  // Particle-steps since plug removal up to the check that saw the last exit (the discharge),
+  // and after it (the tail: the wait of the clog criterion, or a timeout's flowless end).
+  std::uint64_t discharge_particle_steps() const;
+  std::uint64_t tail_particle_steps() const;
+
+ private:
+  Simulation& sim_;
+  DischargeObserver& observer_;
+  DischargeSetup setup_;
+  BondHistogram* bond_;
+  StopCriteria criteria_;
+  double t0_, still_speed_;
+  int check_every_;
+  double next_sample_ = 0;
+  std::uint64_t steps_at_start_, steps_at_last_exit_;
+  bool stopped_ = false;
+  RunStatus status_ = RunStatus::timeout;
+};
+
+}  // namespace clogmap::engine

@@ -1,0 +1,94 @@
+// The discharge loop (engine/discharge): the stop criteria of physics.md §4 on synthetic exit
+// sequences, the default time cap, and the cost ledger of a whole run.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "config/run_config_json.hpp"
+#include "engine/discharge.hpp"
+#include "engine/run.hpp"
+
+using namespace clogmap;
+using engine::StopCriteria;
+
+TEST_CASE("drained at 95% of N: 95 exits of 100, not 94") {
+  StopCriteria c(100, 1.0);
+  for (int k = 0; k < 94; ++k) c.on_exit(0.01 * k);
+  CHECK_FALSE(c.drained());
+  c.on_exit(0.94);
+  CHECK(c.drained());
+  // 19 N / 20 rounded up: 96 of 101.
+  StopCriteria odd(101, 1.0);
+  for (int k = 0; k < 95; ++k) odd.on_exit(0.01 * k);
+  CHECK_FALSE(odd.drained());
+  odd.on_exit(1.0);
+  CHECK(odd.drained());
+}
+
+TEST_CASE("tau = max(0.1 T_drain, 20 mean inter-exit intervals)") {
+  StopCriteria c(1000, 2.0);
+  CHECK(c.tau_s() == doctest::Approx(0.2));  // no exits: 0.1 T_drain
+  c.on_exit(0.0);
+  CHECK(c.tau_s() == doctest::Approx(0.2));  // one exit: no interval yet
+  for (int k = 1; k <= 10; ++k) c.on_exit(0.05 * k);  // mean interval 0.05 s
+  CHECK(c.tau_s() == doctest::Approx(20 * 0.05));
+}
+
+TEST_CASE("clogged only after tau without an exit, with >= 5% above the exit at rest") {
+  StopCriteria c(100, 1.0);  // tau = 0.1 s while the flow is fast
+  for (int k = 0; k < 10; ++k) c.on_exit(0.001 * k);
+  const double last = 0.009;
+  CHECK_FALSE(c.clogged(last + 0.099, 90, true));  // pause shorter than tau
+  CHECK(c.clogged(last + 0.1, 90, true));
+  CHECK_FALSE(c.clogged(last + 0.1, 4, true));   // fewer than 5% of N left above the exit
+  CHECK(c.clogged(last + 0.1, 5, true));
+  CHECK_FALSE(c.clogged(last + 0.1, 90, false));  // the rest still moving: not a clog
+}
+
+TEST_CASE("a restart is flow resuming after a pause longer than tau; short gaps are not") {
+  StopCriteria c(1000, 1.0);  // 0.1 T_drain = 0.1 s
+  double t = 0;
+  for (int k = 0; k < 50; ++k) c.on_exit(t += 0.001);
+  c.on_exit(t += 0.05);  // a gap, shorter than tau
+  CHECK(c.restarts() == 0);
+  c.on_exit(t += 0.5);  // a pause of 0.5 s > tau = 0.1 s: intermittent flow
+  CHECK(c.restarts() == 1);
+  for (int k = 0; k < 50; ++k) c.on_exit(t += 0.001);
+  CHECK(c.restarts() == 1);
+  // Intermittent flow is not a clog while it resumes: at each exit the pause restarts.
+  CHECK_FALSE(c.clogged(t + 0.05, 900, true));
+}
+
+TEST_CASE("the default time cap covers the fall of the pile top to the removal line") {
+  // 3 T_drain plus sqrt(2 h / g).
+  CHECK(engine::default_max_time_s(0.1, 0.03, -0.01, 9.8) == doctest::Approx(0.3 + std::sqrt(2 * 0.04 / 9.8)));
+  CHECK(engine::default_max_time_s(0.1, -0.02, -0.01, 9.8) == doctest::Approx(0.3));
+}
+
+TEST_CASE("a pile of 25 disks above a 2 mm throat drains instead of timing out") {
+  // 3 T_drain of 25 disks is ~7 ms, shorter than the ~30 ms fall to the removal line: with
+  // the cap at 3 T_drain alone every such run was "timeout, 0 discharged".
+  const config::json user = {{"particles", {{"count", 25}}}, {"hopper", {{"throat_length_m", 2e-3}}}};
+  const engine::RunConfig cfg = config::to_run_config(config::resolve_run_json(user));
+  const engine::RunResult r = engine::run(cfg);
+  CHECK(3 * r.t_drain_estimate_s < 0.03);
+  CHECK(engine::to_string(r.status) == std::string("drained"));
+  CHECK(r.discharged >= 24);
+}
+
+TEST_CASE("the cost ledger splits particle-steps into fill, discharge and tail") {
+  const config::json user = {{"particles", {{"count", 150}}},
+                             {"hopper", {{"throat_length_m", 2e-3}}},
+                             {"material", {{"cohesion_N_per_m", 0.5}}}};
+  const engine::RunResult r = engine::run(config::to_run_config(config::resolve_run_json(user)));
+  REQUIRE(engine::to_string(r.status) == std::string("clogged"));
+  CHECK(r.fill_particle_steps + r.discharge_particle_steps + r.tail_particle_steps == r.particle_steps);
+  CHECK(r.fill_particle_steps > 0);
+  // A clog is called no earlier than tau after the last exit: the tail holds that wait.
+  const double tau_steps = 0.1 * r.t_drain_estimate_s / r.dt_s;
+  CHECK(static_cast<double>(r.tail_particle_steps) >= tau_steps * 0.05 * r.n_particles);
+  CHECK(r.tail_time_s >= 0.1 * r.t_drain_estimate_s);
+  CHECK(r.tail_time_s == doctest::Approx(r.sim_time_s - r.clog_time_s.value_or(0.0)));
+  CHECK(r.max_overlap_ratio_seen > 0);
+  CHECK(r.max_overlap_ratio_seen < 0.5);  // below the default limit: the run was not stopped
+}
