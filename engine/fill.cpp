@@ -17,15 +17,7 @@ double mean_speed(const Particles& p) {
   return sum / static_cast<double>(p.size());
 }
 
-double matched_fall_speed(double height_m, double gravity_m_per_s2) {
-  return std::sqrt(2.0 * gravity_m_per_s2 * std::max(height_m, 0.0) * (1.0 / kCompression - 1.0));
-}
-
 namespace {
-
-// Sparse enough that random placement succeeds quickly; the band is placed kCompression times
-// as tall, at kLooseFraction / kCompression.
-constexpr double kLooseFraction = 0.3;
 
 double pile_top(const Particles& p, double floor_y) {
   double top = floor_y;
@@ -47,20 +39,16 @@ double band_height(const Hopper& hopper, double y_lo, double area) {
 
 struct Band {
   double bottom_m, top_m;
-  double top_speed_m_per_s;  // downward speed of a disk at the band's top
 };
 
-// Places one batch in a band above everything already present, moving down with a matched
-// fall speed: the band is kCompression as tall as a band of kLooseFraction would be, and a disk
-// at height h above its bottom starts at the speed it would have reached falling from h /
-// kCompression, so it meets the pile at the speed of the taller band's pour, in a fraction of
-// its time.
-Band insert_batch(Simulation& sim, const Hopper& hopper, const std::vector<double>& radii, double g, Rng& rng) {
+// Places one batch in a band above everything already present.
+Band insert_batch(Simulation& sim, const Hopper& hopper, const std::vector<double>& radii, Rng& rng) {
   const double r_max = *std::max_element(radii.begin(), radii.end());
   const double y_lo = pile_top(sim.particles(), hopper.y_exit_m) + 2.0 * r_max;
   double area = 0;
   for (const double r : radii) area += std::numbers::pi * r * r;
-  double height = std::max(band_height(hopper, y_lo, area / (kLooseFraction / kCompression)), 2.0 * r_max);
+  const double loose_fraction = 0.3;  // sparse enough that random placement succeeds quickly
+  double height = std::max(band_height(hopper, y_lo, area / loose_fraction), 2.0 * r_max);
   const double wall_factor = 1.0 / std::cos(hopper.half_angle_rad);  // clearance from a slanted wall
 
   std::vector<double> px, py;
@@ -81,11 +69,11 @@ Band insert_batch(Simulation& sim, const Hopper& hopper, const std::vector<doubl
       if (!clear) continue;
       px.push_back(x);
       py.push_back(y);
-      sim.add_particle(x, y, r, 0.0, -matched_fall_speed(y - r - y_lo, g));
+      sim.add_particle(x, y, r);
       break;
     }
   }
-  return {y_lo, y_lo + height, matched_fall_speed(height, g)};
+  return {y_lo, y_lo + height};
 }
 
 double packing_fraction(const Particles& p, const Hopper& hopper) {
@@ -99,25 +87,6 @@ double packing_fraction(const Particles& p, const Hopper& hopper) {
 }
 
 }  // namespace
-
-bool batch_landed(const Particles& p, std::size_t batch_begin, double band_bottom_m, double since_insert_s,
-                  double min_flight_s, double landed_speed_m_per_s) {
-  if (batch_begin >= p.size()) return false;
-  bool band_clear = true;
-  double speed_sum = 0;
-  for (std::size_t i = batch_begin; i < p.size(); ++i) {
-    band_clear = band_clear && p.y[i] + p.radius[i] < band_bottom_m;
-    speed_sum += std::hypot(p.vx[i], p.vy[i]);
-  }
-  // Before it has had the time to fall through its band, a slow batch has not landed: it is
-  // still starting to fall.
-  const double mean = speed_sum / static_cast<double>(p.size() - batch_begin);
-  return band_clear || (since_insert_s >= min_flight_s && mean < landed_speed_m_per_s);
-}
-
-double settle_damping_factor(double interval_s, double gravity_m_per_s2, double mean_diameter_m) {
-  return std::exp(-interval_s / (kSettleDampingTimes * std::sqrt(mean_diameter_m / gravity_m_per_s2)));
-}
 
 FillOutcome fill_hopper(Simulation& sim, const RunConfig& config, const Hopper& hopper, Rng& rng,
                         const std::function<void(double)>& check) {
@@ -135,48 +104,46 @@ FillOutcome fill_hopper(Simulation& sim, const RunConfig& config, const Hopper& 
   radii.reserve(static_cast<std::size_t>(batch));
   int inserted = 0;
   std::size_t last_batch_begin = 0;
-  Band last_band{0, 0, 0};
+  Band last_band{0, 0};
   double last_insert_time = -1e300;
-  double min_flight = 0;  // the band's top disk to the pile
-  bool last_landed = false;
-  double damping = 1.0;   // velocity factor per check interval once the last batch has landed
+  // A batch starts at rest: before it has had the time to fall through its band onto the
+  // pile, a low speed means it has not started falling, not that it has landed.
+  double min_flight = 0;
   double diameter_sum = 0;
   FillOutcome out;
   while (true) {
     const double t = sim.time() - t_start;
-    const bool landed = batch_landed(sim.particles(), last_batch_begin, last_band.bottom_m, t - last_insert_time,
-                                     min_flight, landed_speed);
-    if (inserted < n_total && (inserted == 0 || landed || t - last_insert_time > fall_time)) {
-      radii.clear();
-      for (int k = 0; k < std::min(batch, n_total - inserted); ++k) {
-        radii.push_back(0.5 * sample_diameter(config.particles.diameter, rng));
-        diameter_sum += 2.0 * radii.back();
+    if (inserted < n_total) {
+      const Particles& p = sim.particles();
+      // The next batch goes in once the last one has left its band or landed on the pile.
+      bool band_clear = true;
+      double batch_speed = 0;
+      for (std::size_t i = last_batch_begin; i < p.size(); ++i) {
+        band_clear = band_clear && p.y[i] + p.radius[i] < last_band.bottom_m;
+        batch_speed += std::hypot(p.vx[i], p.vy[i]);
       }
-      last_batch_begin = sim.particles().size();
-      last_band = insert_batch(sim, hopper, radii, g, rng);
-      last_insert_time = t;
-      const double r_max = *std::max_element(radii.begin(), radii.end());
-      const double v_top = last_band.top_speed_m_per_s, drop = last_band.top_m - last_band.bottom_m + 2.0 * r_max;
-      min_flight = (std::sqrt(v_top * v_top + 2.0 * g * drop) - v_top) / g;
-      inserted += static_cast<int>(radii.size());
-    } else if (inserted == n_total && !last_landed && (landed || t - last_insert_time > fall_time)) {
-      // The pour is over: what is left is the pile ringing and a few rattlers, which decay
-      // slowly at small restitution losses. Damped, the pile reaches the settle criterion in a
-      // few damping times instead of ringing for as long as the pour took.
-      last_landed = true;
-      damping = settle_damping_factor(check_every * sim.dt(), g, diameter_sum / n_total);
+      const std::size_t batch_size = p.size() - last_batch_begin;
+      const bool landed = batch_size > 0 && t - last_insert_time >= min_flight &&
+                          batch_speed / static_cast<double>(batch_size) < landed_speed;
+      if (band_clear || landed || t - last_insert_time > fall_time) {
+        radii.clear();
+        for (int k = 0; k < std::min(batch, n_total - inserted); ++k) {
+          radii.push_back(0.5 * sample_diameter(config.particles.diameter, rng));
+          diameter_sum += 2.0 * radii.back();
+        }
+        last_batch_begin = p.size();
+        last_band = insert_batch(sim, hopper, radii, rng);
+        last_insert_time = t;
+        const double r_max = *std::max_element(radii.begin(), radii.end());
+        min_flight = std::sqrt(2.0 * (last_band.top_m - last_band.bottom_m + 2.0 * r_max) / g);
+        inserted += static_cast<int>(radii.size());
+      }
     }
     sim.step(check_every);
     out.steps += check_every;
     check(sim.time() - t_start);
     if (sim.unstable()) break;
-    if (last_landed) {
-      Particles& p = sim.particles_mutable();
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        p.vx[i] *= damping;
-        p.vy[i] *= damping;
-        p.omega[i] *= damping;
-      }
+    if (inserted == n_total && sim.time() - t_start - last_insert_time >= min_flight) {
       const double mean_d = diameter_sum / n_total;
       if (mean_speed(sim.particles()) < config.fill.settle_speed_factor * std::sqrt(g * mean_d)) {
         out.settled = true;
