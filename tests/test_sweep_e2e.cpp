@@ -224,10 +224,11 @@ TEST_CASE("sweep e2e: a folder holding another spec is refused and left untouche
 TEST_CASE(
     "sweep e2e: an unstable run is recorded with its reason and the sweep goes on and a rerun does not retry it") {
   t::TempDir tmp;
-  // dt 2e-5 s (forced) is far above the stable bound: those runs stop as unstable.
+  // dt 2e-5 s (forced) is far above the stable bound: those runs stop as unstable (at an
+  // overlap limit of 5%; at the default 50% one of them happens to stay below it).
   t::write_text(tmp / "unstable.json", R"({"name": "unstable", "base": {"particles": {"count": 60,
       "diameter": {"min_m": 0.4e-3, "max_m": 0.6e-3}}, "fill": {"max_time_s": 0.03}, "max_time_s": 0.03,
-      "force_dt": true}, "grid": {"dt_s": [4e-7, 2e-5]}, "repetitions": 2})");
+      "force_dt": true, "max_overlap_ratio": 0.05}, "grid": {"dt_s": [4e-7, 2e-5]}, "repetitions": 2})");
   const std::vector<std::string> args = {
       CLOGMAP_BINARY, "sweep", (tmp / "unstable.json").string(), "--out", (tmp / "out").string(), "--threads", "2",
       "--quiet"};
