@@ -134,7 +134,12 @@ TEST_CASE("canonical text: ids of journals written before it existed are unchang
   for (const json& c : cases) {
     std::uint64_t id = 0;
     REQUIRE(sw::parse_hex64(c["id"].get<std::string>(), id));
-    CHECK(sw::task_id(c["config"], c["repetition"].get<int>()) == id);
+    // The pinned ids were written under model version 4; a version bump changes every id on
+    // purpose, so the canonical text is checked under the version they were made with.
+    json identity = c["config"];
+    identity.erase("seed");
+    CHECK(sw::fnv1a64(clogmap::config::canonical_dump(identity) + "\nrepetition=" +
+                      std::to_string(c["repetition"].get<int>()) + "\nmodel=4") == id);
   }
   // Every task of the shipped examples, against the old definition computed here.
   for (const char* name : {"default", "fig10", "fig11", "earth-moon", "smoke"}) {
