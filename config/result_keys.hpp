@@ -36,7 +36,7 @@ json optional_json(const std::optional<T>& v) {
 
 using R = engine::RunResult;
 // The per_point entries come first, in the order of the CSV's columns.
-inline constexpr std::array<ResultScalar, 23> kResultScalars{{
+inline constexpr std::array<ResultScalar, 28> kResultScalars{{
     {"discharged_fraction", "1", [](const R& r) { return json(r.discharged_fraction); }, SweepUse::per_point},
     {"flow_rate_per_s", "1/s", [](const R& r) { return optional_json(r.flow_rate_per_s); }, SweepUse::per_point},
     {"flow_rate_kg_per_s", "kg/s", [](const R& r) { return optional_json(r.flow_rate_kg_per_s); }, SweepUse::per_point},
@@ -57,6 +57,11 @@ inline constexpr std::array<ResultScalar, 23> kResultScalars{{
     {"t_drain_estimate_s", "s", [](const R& r) { return json(r.t_drain_estimate_s); }, SweepUse::per_task},
     {"max_time_s", "s", [](const R& r) { return json(r.max_time_s); }, SweepUse::per_task},
     {"particle_steps", "1", [](const R& r) { return json(r.particle_steps); }, SweepUse::per_task},
+    {"fill_particle_steps", "1", [](const R& r) { return json(r.fill_particle_steps); }, SweepUse::per_task},
+    {"discharge_particle_steps", "1", [](const R& r) { return json(r.discharge_particle_steps); }, SweepUse::per_task},
+    {"tail_particle_steps", "1", [](const R& r) { return json(r.tail_particle_steps); }, SweepUse::per_task},
+    {"tail_time_s", "s", [](const R& r) { return json(r.tail_time_s); }, SweepUse::per_task},
+    {"max_overlap_ratio_seen", "1", [](const R& r) { return json(r.max_overlap_ratio_seen); }, SweepUse::per_task},
     {"wall_time_s", "s", [](const R& r) { return json(r.wall_time_s); }, SweepUse::result_only},
     {"particle_steps_per_s", "1/s", [](const R& r) { return json(r.particle_steps_per_s); }, SweepUse::result_only},
     {"seed", "1", [](const R& r) { return json(r.seed); }, SweepUse::result_only},

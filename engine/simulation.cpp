@@ -324,7 +324,8 @@ void Simulation::pair_chunk(std::size_t chunk, StepFlags& flags) {
                             pair_radius_sum_.data(), pair_const_, spring};
   fill_pair_block(setup_.instruction_set, sources, begin, end, b);
   evaluate_pair_block(setup_.instruction_set, setup_.material.law, setup_.dt_s, b);
-  const double limit = setup_.max_overlap_ratio;
+  // Below the running maximum no ratio is needed: neither a flag nor a new maximum.
+  const double limit = std::min(setup_.max_overlap_ratio, max_overlap_ratio_seen_);
   for (std::size_t l = 0; l < b.count; ++l) {
     const std::uint32_t k = b.pair[l], i = b.disk_i[l], j = b.disk_j[l];
     spring[k] = b.spring[l];
@@ -334,8 +335,8 @@ void Simulation::pair_chunk(std::size_t chunk, StepFlags& flags) {
     fy[j] -= b.force_y[l];
     tq[i] -= b.torque_i[l];
     tq[j] -= b.torque_j[l];
-    // The ratio only where it may be the step's flag: a division per pair costs as much as a
-    // square root in the lanes.
+    // The ratio only where it may be the step's flag or a new maximum: a division per pair
+    // costs as much as a square root in the lanes.
     if (b.overlap[l] > limit * b.effective_radius[l]) {
       const double ratio = b.overlap[l] / b.effective_radius[l];
       if (ratio > flags.worst_ratio) {
@@ -355,6 +356,7 @@ void Simulation::wall_contacts(std::size_t begin, std::size_t end, StepFlags& fl
                             wall_ay_.data(),  wall_ex_.data(),  wall_ey_.data(), wall_length_sq_.data(),
                             wall_owns_.data(), wall_const_,     wall_spring_.data()};
   PairBlock& b = *block_;
+  const double wall_limit = std::min(setup_.max_overlap_ratio, max_overlap_ratio_seen_);
   for (std::size_t first = begin; first < end; first += PairBlock::kCapacity) {
     fill_wall_block(setup_.instruction_set, sources, first, std::min(end, first + PairBlock::kCapacity), b);
     evaluate_pair_block(setup_.instruction_set, setup_.material.wall_law, setup_.dt_s, b);
@@ -364,6 +366,8 @@ void Simulation::wall_contacts(std::size_t begin, std::size_t end, StepFlags& fl
       p_.fx[i] += b.force_x[l];
       p_.fy[i] += b.force_y[l];
       p_.torque[i] -= b.torque_i[l];
+      if (b.overlap[l] > wall_limit * b.radius_i[l])
+        flags.wall_worst_ratio = std::max(flags.wall_worst_ratio, b.overlap[l] / b.radius_i[l]);
       if (b.overlap[l] > setup_.max_overlap_ratio * b.radius_i[l] && !flags.wall_flagged) {
         flags.wall_flagged = true;
         flags.wall_flag_particle = i;
@@ -374,6 +378,7 @@ void Simulation::wall_contacts(std::size_t begin, std::size_t end, StepFlags& fl
 }
 
 void Simulation::flag_step(const StepFlags& flags) {
+  max_overlap_ratio_seen_ = std::max({max_overlap_ratio_seen_, flags.worst_ratio, flags.wall_worst_ratio});
   // The worst pair overlap first, then the first wall in the list. The message is built only
   // for the first instability: the bench goes on past overlap flags.
   if (flags.worst_ratio > setup_.max_overlap_ratio && !unstable())

@@ -73,6 +73,8 @@ class Simulation {
   // First instability seen (NaN or overlap > max_overlap_ratio R_eff), empty if none.
   const std::string& instability() const { return instability_; }
   bool unstable() const { return !instability_.empty(); }
+  // Largest overlap / R_eff (wall: / R) of any completed step.
+  double max_overlap_ratio_seen() const { return max_overlap_ratio_seen_; }
 
   // Pair contacts currently touching: (i, j, effective radius), for observers.
   template <typename F>
@@ -94,7 +96,7 @@ class Simulation {
   // What one step's force pass saw, for its end-of-step bookkeeping: the worst pair overlap
   // and the first wall overlap beyond the limit.
   struct StepFlags {
-    double worst_ratio = 0, wall_flag_ratio = 0;
+    double worst_ratio = 0, wall_flag_ratio = 0, wall_worst_ratio = 0;
     std::size_t worst = 0, wall_flag_particle = 0;
     bool wall_flagged = false;
   };
@@ -164,6 +166,7 @@ class Simulation {
   std::uint64_t particle_steps_ = 0;
   int rebuilds_ = 0;
   std::string instability_;
+  double max_overlap_ratio_seen_ = 0;
 };
 
 }  // namespace clogmap::engine

@@ -282,7 +282,12 @@ std::string file_image(const SweepData& d) {
     std::vector<double> p, lo, hi;
     std::vector<std::vector<double>> mean(kObservables.size()), sd(kObservables.size());
     std::vector<std::uint64_t> n_runs;
+    std::vector<double> ledger[3], overlap;
     for (const PointSummary& s : d.aggregate.points) {
+      ledger[0].push_back(s.particle_steps.fill);
+      ledger[1].push_back(s.particle_steps.discharge);
+      ledger[2].push_back(s.particle_steps.tail);
+      overlap.push_back(or_missing(s.max_overlap_ratio_seen));
       counts[0].push_back(s.recorded);
       counts[1].push_back(s.drained);
       counts[2].push_back(s.clogged);
@@ -306,6 +311,8 @@ std::string file_image(const SweepData& d) {
       w.doubles(points, std::string(kObservables[o].key) + "_mean", mean[o], kObservables[o].units);
       w.doubles(points, std::string(kObservables[o].key) + "_std", sd[o], kObservables[o].units);
     }
+    for (std::size_t k = 0; k < kLedgerKeys.size(); ++k) w.doubles(points, kLedgerKeys[k], ledger[k], "1");
+    w.doubles(points, "max_overlap_ratio_seen", overlap, "1");
 
     const hid_t profile = w.group(points, "throat_profile");
     std::vector<double> x(d.aggregate.throat_x_m.begin(), d.aggregate.throat_x_m.end()), vm, vs;

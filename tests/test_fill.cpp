@@ -1,0 +1,33 @@
+// The fill (engine/fill): a whole fill ends at physics.md's settle criterion with every disk
+// in, held by the plug, at a packing of a settled 2D pile.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "config/run_config_json.hpp"
+#include "engine/fill.hpp"
+#include "engine/run.hpp"
+
+using namespace clogmap;
+using namespace clogmap::engine;
+
+TEST_CASE("a fill puts every disk in and stops at the settle criterion, plug closed") {
+  const config::json user = {{"particles", {{"count", 120}}},
+                             {"hopper", {{"throat_length_m", 2e-3}}},
+                             {"material", {{"cohesion_N_per_m", 0.01}}}};
+  const RunConfig cfg = config::to_run_config(config::resolve_run_json(user));
+  const FilledHopper filled = fill_only(cfg);
+  CHECK(filled.fill.settled);
+  const Particles& p = filled.simulation->particles();
+  REQUIRE(p.size() == 120);
+  double d_sum = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    d_sum += 2 * p.radius[i];
+    CHECK(p.y[i] > filled.hopper.y_exit_m);  // held by the plug
+  }
+  const double g = cfg.gravity_G * kStandardGravity;
+  CHECK(mean_speed(p) < cfg.fill.settle_speed_factor * std::sqrt(g * d_sum / 120));
+  CHECK(filled.fill.packing_fraction > 0.7);
+  CHECK(filled.fill.packing_fraction < 0.92);
+  CHECK(static_cast<double>(filled.fill.steps) == doctest::Approx(filled.fill.time_s / filled.simulation->dt()).epsilon(1e-6));
+}
