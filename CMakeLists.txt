@@ -48,6 +48,8 @@ target_link_libraries(clogmap_core PUBLIC clogmap_config hdf5::hdf5 OpenMP::Open
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.cpp)
 add_executable(clogmap ${CLI_SOURCES})
 target_link_libraries(clogmap PRIVATE clogmap_core CLI11::CLI11)
+# Where `clogmap plot` and `clogmap render` find plot/*.py when not installed beside the binary.
+target_compile_definitions(clogmap PRIVATE CLOGMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
 foreach(src ${BENCH_SOURCES})

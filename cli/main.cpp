@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   clogmap::cli::add_contact_command(app, exit_status);
   clogmap::cli::add_export_command(app, exit_status);
   clogmap::cli::add_sweep_commands(app, exit_status);
+  clogmap::cli::add_plot_command(app, exit_status);
+  clogmap::cli::add_render_command(app, exit_status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,7 +7,6 @@
 #include "cli/commands.hpp"
 #include "cli/output_files.hpp"
 #include "config/run_config_json.hpp"
-#include "engine/hopper.hpp"
 #include "engine/run.hpp"
 
 namespace clogmap::cli {
@@ -19,6 +18,7 @@ struct RunArgs {
   std::optional<std::uint64_t> seed;
   std::string out_path;
   std::string snapshot_dir;
+  std::optional<double> snapshot_every_ms;
 };
 
 // Prints a progress line on stderr at most every 2 s of wall time, from the first 2 s on.
@@ -48,20 +48,21 @@ int run_command(const RunArgs& args) {
   if (!args.snapshot_dir.empty() && std::filesystem::exists(args.snapshot_dir) &&
       !std::filesystem::is_directory(args.snapshot_dir))
     throw config::InputError("--snapshot-dir", args.snapshot_dir + " exists and is not a directory");
+  if (args.snapshot_every_ms && args.snapshot_dir.empty())
+    throw config::InputError("--snapshot-every-ms", "has no effect without --snapshot-dir");
+  if (args.snapshot_every_ms && !(*args.snapshot_every_ms >= 0.1))
+    throw config::InputError("--snapshot-every-ms", "must be at least 0.1 (ms of simulated time)");
 
   ProgressPrinter progress;
   engine::RunHooks hooks;
   hooks.on_progress = std::ref(progress);
   hooks.capture_snapshots = !args.snapshot_dir.empty();
+  if (args.snapshot_every_ms) hooks.snapshot_interval_s = *args.snapshot_every_ms * 1e-3;
   const engine::RunResult result = engine::run(run_config, hooks);
 
   if (!args.snapshot_dir.empty()) {
     std::filesystem::create_directories(args.snapshot_dir);
-    const engine::Hopper hopper = engine::make_hopper(run_config.hopper);
-    const double half = 0.5 * run_config.hopper.top_width_m;
-    for (const auto& snapshot : result.snapshots)
-      write_file_atomic(args.snapshot_dir + "/" + snapshot.label + ".lammpstrj",
-                        lammps_dump(snapshot, -half, half, hopper.y_removal_m, hopper.y_top_m));
+    write_snapshots(args.snapshot_dir, run_config, result);
   }
   const std::string text = config::result_to_json(result, resolved).dump(1) + "\n";
   if (args.out_path.empty()) {
@@ -88,7 +89,10 @@ void add_run_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--seed", args->seed, "Random seed (same as --set seed=N)");
   cmd->add_option("--out", args->out_path, "Write the result JSON here (default: stdout)");
   cmd->add_option("--snapshot-dir", args->snapshot_dir,
-                  "Write LAMMPS text dumps at plug removal and at the end into this directory");
+                  "Write LAMMPS text dumps at plug removal and at the end into this directory, with "
+                  "snapshots.json (walls, plug, g) for `clogmap render`");
+  cmd->add_option("--snapshot-every-ms", args->snapshot_every_ms,
+                  "Also write a dump every K ms of simulated discharge (needs --snapshot-dir)");
   cmd->callback([args, &exit_status] { exit_status = guarded("run", [&] { return run_command(*args); }); });
 }
 

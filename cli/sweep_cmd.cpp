@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/plot_script.hpp"
 #include "sweep/driver.hpp"
 
 namespace clogmap::cli {
@@ -66,7 +67,7 @@ struct SweepArgs {
   std::string out;
   std::string shard;  // "K/N"
   int threads = 0;
-  bool resume = false, restart = false, validate = false, quiet = false;
+  bool resume = false, restart = false, validate = false, quiet = false, no_plots = false;
 };
 
 int sweep_main(const SweepArgs& args) {
@@ -176,6 +177,7 @@ int sweep_main(const SweepArgs& args) {
                 options.dir.c_str());
   else
     std::printf("results in %s: results.h5, phase_diagram.csv, phase_diagram.svg\n", options.dir.c_str());
+  if (shard_count == 1 && !args.no_plots) plot_after_sweep(options.dir.string());
   return 0;
 }
 
@@ -194,6 +196,7 @@ int merge_main(const std::string& out, const std::vector<std::string>& inputs) {
       return 1;
     }
     std::printf("results in %s: results.h5, phase_diagram.csv, phase_diagram.svg\n", out.c_str());
+    plot_after_sweep(out);
     return 0;
   } catch (const config::InputError& e) {
     std::fprintf(stderr, "clogmap merge: %s\n", e.what());
@@ -240,6 +243,7 @@ void add_sweep_commands(CLI::App& app, int& exit_status) {
       ->excludes(resume);
   sweep->add_flag("--validate", args->validate, "Only check the spec and print the task count");
   sweep->add_flag("--quiet", args->quiet, "No progress line");
+  sweep->add_flag("--no-plots", args->no_plots, "Do not draw the figures into DIR/plots/ at the end (clogmap plot)");
   sweep->add_option(
       "--shard", args->shard,
       "Run only shard K of N (tasks with index % N == K - 1; default folder results/<name>/shard-K-of-N); "

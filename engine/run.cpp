@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -26,6 +27,13 @@ Snapshot take_snapshot(const Simulation& sim, const char* label) {
   for (std::size_t i = 0; i < p.size(); ++i)
     s.particles.push_back({p.id[i], p.radius[i], p.x[i], p.y[i], p.vx[i], p.vy[i], p.omega[i]});
   return s;
+}
+
+// "t_0040.0ms": zero-padded so the files of a movie sort by name in time order.
+std::string snapshot_label(double t_s) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "t_%06.1fms", t_s * 1e3);
+  return buffer;
 }
 
 }  // namespace
@@ -127,6 +135,8 @@ RunResult run(const RunConfig& config, const RunHooks& hooks) {
     const int check_every = std::max(1, static_cast<int>(1e-6 / sim.dt()));
     const double sample_interval = 2e-3;
     double next_sample = 0;
+    const double snapshot_every = hooks.capture_snapshots ? hooks.snapshot_interval_s : 0.0;
+    double next_snapshot = snapshot_every;
     const int drained_count = (19 * n + 19) / 20;  // >= 95% of N
     const double still_speed = 0.01 * std::sqrt(g * mean_d);
     // Pause that counts as a clog (and, when flow resumes after it, as a restart): physics.md §4.
@@ -152,6 +162,10 @@ RunResult run(const RunConfig& config, const RunHooks& hooks) {
           last_exit = exits[k].time_s;
         }
         discharged = static_cast<int>(exits.size());
+      }
+      if (snapshot_every > 0 && t >= next_snapshot) {
+        result.snapshots.push_back(take_snapshot(sim, snapshot_label(next_snapshot).c_str()));
+        next_snapshot += snapshot_every;
       }
       if (t >= next_sample) {
         next_sample += sample_interval;

@@ -31,6 +31,9 @@ struct RunHooks {
   // When set and true, the run stops at the next check and run() throws RunCancelled.
   const std::atomic<bool>* cancel = nullptr;
   bool capture_snapshots = false;  // fill RunResult::snapshots at plug removal and at the end
+  // With capture_snapshots: also one every this much simulated discharge time (0: none),
+  // labelled "t_<ms>ms" (0.1 ms resolution) by its time since plug removal.
+  double snapshot_interval_s = 0.0;
 };
 
 struct RunCancelled {};

@@ -3,6 +3,7 @@
 // equal bytes.
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -164,8 +165,9 @@ void axis_column(Writer& w, hid_t group, const Axis& axis, const std::vector<std
 }
 
 void histograms(Writer& w, hid_t parent, const char* name, const std::vector<PointSummary>& points,
-                const PooledHistogram PointSummary::*member) {
+                const PooledHistogram PointSummary::*member, const std::vector<double>& mean) {
   const hid_t g = w.group(parent, name);
+  w.doubles(g, "mean", mean, "1");
   std::vector<std::uint64_t> counts, zero, below, above, samples;
   for (const PointSummary& p : points) {
     const PooledHistogram& h = p.*member;
@@ -180,6 +182,72 @@ void histograms(Writer& w, hid_t parent, const char* name, const std::vector<Poi
   w.uints(g, "below", below, "1");
   w.uints(g, "above", above, "1");
   w.uints(g, "samples", samples, "1");
+}
+
+const json& result_of(const json& record) {
+  static const json kNull;
+  return record.is_object() && record.contains("result") ? record["result"] : kNull;
+}
+
+// What the figures need beyond the tables: each run's exit times (ragged, as values plus
+// offsets), its |v| histogram, and from its resolved config the gravity, N and preset that
+// label the figures.
+void figure_inputs(Writer& w, hid_t tasks, const SweepData& d) {
+  std::vector<double> exit_times, speed_max, gravity;
+  std::vector<std::uint64_t> exit_offset{0}, speed_counts, n_particles;
+  std::vector<std::string> preset;
+  std::size_t speed_bins = 0;
+  for (const Task& t : d.tasks.tasks) {
+    const json& result = result_of(d.records[t.index]);
+    if (!result.is_object()) continue;
+    const json h = result.value("speed_histogram", json::object());
+    if (h.contains("counts") && h["counts"].is_array()) speed_bins = std::max(speed_bins, h["counts"].size());
+  }
+  for (const Task& t : d.tasks.tasks) {
+    const json& result = result_of(d.records[t.index]);
+    if (result.is_object() && result.contains("exit_times_s"))
+      for (const json& v : result["exit_times_s"]) exit_times.push_back(v.get<double>());
+    exit_offset.push_back(exit_times.size());
+    const json h = result.is_object() ? result.value("speed_histogram", json::object()) : json::object();
+    const json counts = h.value("counts", json::array());
+    for (std::size_t b = 0; b < speed_bins; ++b)
+      speed_counts.push_back(b < counts.size() ? counts[b].get<std::uint64_t>() : 0);
+    speed_max.push_back(number_or_missing(h, "max_m_per_s"));
+    const json config = d.tasks.run_config(t);
+    gravity.push_back(config.at("gravity_G").get<double>());
+    n_particles.push_back(config.at("particles").at("count").get<std::uint64_t>());
+    preset.push_back(config.at("preset").get<std::string>());
+  }
+  w.doubles(tasks, "exit_times_s", exit_times, "s");
+  w.uints(tasks, "exit_times_offset", exit_offset, "1");
+  if (speed_bins > 0) {
+    w.uints(tasks, "speed_histogram", speed_counts, "1", speed_bins);
+    w.doubles(tasks, "speed_histogram_max_m_per_s", speed_max, "m/s");
+  }
+  w.doubles(tasks, "gravity_G", gravity, "G (9.8 m/s^2)");
+  w.uints(tasks, "n_particles", n_particles, "1");
+  w.strings(tasks, "preset", preset);
+}
+
+// Mean Bond number of the samples a point pools (drained, clogged and timeout runs, as the
+// histograms): each run's mean weighted by its sample count; NaN without samples.
+std::vector<double> pooled_bond_mean(const SweepData& d, const char* when) {
+  std::vector<double> sum(d.tasks.points.size(), 0.0), samples(d.tasks.points.size(), 0.0);
+  for (const Task& t : d.tasks.tasks) {
+    const json& record = d.records[t.index];
+    if (!record.is_object()) continue;
+    const std::string status = record.value("status", std::string("failed"));
+    if (status != "drained" && status != "clogged" && status != "timeout") continue;
+    const json& result = result_of(record);
+    if (!result.is_object() || !result.contains("bond_number") || !result["bond_number"].contains(when)) continue;
+    const json& bond = result["bond_number"][when];
+    const double mean = number_or_missing(bond, "mean"), n = number_or_missing(bond, "samples");
+    if (std::isnan(mean) || std::isnan(n)) continue;
+    sum[t.point] += mean * n;
+    samples[t.point] += n;
+  }
+  for (std::size_t p = 0; p < sum.size(); ++p) sum[p] = samples[p] > 0 ? sum[p] / samples[p] : kMissing;
+  return sum;
 }
 
 std::string file_image(const SweepData& d) {
@@ -243,6 +311,7 @@ std::string file_image(const SweepData& d) {
     for (std::size_t o = 0; o < kObservables.size(); ++o)
       w.doubles(tasks, kObservables[o].key, observables[o], kObservables[o].units);
     w.doubles(tasks, "throat_v_m_per_s", throat, "m/s", kBins);
+    figure_inputs(w, tasks, d);
   }
 
   const hid_t points = w.group(root, "points");
@@ -301,8 +370,10 @@ std::string file_image(const SweepData& d) {
       edges.push_back(std::pow(
           10.0, engine::BondHistogram::kLog10Min + static_cast<double>(b) / engine::BondHistogram::kBinsPerDecade));
     w.doubles(bond, "bin_edges", edges, "1");
-    histograms(w, bond, "at_plug_removal", d.aggregate.points, &PointSummary::bond_at_plug_removal);
-    histograms(w, bond, "during_flow", d.aggregate.points, &PointSummary::bond_during_flow);
+    histograms(w, bond, "at_plug_removal", d.aggregate.points, &PointSummary::bond_at_plug_removal,
+               pooled_bond_mean(d, "at_plug_removal"));
+    histograms(w, bond, "during_flow", d.aggregate.points, &PointSummary::bond_during_flow,
+               pooled_bond_mean(d, "during_flow"));
   }
 
   if (!d.aggregate.slices.empty()) {

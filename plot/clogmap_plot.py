@@ -1,0 +1,576 @@
+#!/usr/bin/python3
+"""Figures of a finished sweep, from its results.h5 alone (never the journal), so they can be
+remade from committed results.
+
+usage: /usr/bin/python3 plot/clogmap_plot.py DIR [--out DIR/plots] [--format png|svg|pdf]
+
+`clogmap plot DIR` runs this script; so does every sweep when it finishes. Each figure kind is
+one function in FIGURES: it gets the loaded Sweep and returns a matplotlib figure, or raises
+Missing(reason) when the sweep lacks its data, and the kind is skipped with that reason.
+Exit status: 0 (figures written, some kinds perhaps skipped), 2 (DIR is not a finished sweep),
+3 (matplotlib, h5py or numpy missing: plotting unavailable).
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+try:
+    import h5py
+    import numpy as np
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib import colors, cm
+except ImportError as error:  # the sweep goes on without pictures
+    print(f"clogmap plot: plotting unavailable: {error} (install python3-matplotlib python3-h5py)")
+    sys.exit(3)
+
+G_AXIS = "gravity_G"
+PHI_AXIS = "material.cohesion_N_per_m"
+G = 9.8  # m/s^2, the unit of gravity in specs
+
+plt.rcParams.update({"font.size": 9, "axes.titlesize": 9, "figure.titlesize": 10, "savefig.dpi": 110,
+                     "svg.hashsalt": "clogmap", "svg.fonttype": "path"})
+
+
+class Missing(Exception):
+    """The sweep does not hold what a figure needs."""
+
+
+AXIS_LABELS = {
+    G_AXIS: ("g", "G = 9.8 m/s²"),
+    PHI_AXIS: ("φ", "N/m"),
+    "material.friction": ("μ", "1"),
+    "material.restitution": ("e", "1"),
+    "hopper.orifice_m": ("D", "m"),
+}
+
+
+def axis_label(path):
+    name, unit = AXIS_LABELS.get(path, (path.split(".")[-1], units_of_key(path)))
+    return f"{name} [{unit}]" if unit and unit not in ("1", "none") else name
+
+
+def units_of_key(path):
+    for suffix, unit in (("_N_per_m", "N/m"), ("_m_per_s", "m/s"), ("_kg_m3", "kg/m³"), ("_G", "G"),
+                         ("_m", "m"), ("_s", "s"), ("_Pa", "Pa")):
+        if path.endswith(suffix):
+            return unit
+    return ""
+
+
+def short(path, value):
+    name = AXIS_LABELS.get(path, (path.split(".")[-1], ""))[0]
+    unit = AXIS_LABELS.get(path, ("", units_of_key(path)))[1]
+    unit = "G" if path == G_AXIS else unit
+    text = value if isinstance(value, str) else f"{value:g}"
+    return f"{name} = {text}" + (f" {unit}" if unit and unit not in ("1", "none") else "")
+
+
+class Sweep:
+    """results.h5 of one sweep folder, read into numpy arrays."""
+
+    def __init__(self, folder):
+        self.folder = folder
+        with h5py.File(os.path.join(folder, "results.h5"), "r") as f:
+            self.name = f.attrs["spec_name"]
+            self.spec = json.loads(f.attrs["spec"])
+            self.axes = json.loads(f["grid"].attrs["axes"]) if "grid" in f else []
+            self.grid = {a: self._column(f["grid"][a]) for a in self.axes}
+            self.data = {}
+            f.visititems(lambda name, obj: self.data.__setitem__(name, self._column(obj))
+                         if isinstance(obj, h5py.Dataset) else None)
+            self.group_attrs = {k: dict(f[k].attrs) for k in ("boundary",) if k in f}
+        self.points = len(self.data.get("points/repetitions", []))
+        self.point_axis = {a: self.data[f"points/{a}"] for a in self.axes}
+        self.index = {a: np.array([list(self.grid[a]).index(v) for v in self.point_axis[a]], dtype=int)
+                      for a in self.axes}
+        self.repetitions = self.spec.get("repetitions", 0)
+
+    @staticmethod
+    def _column(dataset):
+        if h5py.check_string_dtype(dataset.dtype) is not None:
+            return np.array(dataset.asstr()[()], dtype=object)
+        return dataset[()]
+
+    def has(self, *names):
+        return all(n in self.data for n in names)
+
+    def need(self, *names):
+        for n in names:
+            if n not in self.data:
+                raise Missing(f"results.h5 has no /{n}")
+
+    def caption(self):
+        """Preset, N, repetitions and spec name, for every figure."""
+        def values(key):
+            if f"tasks/{key}" in self.data:
+                return sorted(set(self.data[f"tasks/{key}"].tolist()))
+            return []
+        presets = values("preset") or ["?"]
+        counts = values("n_particles") or ["?"]
+        return (f"sweep '{self.name}'  ·  preset {', '.join(map(str, presets))}  ·  "
+                f"N = {', '.join(map(str, counts))} disks  ·  {self.repetitions} repetitions per point")
+
+    def numeric(self, axis):
+        return np.asarray(self.grid[axis]).dtype.kind in "fiu"
+
+    def slices(self, keep):
+        """Point groups over every combination of the axes not in `keep`: [(label, points)]."""
+        others = [a for a in self.axes if a not in keep]
+        groups = {}
+        for p in range(self.points):
+            key = tuple(self.index[a][p] for a in others)
+            groups.setdefault(key, []).append(p)
+        out = []
+        for key in sorted(groups):
+            label = ", ".join(short(a, self.grid[a][i]) for a, i in zip(others, key))
+            out.append((label, groups[key]))
+        return out
+
+    def runs_of(self, point, counted=True):
+        """Task indices of a point (counted: drained, clogged or timeout, as the point's statistics)."""
+        tasks = np.flatnonzero(self.data["tasks/point"] == point)
+        if counted:
+            status = self.data["tasks/status"]
+            tasks = [t for t in tasks if status[t] in ("drained", "clogged", "timeout")]
+        return list(tasks)
+
+
+def finish(fig, sweep, title):
+    fig.suptitle(f"{title}\n{sweep.caption()}", fontsize=9)
+    return fig
+
+
+def log_positions(values):
+    """x positions on a log10 scale for axis values; 0 (no logarithm) sits one step left of the
+    smallest positive value. Returns (positions, has_zero, step)."""
+    values = np.asarray(values, dtype=float)
+    positive = np.log10(values[values > 0]) if np.any(values > 0) else np.array([0.0])
+    ordered = np.unique(positive)
+    step = np.min(np.diff(ordered)) if len(ordered) > 1 else 0.5
+    zero_at = ordered[0] - 1.5 * step
+    pos = np.where(values > 0, np.log10(np.where(values > 0, values, 1)), zero_at)
+    return pos, bool(np.any(values <= 0)), step
+
+
+def value_ticks(ax, which, values, positions):
+    labels = ["0" if v <= 0 else f"{v:g}" for v in values]
+    (ax.set_xticks if which == "x" else ax.set_yticks)(positions, labels)
+
+
+def p_colour():
+    return colors.LinearSegmentedColormap.from_list("clog", ["#2166ac", "#f7f7f7", "#b2182b"])
+
+
+# ---------------------------------------------------------------------------------------------
+# Figure kinds
+
+
+def phase_map(sweep):
+    """Clog probability over (phi, g) per slice, with the P = 0.5 crossings, their Wilson band
+    and the fitted boundary (95 % confidence band when three or more crossings)."""
+    if G_AXIS not in sweep.axes or PHI_AXIS not in sweep.axes:
+        raise Missing(f"needs grid axes {G_AXIS} and {PHI_AXIS}")
+    sweep.need("points/clog_probability")
+    slices = sweep.slices([G_AXIS, PHI_AXIS])
+    phis, gs = np.asarray(sweep.grid[PHI_AXIS], float), np.asarray(sweep.grid[G_AXIS], float)
+    xpos, has_zero, xstep = log_positions(phis)
+    ypos, _, ystep = log_positions(gs)
+    fig, axes = plt.subplots(len(slices), 1, figsize=(6.4, 4.2 * len(slices)), squeeze=False)
+    cmap = p_colour()
+    p_all = sweep.data["points/clog_probability"]
+    lo_all, hi_all = sweep.data["points/clog_probability_lo"], sweep.data["points/clog_probability_hi"]
+    clogged, reps = sweep.data["points/clogged"], sweep.data["points/repetitions"]
+    order_x, order_y = np.argsort(xpos), np.argsort(ypos)
+    xedges = cell_edges(xpos[order_x], xstep)
+    yedges = cell_edges(ypos[order_y], ystep)
+    for s, (label, points) in enumerate(slices):
+        ax = axes[s][0]
+        grid = np.full((len(gs), len(phis)), np.nan)
+        lo, hi = grid.copy(), grid.copy()
+        for p in points:
+            gi = int(np.flatnonzero(order_y == sweep.index[G_AXIS][p])[0])
+            fi = int(np.flatnonzero(order_x == sweep.index[PHI_AXIS][p])[0])
+            grid[gi, fi], lo[gi, fi], hi[gi, fi] = p_all[p], lo_all[p], hi_all[p]
+            counted = sweep.data["points/drained"][p] + clogged[p] + sweep.data["points/timeout"][p]
+            ax.text(xpos[order_x][fi], ypos[order_y][gi], f"{p_all[p]:.2f}\n{clogged[p]}/{counted}",
+                    ha="center", va="center", fontsize=7,
+                    color="white" if abs(p_all[p] - 0.5) > 0.35 else "black")
+        mesh = ax.pcolormesh(xedges, yedges, np.ma.masked_invalid(grid), cmap=cmap, vmin=0, vmax=1,
+                             edgecolors="#666", linewidth=0.5)
+        mesh.set_gid(f"phase_mesh_{s}")
+        # Crossings and their band: where P_clog's 95 % Wilson bounds pass 0.5 along each row.
+        xs_sorted = xpos[order_x]
+        crossings = []
+        for gi in range(len(gs)):
+            x_mid = first_rise(xs_sorted, grid[gi], phis[order_x])
+            if x_mid is None:
+                continue
+            x_lo = first_rise(xs_sorted, hi[gi], phis[order_x])  # upper bound rises first
+            x_hi = first_rise(xs_sorted, lo[gi], phis[order_x])
+            y = ypos[order_y][gi]
+            left = x_lo if x_lo is not None else xedges[1 if has_zero else 0]
+            right = x_hi if x_hi is not None else xedges[-1]
+            ax.plot([left, right], [y, y], color="black", lw=1, alpha=0.8)
+            ax.plot([left, left], [y - 0.08 * ystep, y + 0.08 * ystep], color="black", lw=1)
+            ax.plot([right, right], [y - 0.08 * ystep, y + 0.08 * ystep], color="black", lw=1)
+            ax.plot([x_mid], [y], marker="x", color="black", ms=8, mew=2, gid=f"crossing_{s}_{gi}")
+            crossings.append((y, x_mid))
+        caption = fit_line(ax, sweep, s, crossings, yedges)
+        if has_zero:
+            ax.axvline(xedges[1], color="#333", lw=1.5)
+        value_ticks(ax, "x", phis[order_x], xs_sorted)
+        value_ticks(ax, "y", gs[order_y], ypos[order_y])
+        ax.set_xlim(xedges[0], xedges[-1])
+        ax.set_ylim(yedges[0], yedges[-1])
+        ax.set_xlabel("cohesion φ [N/m] (log scale" + ("; φ = 0 in its own column" if has_zero else "") + ")")
+        ax.set_ylabel("gravity g [G = 9.8 m/s²] (log scale)")
+        ax.set_title((label + "\n" if label else "") + caption)
+        fig.colorbar(mesh, ax=ax, label="clog probability P_clog", fraction=0.05, pad=0.03)
+    fig.text(0.01, 0.005, "cell: P_clog and clogged / counted runs; ×: P_clog = 0.5 crossing, bar: where its "
+             "95 % Wilson interval contains 0.5", fontsize=7)
+    fig.tight_layout(rect=(0, 0.02, 1, 0.9))
+    return finish(fig, sweep, "Phase map: clog probability")
+
+
+def cell_edges(centres, step):
+    """Cell boundaries halfway between sorted centres, half a step beyond the ends."""
+    mids = (centres[1:] + centres[:-1]) / 2 if len(centres) > 1 else np.array([])
+    return np.concatenate([[centres[0] - step / 2], mids, [centres[-1] + step / 2]])
+
+
+def first_rise(x, p, values):
+    """First rise of p through 0.5 along increasing x, over positive axis values only (as the
+    sweep's own boundary fit), interpolated linearly in x (= log10 phi)."""
+    keep = [i for i in range(len(x)) if values[i] > 0 and not math.isnan(p[i])]
+    for a, b in zip(keep, keep[1:]):
+        if p[a] < 0.5 <= p[b]:
+            return x[a] + (0.5 - p[a]) / (p[b] - p[a]) * (x[b] - x[a])
+    return None
+
+
+def fit_line(ax, sweep, s, crossings, yedges):
+    """The sweep's fitted boundary for slice s, and a 95 % band from the crossings' scatter."""
+    if not sweep.has("boundary/intercept") or s >= len(sweep.data["boundary/intercept"]):
+        return "no boundary fit"
+    a, slope = sweep.data["boundary/intercept"][s], sweep.data["boundary/slope"][s]
+    err = sweep.data["boundary/slope_stderr"][s]
+    if math.isnan(a) or math.isnan(slope):
+        return "boundary: fewer than 2 crossings, no fit"
+    y = np.linspace(yedges[0], yedges[-1], 50)
+    ax.plot(a + slope * y, y, "k--", lw=1.5, label="fit")
+    n = len(crossings)
+    if n >= 3:
+        cy = np.array([c[0] for c in crossings])
+        cx = np.array([c[1] for c in crossings])
+        ssr = float(np.sum((cx - (a + slope * cy)) ** 2))
+        sxx = float(np.sum((cy - cy.mean()) ** 2))
+        t95 = {1: 12.71, 2: 4.30, 3: 3.18, 4: 2.78, 5: 2.57, 6: 2.45, 7: 2.36, 8: 2.31}.get(n - 2, 2.0)
+        half = t95 * np.sqrt(ssr / (n - 2) * (1 / n + (y - cy.mean()) ** 2 / sxx))
+        ax.fill_betweenx(y, a + slope * y - half, a + slope * y + half, color="black", alpha=0.12, lw=0)
+    text = f"boundary log10 φc = {a:.2f} + {slope:.2f} log10 g"
+    return text + (f",  s = {slope:.2f} ± {err:.2f}" if not math.isnan(err) else "  (2 crossings: no error on s)")
+
+
+def throat_profiles(sweep):
+    """v(x) across the throat, mean over runs with the std shaded: one panel per cohesion (the
+    paper's grouping), curves coloured by g."""
+    sweep.need("points/throat_profile/v_mean_m_per_s", "points/throat_profile/x_m")
+    x_mm = sweep.data["points/throat_profile/x_m"] * 1e3
+    vm, vs = sweep.data["points/throat_profile/v_mean_m_per_s"], sweep.data["points/throat_profile/v_std_m_per_s"]
+    if np.all(np.isnan(vm)):
+        raise Missing("no run crossed the throat")
+    colour_axis = G_AXIS if G_AXIS in sweep.axes else (sweep.axes[0] if sweep.axes else None)
+    panels = sweep.slices([colour_axis] if colour_axis else [])
+    cols = min(3, len(panels))
+    rows = math.ceil(len(panels) / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.3 * cols + 0.6, 2.8 * rows + 0.9), squeeze=False,
+                             sharex=True, sharey=True)
+    values = sweep.grid[colour_axis] if colour_axis else [None]
+    palette = colour_scale(colour_axis, values)
+    for k, (label, points) in enumerate(panels):
+        ax = axes[k // cols][k % cols]
+        for p in points:
+            if np.all(np.isnan(vm[p])):
+                continue
+            v = values[sweep.index[colour_axis][p]] if colour_axis else None
+            c = palette(v)
+            ax.plot(x_mm, vm[p], "-o", ms=2.5, color=c, label=short(colour_axis, v) if colour_axis else None,
+                    gid=f"throat_curve_{p}")
+            ax.fill_between(x_mm, vm[p] - np.nan_to_num(vs[p]), vm[p] + np.nan_to_num(vs[p]), color=c, alpha=0.2,
+                            lw=0)
+        ax.set_title(label or "all points")
+        ax.grid(alpha=0.3)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7, loc="best", framealpha=0.8)
+        else:
+            ax.text(0.5, 0.5, "no disk crossed mid-throat\n(clogged before flowing)", ha="center", va="center",
+                    transform=ax.transAxes, color="#555")
+    for k in range(len(panels), rows * cols):
+        axes[k // cols][k % cols].set_visible(False)
+    for ax in axes[-1]:
+        ax.set_xlabel("x across the throat [mm] (0 = axis)")
+    for row in axes:
+        row[0].set_ylabel("downward speed −v_y [m/s]")
+    fig.tight_layout(rect=(0, 0, 1, 0.9))
+    return finish(fig, sweep, "Throat velocity profiles at mid-throat: mean over runs, ±1 std shaded")
+
+
+def colour_scale(axis, values):
+    """Colour of an axis value: a log-spaced viridis for positive numbers, tab10 otherwise."""
+    if axis is None:
+        return lambda v: "C0"
+    vals = list(values)
+    numeric = all(isinstance(v, (int, float, np.floating, np.integer)) for v in vals)
+    if numeric and all(v > 0 for v in vals) and len(vals) > 1:
+        norm = colors.LogNorm(min(vals), max(vals))
+        return lambda v: cm.viridis(0.85 * norm(v))
+    return lambda v: f"C{vals.index(v) % 10}"
+
+
+def velocity_grid(sweep):
+    """|v| distribution of the disks above the exit during discharge, one histogram per grid
+    point laid out as the grid (rows share their speed axis); background tinted by the
+    point's clog probability, so a clogged cell is a lone bar at v = 0 on red."""
+    sweep.need("tasks/speed_histogram", "tasks/speed_histogram_max_m_per_s")
+    counts, vmax = sweep.data["tasks/speed_histogram"], sweep.data["tasks/speed_histogram_max_m_per_s"]
+    col_axis = PHI_AXIS if PHI_AXIS in sweep.axes else (sweep.axes[-1] if sweep.axes else None)
+    cols_values = list(sweep.grid[col_axis]) if col_axis else [None]
+    rows = sweep.slices([col_axis] if col_axis else [])
+    if G_AXIS in sweep.axes and col_axis != G_AXIS:  # high gravity on top, as a (phi, g) map reads
+        rows = sorted(rows, key=lambda r: -sweep.point_axis[G_AXIS][r[1][0]])
+    fig, axes = plt.subplots(len(rows), len(cols_values), squeeze=False, sharey=True,
+                             figsize=(max(6.0, 1.7 * len(cols_values) + 1.2), 1.35 * len(rows) + 1.6))
+    p_clog = sweep.data["points/clog_probability"]
+    cmap = p_colour()
+    for r, (label, points) in enumerate(rows):
+        row_limit = 0.0
+        for p in points:
+            ax = axes[r][sweep.index[col_axis][p] if col_axis else 0]
+            runs = sweep.runs_of(p)
+            h = counts[runs].sum(axis=0).astype(float) if runs else np.zeros(1)
+            total = h.sum()
+            pc = p_clog[p]
+            ax.set_facecolor(colors.to_rgba(cmap(pc), 0.4) if not math.isnan(pc) else "#ddd")
+            if total == 0:
+                ax.text(0.5, 0.5, "no samples", ha="center", va="center", transform=ax.transAxes, fontsize=7)
+                continue
+            edges = np.linspace(0, float(np.nanmax(vmax[runs])), len(h) + 1)
+            ax.stairs(np.where(h > 0, h / total, 1e-9), edges, fill=True, color="#222", alpha=0.85,
+                      gid=f"speed_cell_{p}")
+            row_limit = max(row_limit, edges[min(len(h), int(np.searchsorted(np.cumsum(h), 0.999 * total)) + 2)])
+            ax.text(0.97, 0.93, f"P_clog {pc:.2f}\n{h[0] / total:.0%} at v < {edges[1]:.2g}", ha="right", va="top",
+                    transform=ax.transAxes, fontsize=6.5)
+        for ax in axes[r]:
+            ax.set_yscale("log")
+            ax.set_ylim(1e-4, 1.5)
+            ax.set_xlim(0, row_limit or 1)
+            ax.tick_params(labelsize=6.5)
+            ax.xaxis.set_major_locator(plt.MaxNLocator(3))
+        axes[r][0].set_ylabel((label + "\n" if label else "") + "fraction", fontsize=7.5)
+    for c, v in enumerate(cols_values):
+        axes[0][c].set_title(short(col_axis, v) if col_axis else "", fontsize=8)
+    fig.supxlabel("speed |v| of disks above the exit, sampled every 2 ms of discharge [m/s]\n"
+                  "bars: fraction of samples per bin, pooled over a point's runs (log scale); "
+                  "background: P_clog, blue flows, red clogs", fontsize=7.5)
+    fig.tight_layout(rect=(0, 0, 1, 0.88))
+    return finish(fig, sweep, "Particle-speed distributions per grid point")
+
+
+def bond_numbers(sweep):
+    """Granular Bond-number distributions at plug removal and during flow, log axis, the mean
+    of each marked; one column per slice without the cohesion axis, curves coloured by phi."""
+    sweep.need("points/bond_number/bin_edges", "points/bond_number/during_flow/counts")
+    edges = sweep.data["points/bond_number/bin_edges"]
+    colour_axis = PHI_AXIS if PHI_AXIS in sweep.axes else None
+    columns = sweep.slices([colour_axis] if colour_axis else [])
+    phases = [("at_plug_removal", "at plug removal"), ("during_flow", "during flow")]
+    fig, axes = plt.subplots(2, len(columns), figsize=(3.6 * len(columns) + 0.6, 5.6), squeeze=False,
+                             sharex=True)
+    palette = colour_scale(colour_axis, sweep.grid[colour_axis] if colour_axis else [None])
+    drawn = 0
+    zero_only = []
+    for c, (label, points) in enumerate(columns):
+        for r, (key, title) in enumerate(phases):
+            ax = axes[r][c]
+            counts = sweep.data[f"points/bond_number/{key}/counts"]
+            samples = sweep.data[f"points/bond_number/{key}/samples"]
+            means = sweep.data.get(f"points/bond_number/{key}/mean")
+            for p in points:
+                v = sweep.grid[colour_axis][sweep.index[colour_axis][p]] if colour_axis else None
+                if counts[p].sum() == 0:
+                    if samples[p] > 0:
+                        zero_only.append(short(colour_axis, v) if colour_axis else "all")
+                    continue
+                col = palette(v)
+                ax.stairs(counts[p] / samples[p], edges, color=col, lw=1.4,
+                          label=short(colour_axis, v) if colour_axis else None, gid=f"bond_curve_{key}_{p}")
+                drawn += 1
+                if means is not None and not math.isnan(means[p]) and means[p] > 0:
+                    ax.axvline(means[p], color=col, ls="--", lw=1)
+            ax.set_xscale("log")
+            ax.grid(alpha=0.3)
+            ax.set_title(f"{title}" + (f"  ({label})" if label else ""))
+            if c == 0:
+                ax.set_ylabel("fraction of disk samples per bin\n(4 bins per decade)")
+            if r == 1:
+                ax.set_xlabel("granular Bond number Bo [1] (log scale)")
+        handles = axes[0][c].get_legend_handles_labels()[0]
+        if handles:
+            axes[0][c].legend(fontsize=7, loc="upper left")
+    if drawn == 0:
+        raise Missing("no disk had a positive Bond number (no cohesion in the sweep)")
+    note = "dashed: mean Bo of each curve"
+    if zero_only:
+        note += f"; Bo = 0 for {', '.join(sorted(set(zero_only)))} (no cohesion), not drawn"
+    fig.text(0.01, 0.005, note + "; disks touching a neighbour between the exit and 2 D above the orifice",
+             fontsize=7)
+    fig.tight_layout(rect=(0, 0.03, 1, 0.9))
+    return finish(fig, sweep, "Granular Bond numbers Bo = Σ 3φR_eff / (2ρR³g)")
+
+
+def discharge_curves(sweep):
+    """Discharged count N_out(t) per run and the same against t sqrt(g / G): one row per value
+    of the axis that is not gravity, curves coloured by g."""
+    sweep.need("tasks/exit_times_s", "tasks/exit_times_offset", "tasks/gravity_G")
+    times, offset = sweep.data["tasks/exit_times_s"], sweep.data["tasks/exit_times_offset"]
+    g_task = sweep.data["tasks/gravity_G"]
+    if len(times) == 0:
+        raise Missing("no run discharged a disk")
+    colour_axis = G_AXIS if G_AXIS in sweep.axes else None
+    rows = sweep.slices([colour_axis] if colour_axis else [])
+    fig, axes = plt.subplots(len(rows), 2, figsize=(8.2, 2.3 * len(rows) + 1.2), squeeze=False, sharex="col")
+    palette = colour_scale(colour_axis, sweep.grid[colour_axis] if colour_axis else [None])
+    for r, (label, points) in enumerate(rows):
+        seen = set()
+        for p in points:
+            v = sweep.grid[colour_axis][sweep.index[colour_axis][p]] if colour_axis else None
+            for t in sweep.runs_of(p):
+                ts = times[offset[t]:offset[t + 1]]
+                if len(ts) == 0:
+                    continue
+                n = np.arange(1, len(ts) + 1)
+                name = short(colour_axis, v) if colour_axis and v not in seen else None
+                seen.add(v)
+                for side, ax, x in (("t", axes[r][0], ts), ("scaled", axes[r][1], ts * math.sqrt(g_task[t]))):
+                    ax.step(np.concatenate([[0], x]), np.concatenate([[0], n]), where="post", color=palette(v),
+                            lw=1, alpha=0.8, label=name, gid=f"discharge_{side}_{t}")
+        if not seen:
+            for ax in axes[r]:
+                ax.text(0.5, 0.5, "no disk discharged (clogged at plug removal)", ha="center", va="center",
+                        transform=ax.transAxes, color="#555")
+                ax.set_yticks([])
+        for ax in axes[r]:
+            ax.grid(alpha=0.3)
+            ax.set_ylabel("discharged N_out")
+            ax.set_title(label or "all points", fontsize=8)
+        if axes[r][0].get_legend_handles_labels()[0]:
+            axes[r][0].legend(fontsize=7, loc="lower right")
+    axes[-1][0].set_xlabel("time since plug removal t [s]")
+    axes[-1][1].set_xlabel("t · sqrt(g / G) [s]  (curves collapse for φ = 0)")
+    fig.tight_layout(rect=(0, 0, 1, 0.9))
+    return finish(fig, sweep, "Discharge curves, one line per run")
+
+
+def clog_probability(sweep):
+    """P_clog against the swept axis (cohesion when swept), one curve per value of the other
+    axes, with 95 % Wilson intervals."""
+    sweep.need("points/clog_probability", "points/clog_probability_lo", "points/clog_probability_hi")
+    numeric = [a for a in sweep.axes if sweep.numeric(a) and len(sweep.grid[a]) > 1]
+    if not numeric:
+        raise Missing("no numeric axis with more than one value")
+    x_axis = PHI_AXIS if PHI_AXIS in numeric else numeric[0]
+    xs = np.asarray(sweep.grid[x_axis], float)
+    log_x = bool(np.all(xs >= 0)) and np.count_nonzero(xs > 0) >= 2
+    xpos, has_zero, _ = log_positions(xs) if log_x else (xs, False, 0)
+    curves = sweep.slices([x_axis])
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    p, lo, hi = (sweep.data[f"points/clog_probability{s}"] for s in ("", "_lo", "_hi"))
+    for k, (label, points) in enumerate(curves):
+        order = sorted(points, key=lambda q: xpos[sweep.index[x_axis][q]])
+        x = np.array([xpos[sweep.index[x_axis][q]] for q in order])
+        shift = (k - (len(curves) - 1) / 2) * 0.015 * (np.ptp(xpos) or 1)  # keep error bars apart
+        y = p[order]
+        bars = ax.errorbar(x + shift, y, yerr=[y - lo[order], hi[order] - y], fmt="-o", ms=4, capsize=3,
+                           color=f"C{k % 10}", label=label or None)
+        bars.lines[0].set_gid(f"clog_curve_{k}")
+    if log_x:
+        value_ticks(ax, "x", xs, xpos)
+        ax.set_xlabel(axis_label(x_axis) + " (log scale" + ("; 0 set apart at the left" if has_zero else "") + ")")
+    else:
+        ax.set_xlabel(axis_label(x_axis))
+    ax.set_ylim(-0.03, 1.03)
+    ax.set_ylabel("clog probability P_clog [1]")
+    ax.axhline(0.5, color="#999", lw=0.8, ls=":")
+    ax.grid(alpha=0.3)
+    if any(label for label, _ in curves):
+        ax.legend(fontsize=8, loc="upper left")
+    fig.text(0.01, 0.005, "bars: 95 % Wilson score interval; P_clog = clogged / (drained + clogged + timeout)",
+             fontsize=7)
+    fig.tight_layout(rect=(0, 0.03, 1, 0.88))
+    return finish(fig, sweep, "Clog probability")
+
+
+# name -> function; one more figure kind is one more entry.
+FIGURES = {
+    "phase_map": phase_map,
+    "throat_profiles": throat_profiles,
+    "velocity_distributions": velocity_grid,
+    "bond_numbers": bond_numbers,
+    "discharge_curves": discharge_curves,
+    "clog_probability": clog_probability,
+}
+FORMATS = ("png", "svg", "pdf")
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(prog="clogmap plot", description=__doc__.split("\n")[0])
+    parser.add_argument("dir")
+    parser.add_argument("--out", default=None)
+    parser.add_argument("--format", default="png", choices=FORMATS)
+    parser.add_argument("--only", default=None, help="comma-separated figure kinds")
+    args = parser.parse_args(argv)
+    h5 = os.path.join(args.dir, "results.h5")
+    if not os.path.isfile(h5):
+        print(f"clogmap plot: {args.dir}: not a finished sweep folder (no results.h5)")
+        return 2
+    out = args.out or os.path.join(args.dir, "plots")
+    os.makedirs(out, exist_ok=True)
+    try:
+        sweep = Sweep(args.dir)
+    except (OSError, KeyError, ValueError) as error:
+        print(f"clogmap plot: {h5}: not a clogmap results file ({error})")
+        return 2
+    kinds = args.only.split(",") if args.only else list(FIGURES)
+    written, skipped = [], []
+    for name in kinds:
+        target = os.path.join(out, f"{name}.{args.format}")
+        for fmt in FORMATS:  # a figure this sweep cannot make must not survive from an older one
+            stale = os.path.join(out, f"{name}.{fmt}")
+            if os.path.exists(stale):
+                os.remove(stale)
+        try:
+            fig = FIGURES[name](sweep)
+        except Missing as why:
+            skipped.append(f"{name} ({why})")
+            continue
+        except Exception as error:  # one broken figure must not cost the others
+            plt.close("all")
+            skipped.append(f"{name} (failed: {type(error).__name__}: {error})")
+            continue
+        tmp = os.path.join(out, f".{name}.tmp.{args.format}")
+        fig.savefig(tmp, format=args.format, metadata={"Date": None} if args.format in ("svg", "pdf") else None)
+        plt.close(fig)
+        os.replace(tmp, target)
+        written.append(os.path.basename(target))
+    print(f"clogmap plot: {len(written)} figure(s) in {out}: {', '.join(written)}")
+    if skipped:
+        print(f"clogmap plot: skipped: {'; '.join(skipped)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
