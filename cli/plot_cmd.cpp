@@ -18,13 +18,13 @@ struct PlotArgs {
 };
 
 int plot_command(const PlotArgs& args) {
+  if (args.format != "svg" && args.format != "png" && args.format != "pdf")
+    throw config::InputError("--format", "\"" + args.format + "\" is not one of svg, png, pdf");
   if (!fs::is_directory(args.dir)) throw config::InputError(args.dir, "not a folder");
   if (!fs::is_regular_file(fs::path(args.dir) / sweep::kSpecFile))
     throw config::InputError(args.dir, std::string("not a sweep folder (no ") + sweep::kSpecFile + ")");
   if (!fs::is_regular_file(fs::path(args.dir) / "results.h5"))
     throw config::InputError(args.dir, "no results.h5 yet (sweep unfinished? see `clogmap status " + args.dir + "`)");
-  if (args.format != "svg" && args.format != "png" && args.format != "pdf")
-    throw config::InputError("--format", "\"" + args.format + "\" is not one of svg, png, pdf");
   if (!args.out.empty() && fs::exists(args.out) && !fs::is_directory(args.out))
     throw config::InputError("--out", args.out + " exists and is not a folder");
   const auto script = find_plot_script("clogmap_plot.py");
@@ -32,7 +32,7 @@ int plot_command(const PlotArgs& args) {
   std::vector<std::string> script_args{args.dir, "--format", args.format};
   if (!args.out.empty()) script_args.insert(script_args.end(), {"--out", args.out});
   const int status = run_plot_script(*script, script_args);
-  if (status == 127) throw std::runtime_error(std::string("cannot start ") + kPython);
+  if (status == 127) throw std::runtime_error("cannot start " + python_interpreter());
   return status == 0 ? 0 : status == 2 ? 2 : 1;
 }
 

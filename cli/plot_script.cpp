@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 extern char** environ;
@@ -12,6 +13,11 @@ extern char** environ;
 namespace clogmap::cli {
 
 namespace fs = std::filesystem;
+
+std::string python_interpreter() {
+  const char* chosen = std::getenv("CLOGMAP_PYTHON");
+  return chosen != nullptr && *chosen != '\0' ? chosen : "/usr/bin/python3";
+}
 
 std::optional<std::string> find_plot_script(const std::string& name) {
   std::vector<fs::path> candidates;
@@ -28,7 +34,8 @@ std::optional<std::string> find_plot_script(const std::string& name) {
 }
 
 int run_plot_script(const std::string& script, const std::vector<std::string>& args) {
-  std::vector<std::string> argv{kPython, "-B", script};  // -B: no __pycache__ beside the script
+  const std::string python = python_interpreter();
+  std::vector<std::string> argv{python, "-B", script};  // -B: no __pycache__ beside the script
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> pointers;
   for (std::string& a : argv) pointers.push_back(a.data());
@@ -36,7 +43,7 @@ int run_plot_script(const std::string& script, const std::vector<std::string>& a
   std::fflush(stdout);
   std::fflush(stderr);
   pid_t pid = 0;
-  if (::posix_spawn(&pid, kPython, nullptr, nullptr, pointers.data(), environ) != 0) return 127;
+  if (::posix_spawn(&pid, python.c_str(), nullptr, nullptr, pointers.data(), environ) != 0) return 127;
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0) {
   }
@@ -45,9 +52,10 @@ int run_plot_script(const std::string& script, const std::vector<std::string>& a
 
 void plot_after_sweep(const std::string& dir) {
   const auto script = find_plot_script("clogmap_plot.py");
-  if (!script || ::access(kPython, X_OK) != 0) {
+  const std::string python = python_interpreter();
+  if (!script || ::access(python.c_str(), X_OK) != 0) {
     std::fprintf(stderr, "clogmap sweep: no plots: %s not found (results are complete; `clogmap plot %s` later)\n",
-                 script ? kPython : "plot/clogmap_plot.py", dir.c_str());
+                 script ? python.c_str() : "plot/clogmap_plot.py", dir.c_str());
     return;
   }
   const int status = run_plot_script(*script, {dir});

@@ -8,8 +8,9 @@
 
 namespace clogmap::cli {
 
-// The interpreter with Debian's h5py/numpy/matplotlib (not whatever `python3` is on PATH).
-inline constexpr const char* kPython = "/usr/bin/python3";
+// The interpreter: $CLOGMAP_PYTHON when set, else /usr/bin/python3, the one with Debian's
+// h5py/numpy/matplotlib (not whatever `python3` is first on PATH).
+std::string python_interpreter();
 // Exit status of the scripts when matplotlib, h5py or numpy is missing (after one line saying so).
 inline constexpr int kPlottingUnavailable = 3;
 
@@ -17,7 +18,7 @@ inline constexpr int kPlottingUnavailable = 3;
 // source tree the binary was built from; nullopt when none exists.
 std::optional<std::string> find_plot_script(const std::string& name);
 
-// Runs kPython script args... with the caller's stdout and stderr; returns its exit status
+// Runs python_interpreter() script args... with the caller's stdout and stderr; returns its exit status
 // (127 when the interpreter cannot be started, 128 + signal when killed).
 int run_plot_script(const std::string& script, const std::vector<std::string>& args);
 

@@ -57,7 +57,7 @@ int render_command(const RenderArgs& args) {
   const auto script = find_plot_script("clogmap_render.py");
   if (!script) throw std::runtime_error("plot/clogmap_render.py not found next to the binary or in the source tree");
   const int status = run_plot_script(*script, {args.snapshot, "--out", args.out, "--color", args.color});
-  if (status == 127) throw std::runtime_error(std::string("cannot start ") + kPython);
+  if (status == 127) throw std::runtime_error("cannot start " + python_interpreter());
   return status == 0 ? 0 : status == 2 ? 2 : 1;
 }
 

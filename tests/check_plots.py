@@ -58,7 +58,6 @@ def expected(sweep):
         bond = sum(int(np.sum(f[f"points/bond_number/{k}/counts"][:].sum(axis=1) > 0))
                    for k in ("at_plug_removal", "during_flow"))
         axes = json.loads(f["grid"].attrs["axes"])
-        phi_values = f["grid/material.cohesion_N_per_m"][:]
         p = f["points/clog_probability"][:]
         g_index = f["points/gravity_G"][:]
         phi = f["points/material.cohesion_N_per_m"][:]
@@ -66,12 +65,12 @@ def expected(sweep):
         for g in np.unique(g_index):
             row = sorted((phi[q], p[q]) for q in range(points) if g_index[q] == g and phi[q] > 0)
             crossings += any(a[1] < 0.5 <= b[1] for a, b in zip(row, row[1:]))
-        other = [a for a in axes if a != "material.cohesion_N_per_m"]
-        slices = math.prod(len(f[f"grid/{a}"]) for a in other)
+        curves = math.prod(len(f[f"grid/{a}"]) for a in axes if a != "material.cohesion_N_per_m")
+        panels = math.prod(len(f[f"grid/{a}"]) for a in axes if a not in ("material.cohesion_N_per_m", "gravity_G"))
     return {"throat_curve_": int(np.sum(~np.all(np.isnan(profile), axis=1))),
             "discharge_t_": runs_with_exits, "discharge_scaled_": runs_with_exits,
-            "speed_cell_": speed_cells, "bond_curve_": bond, "clog_curve_": slices, "crossing_": crossings,
-            "phase_mesh_": slices if len(phi_values) else 0}
+            "speed_cell_": speed_cells, "bond_curve_": bond, "clog_curve_": curves, "crossing_": crossings,
+            "phase_mesh_": panels}
 
 
 def main(sweep, png_dir, svg_dir):

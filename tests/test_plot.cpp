@@ -1,0 +1,144 @@
+// `clogmap plot` and `clogmap render` through the binary: every figure kind drawn from a small
+// sweep and checked by tests/check_plots.py (PNGs not blank, SVGs holding exactly the curves
+// results.h5 calls for), snapshots every K ms rendered by each colour key and as a GIF, and
+// bad input refused with one line and exit 2.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+
+#include "tests/sweep_test_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace t = clogmap::sweep_test;
+
+const std::string kSource = CLOGMAP_SOURCE_DIR;
+const char* const kKinds[] = {"phase_map",    "throat_profiles",  "velocity_distributions",
+                              "bond_numbers", "discharge_curves", "clog_probability"};
+
+std::size_t lines(const std::string& text) { return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')); }
+
+void check_refused(const std::vector<std::string>& argv, const fs::path& scratch, const std::string& names) {
+  const t::Result r = t::run(argv, scratch);
+  CAPTURE(r.err);
+  CHECK(r.status == 2);
+  CHECK(lines(r.err) == 1);
+  CHECK(r.err.find(names) != std::string::npos);
+}
+
+// A test-sized run of coarse disks that writes dumps at plug removal, every 5 ms and at the end.
+const fs::path& snapshot_dir() {
+  static t::TempDir dir;
+  static const fs::path snaps = [] {
+    const t::Result r = t::run({CLOGMAP_BINARY, "run", "--set", "particles.count=80", "--set",
+                                "particles.diameter.min_m=0.25e-3", "--set", "particles.diameter.max_m=0.35e-3",
+                                "--set", "hopper.throat_length_m=0.002", "--set", "max_time_s=0.012", "--set",
+                                "material.cohesion_N_per_m=0.001", "--snapshot-dir", (dir / "snaps").string(),
+                                "--snapshot-every-ms", "5", "--out", (dir / "run.json").string()},
+                               dir.path());
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    return dir / "snaps";
+  }();
+  return snaps;
+}
+
+}  // namespace
+
+TEST_CASE("plot: a finished sweep draws every figure kind into DIR/plots, valid and non-trivial") {
+  t::TempDir dir;
+  const fs::path out = dir / "sweep";
+  const t::Result sweep = t::run({CLOGMAP_BINARY, "sweep", kSource + "/tests/data/sweep_plot.json", "--out",
+                                  out.string(), "--threads", "2", "--quiet"},
+                                 dir.path());
+  REQUIRE_MESSAGE(sweep.status == 0, sweep.err);
+  CHECK(sweep.out.find("6 figure(s)") != std::string::npos);
+  for (const char* kind : kKinds) CHECK(fs::is_regular_file(out / "plots" / (std::string(kind) + ".png")));
+
+  const t::Result svg =
+      t::run({CLOGMAP_BINARY, "plot", out.string(), "--format", "svg", "--out", (dir / "svg").string()}, dir.path());
+  REQUIRE_MESSAGE(svg.status == 0, svg.err);
+  const t::Result check = t::run({"/usr/bin/python3", kSource + "/tests/check_plots.py", out.string(),
+                                  (out / "plots").string(), (dir / "svg").string()},
+                                 dir.path());
+  CHECK_MESSAGE(check.status == 0, (check.out + check.err));
+
+  {  // a sweep without a working plotter still succeeds (here: the same sweep, resumed), saying so in one line
+    const std::string h5 = t::read_file(out / "results.h5");
+    ::setenv("CLOGMAP_PYTHON", "/nonexistent/python3", 1);
+    const t::Result r = t::run({CLOGMAP_BINARY, "sweep", kSource + "/tests/data/sweep_plot.json", "--out",
+                                out.string(), "--threads", "2", "--quiet"},
+                               dir.path());
+    ::unsetenv("CLOGMAP_PYTHON");
+    CAPTURE(r.err);
+    CHECK(r.status == 0);
+    CHECK(t::read_file(out / "results.h5") == h5);
+    CHECK(r.err.find("no plots: /nonexistent/python3 not found") != std::string::npos);
+    std::size_t plot_lines = 0;
+    std::istringstream err(r.err);
+    for (std::string line; std::getline(err, line);) plot_lines += line.find("plots") != std::string::npos ? 1 : 0;
+    CHECK(plot_lines == 1);
+  }
+}
+
+TEST_CASE("plot: bad input gets one line and exit 2") {
+  t::TempDir dir;
+  check_refused({CLOGMAP_BINARY, "plot", (dir / "missing").string()}, dir.path(), "not a folder");
+  fs::create_directories(dir / "empty");
+  check_refused({CLOGMAP_BINARY, "plot", (dir / "empty").string()}, dir.path(), "not a sweep folder");
+  t::write_text(dir / "empty" / "spec.json", "{}");
+  check_refused({CLOGMAP_BINARY, "plot", (dir / "empty").string()}, dir.path(), "no results.h5");
+  check_refused({CLOGMAP_BINARY, "plot", (dir / "empty").string(), "--format", "jpg"}, dir.path(), "--format");
+}
+
+TEST_CASE("render: dumps every K ms with snapshots.json, pictures by every colour key, and a GIF") {
+  const fs::path& snaps = snapshot_dir();
+  for (const char* name : {"plug_removal.lammpstrj", "t_0005.0ms.lammpstrj", "t_0010.0ms.lammpstrj",
+                           "end.lammpstrj", "snapshots.json"}) {
+    CAPTURE(name);
+    CHECK(fs::is_regular_file(snaps / name));
+  }
+  CHECK(t::read_file(snaps / "t_0005.0ms.lammpstrj").rfind("ITEM: TIME\n0.005", 0) == 0);
+  t::TempDir dir;
+  for (const char* key : {"speed", "contacts", "size", "bond"}) {
+    CAPTURE(key);
+    const fs::path png = dir / (std::string(key) + ".png");
+    const t::Result r = t::run(
+        {CLOGMAP_BINARY, "render", (snaps / "end.lammpstrj").string(), "--out", png.string(), "--color", key},
+        dir.path());
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    const t::Result blank = t::run({"/usr/bin/python3", "-c",
+                                    "import sys, numpy, matplotlib.image as m; a = m.imread(sys.argv[1])[:, :, :3]; "
+                                    "sys.exit(0 if numpy.mean(numpy.abs(a - a[0, 0]).sum(axis=2) > 0.3) > 0.02 else 1)",
+                                    png.string()},
+                                   dir.path());
+    CHECK_MESSAGE(blank.status == 0, "blank picture");
+  }
+  const t::Result svg = t::run(
+      {CLOGMAP_BINARY, "render", (snaps / "plug_removal.lammpstrj").string(), "--out", (dir / "a.svg").string()},
+      dir.path());
+  REQUIRE_MESSAGE(svg.status == 0, svg.err);
+  CHECK(t::read_file(dir / "a.svg").find("<svg") != std::string::npos);
+  const t::Result gif = t::run({CLOGMAP_BINARY, "render", snaps.string(), "--out", (dir / "m.gif").string()}, dir.path());
+  REQUIRE_MESSAGE(gif.status == 0, gif.err);
+  CHECK(gif.out.find("(4 frames)") != std::string::npos);
+  CHECK(t::read_file(dir / "m.gif").rfind("GIF89a", 0) == 0);
+}
+
+TEST_CASE("render: bad input gets one line and exit 2") {
+  t::TempDir dir;
+  t::write_text(dir / "notes.txt", "hello\n");
+  check_refused({CLOGMAP_BINARY, "render", (dir / "notes.txt").string(), "--out", (dir / "a.png").string()},
+                dir.path(), "not a LAMMPS text dump");
+  check_refused({CLOGMAP_BINARY, "render", (dir / "none.lammpstrj").string(), "--out", (dir / "a.png").string()},
+                dir.path(), "no such file");
+  check_refused({CLOGMAP_BINARY, "render", (dir / "notes.txt").string(), "--out", (dir / "a.png").string(), "--color",
+                 "temperature"},
+                dir.path(), "--color");
+  check_refused({CLOGMAP_BINARY, "render", dir.path().string(), "--out", (dir / "m.gif").string()}, dir.path(),
+                "no *.lammpstrj");
+  check_refused({CLOGMAP_BINARY, "render", dir.path().string(), "--out", (dir / "m.png").string()}, dir.path(),
+                ".gif or .mp4");
+  check_refused({CLOGMAP_BINARY, "run", "--snapshot-every-ms", "5"}, dir.path(), "--snapshot-every-ms");
+  CHECK(!fs::exists(dir / "a.png"));
+}
