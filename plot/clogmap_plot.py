@@ -230,7 +230,7 @@ def phase_map(sweep):
         ax.set_ylabel("gravity g [G = 9.8 m/s²] (log scale)")
         ax.set_title((label + "\n" if label else "") + caption)
         fig.colorbar(mesh, ax=ax, label="clog probability P_clog", fraction=0.05, pad=0.03)
-    fig.text(0.01, 0.005, "cell: P_clog and clogged / counted runs; ×: P_clog = 0.5 crossing, bar: where its "
+    fig.text(0.01, 0.012, "cell: P_clog and clogged / counted runs; ×: P_clog = 0.5 crossing, bar: where its "
              "95 % Wilson interval contains 0.5", fontsize=7)
     fig.tight_layout(rect=(0, 0.02, 1, 0.9))
     return finish(fig, sweep, "Phase map: clog probability")
@@ -335,7 +335,7 @@ def velocity_grid(sweep):
     """|v| distribution of the disks above the exit during discharge, one histogram per grid
     point laid out as the grid (rows share their speed axis); background tinted by the
     point's clog probability, so a clogged cell is a lone bar at v = 0 on red."""
-    sweep.need("tasks/speed_histogram", "tasks/speed_histogram_max_m_per_s")
+    sweep.need("tasks/speed_histogram", "tasks/speed_histogram_max_m_per_s", "points/clog_probability")
     counts, vmax = sweep.data["tasks/speed_histogram"], sweep.data["tasks/speed_histogram_max_m_per_s"]
     col_axis = PHI_AXIS if PHI_AXIS in sweep.axes else (sweep.axes[-1] if sweep.axes else None)
     cols_values = list(sweep.grid[col_axis]) if col_axis else [None]
@@ -426,7 +426,7 @@ def bond_numbers(sweep):
     note = "dashed: mean Bo of each curve"
     if zero_only:
         note += f"; Bo = 0 for {', '.join(sorted(set(zero_only)))} (no cohesion), not drawn"
-    fig.text(0.01, 0.005, note + "; disks touching a neighbour between the exit and 2 D above the orifice",
+    fig.text(0.01, 0.012, note + "; disks touching a neighbour between the exit and 2 D above the orifice",
              fontsize=7)
     fig.tight_layout(rect=(0, 0.03, 1, 0.9))
     return finish(fig, sweep, "Granular Bond numbers Bo = Σ 3φR_eff / (2ρR³g)")
@@ -508,7 +508,7 @@ def clog_probability(sweep):
     ax.grid(alpha=0.3)
     if any(label for label, _ in curves):
         ax.legend(fontsize=8, loc="upper left")
-    fig.text(0.01, 0.005, "bars: 95 % Wilson score interval; P_clog = clogged / (drained + clogged + timeout)",
+    fig.text(0.01, 0.012, "bars: 95 % Wilson score interval; P_clog = clogged / (drained + clogged + timeout)",
              fontsize=7)
     fig.tight_layout(rect=(0, 0.03, 1, 0.88))
     return finish(fig, sweep, "Clog probability")
@@ -553,6 +553,10 @@ def main(argv):
             if os.path.exists(stale):
                 os.remove(stale)
         try:
+            if name not in FIGURES:
+                raise Missing(f"unknown figure kind (known: {', '.join(FIGURES)})")
+            if sweep.points == 0:
+                raise Missing("results.h5 has no grid points (/points)")
             fig = FIGURES[name](sweep)
         except Missing as why:
             skipped.append(f"{name} ({why})")

@@ -27,6 +27,7 @@ try:
     import matplotlib.pyplot as plt
     from matplotlib.collections import EllipseCollection, LineCollection
     from matplotlib import colors
+    from matplotlib.ticker import LogFormatterSciNotation
 except ImportError as error:
     print(f"clogmap render: rendering unavailable: {error} (install python3-matplotlib)")
     sys.exit(3)
@@ -154,9 +155,13 @@ def frame_figure(atoms, time, side, key, values, norm, limits, title):
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("y [mm] (0 = throat exit)")
-    bar = fig.colorbar(disks, ax=ax, label=label, fraction=0.046, pad=0.03)
+    clipped = key == "speed" and np.max(values, initial=0) > norm.vmax
+    bar = fig.colorbar(disks, ax=ax, label=label + (" (top 1 % clipped)" if clipped else ""), fraction=0.046,
+                       pad=0.03, extend="max" if clipped else "neither")
     if key == "contacts":
         bar.set_ticks(range(0, int(round(norm.vmax - 0.5)) + 1))
+    if key == "bond":  # a range of a decade or two would otherwise show one labelled tick
+        bar.ax.yaxis.set_minor_formatter(LogFormatterSciNotation(labelOnlyBase=False, minor_thresholds=(2.5, 1)))
     corner = [f"t = {time:.4f} s after plug removal" if time is not None else "t: not in the dump"]
     if side is not None:
         corner.append(f"g = {side['gravity_G']:g} G = {side['gravity_m_per_s2']:.3g} m/s²,  "
@@ -190,6 +195,8 @@ def colour_norm(key, all_values):
         if len(pos) == 0:
             return colors.LogNorm(1e-2, 1)
         return colors.LogNorm(max(pos.min(), pos.max() * 1e-6), pos.max())
+    if key == "speed" and len(v):  # a few disks leaving fast would wash out the rest's colours
+        return colors.Normalize(0, float(np.percentile(v, 99)) or 1)
     hi = float(np.max(v)) if len(v) else 1
     if key == "contacts":
         return colors.BoundaryNorm(np.arange(-0.5, max(hi, 1) + 1.5), 256)
