@@ -327,7 +327,7 @@ def colour_scale(axis, values):
     numeric = all(isinstance(v, (int, float, np.floating, np.integer)) for v in vals)
     if numeric and all(v > 0 for v in vals) and len(vals) > 1:
         norm = colors.LogNorm(min(vals), max(vals))
-        return lambda v: cm.viridis(0.85 * norm(v))
+        return lambda v: cm.plasma(0.8 * norm(v))
     return lambda v: f"C{vals.index(v) % 10}"
 
 

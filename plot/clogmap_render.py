@@ -209,7 +209,8 @@ def render_one(path, out, key):
     walls = side["walls_m"] if side else []
     values = values_of(key, frame[2], side, walls)
     fig = frame_figure(frame[2], frame[0], side, key, values, colour_norm(key, [values]),
-                       view_limits([frame], side), f"{os.path.basename(path)}: {len(values)} disks")
+                       view_limits([frame], side), f"{os.path.basename(path)}: {len(values)} disks"
+                       + (f", run {side['status']}" if side else ""))
     fig.savefig(out, dpi=120, metadata={"Date": None} if out.endswith(".svg") else None)
     plt.close(fig)
     if side is None:
