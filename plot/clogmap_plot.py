@@ -196,8 +196,10 @@ def phase_map(sweep):
             fi = int(np.flatnonzero(order_x == sweep.index[PHI_AXIS][p])[0])
             grid[gi, fi], lo[gi, fi], hi[gi, fi] = p_all[p], lo_all[p], hi_all[p]
             counted = sweep.data["points/drained"][p] + clogged[p] + sweep.data["points/timeout"][p]
-            ax.text(xpos[order_x][fi], ypos[order_y][gi], f"{p_all[p]:.2f}\n{clogged[p]}/{counted}",
-                    ha="center", va="center", fontsize=7,
+            # In the cell's upper part: the crossing and its band run through the row's centre.
+            top = yedges[gi + 1] - 0.06 * (yedges[gi + 1] - yedges[gi])
+            ax.text(xpos[order_x][fi], top, f"{p_all[p]:.2f}  ({clogged[p]}/{counted})",
+                    ha="center", va="top", fontsize=7,
                     color="white" if abs(p_all[p] - 0.5) > 0.35 else "black")
         mesh = ax.pcolormesh(xedges, yedges, np.ma.masked_invalid(grid), cmap=cmap, vmin=0, vmax=1,
                              edgecolors="#666", linewidth=0.5)
@@ -230,7 +232,7 @@ def phase_map(sweep):
         ax.set_ylabel("gravity g [G = 9.8 m/s²] (log scale)")
         ax.set_title((label + "\n" if label else "") + caption)
         fig.colorbar(mesh, ax=ax, label="clog probability P_clog", fraction=0.05, pad=0.03)
-    fig.text(0.01, 0.012, "cell: P_clog and clogged / counted runs; ×: P_clog = 0.5 crossing, bar: where its "
+    fig.text(0.01, 0.012, "cell: P_clog (clogged / counted runs); ×: P_clog = 0.5 crossing, bar: where its "
              "95 % Wilson interval contains 0.5", fontsize=7)
     fig.tight_layout(rect=(0, 0.02, 1, 0.9))
     return finish(fig, sweep, "Phase map: clog probability")
@@ -471,7 +473,7 @@ def discharge_curves(sweep):
             axes[r][0].legend(fontsize=7, loc="lower right")
     axes[-1][0].set_xlabel("time since plug removal t [s]")
     axes[-1][1].set_xlabel("t · sqrt(g / G) [s]  (curves collapse for φ = 0)")
-    fig.tight_layout(rect=(0, 0, 1, 0.9))
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.75 / fig.get_figheight()))  # room for the two-line title
     return finish(fig, sweep, "Discharge curves, one line per run")
 
 
