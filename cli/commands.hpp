@@ -12,5 +12,6 @@ void add_export_command(CLI::App& app, int& exit_status);   // cli/export_cmd.cp
 void add_sweep_commands(CLI::App& app, int& exit_status);   // cli/sweep_cmd.cpp: sweep, status
 void add_plot_command(CLI::App& app, int& exit_status);     // cli/plot_cmd.cpp
 void add_render_command(CLI::App& app, int& exit_status);   // cli/render_cmd.cpp
+void add_slurm_command(CLI::App& app, int& exit_status);    // cli/slurm_cmd.cpp
 
 }  // namespace clogmap::cli
