@@ -106,9 +106,10 @@ class Sweep:
     def caption(self):
         """Preset, N, repetitions and spec name, for every figure."""
         def values(key):
-            if f"tasks/{key}" in self.data:
-                return sorted(set(self.data[f"tasks/{key}"].tolist()))
-            return []
+            if f"tasks/{key}" not in self.data:
+                return []
+            found = [v for v in self.data[f"tasks/{key}"].tolist() if not (isinstance(v, float) and math.isnan(v))]
+            return sorted({int(v) if isinstance(v, float) and v.is_integer() else v for v in found})
         presets = values("preset") or ["?"]
         counts = values("n_particles") or ["?"]
         return (f"sweep '{self.name}'  ·  preset {', '.join(map(str, presets))}  ·  "

@@ -190,11 +190,11 @@ const json& result_of(const json& record) {
 }
 
 // What the figures need beyond the tables: each run's exit times (ragged, as values plus
-// offsets), its |v| histogram, and from its resolved config the gravity, N and preset that
+// offsets), its |v| histogram, and from its resolved config the gravity and preset that
 // label the figures.
 void figure_inputs(Writer& w, hid_t tasks, const SweepData& d) {
   std::vector<double> exit_times, speed_max, gravity;
-  std::vector<std::uint64_t> exit_offset{0}, speed_counts, n_particles;
+  std::vector<std::uint64_t> exit_offset{0}, speed_counts;
   std::vector<std::string> preset;
   std::size_t speed_bins = 0;
   for (const Task& t : d.tasks.tasks) {
@@ -215,7 +215,6 @@ void figure_inputs(Writer& w, hid_t tasks, const SweepData& d) {
     speed_max.push_back(number_or_missing(h, "max_m_per_s"));
     const json config = d.tasks.run_config(t);
     gravity.push_back(config.at("gravity_G").get<double>());
-    n_particles.push_back(config.at("particles").at("count").get<std::uint64_t>());
     preset.push_back(config.at("preset").get<std::string>());
   }
   w.doubles(tasks, "exit_times_s", exit_times, "s");
@@ -225,7 +224,6 @@ void figure_inputs(Writer& w, hid_t tasks, const SweepData& d) {
     w.doubles(tasks, "speed_histogram_max_m_per_s", speed_max, "m/s");
   }
   w.doubles(tasks, "gravity_G", gravity, "G (9.8 m/s^2)");
-  w.uints(tasks, "n_particles", n_particles, "1");
   w.strings(tasks, "preset", preset);
 }
 
