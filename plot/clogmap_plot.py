@@ -84,7 +84,8 @@ class Sweep:
                          if isinstance(obj, h5py.Dataset) else None)
             self.group_attrs = {k: dict(f[k].attrs) for k in ("boundary",) if k in f}
         self.points = len(self.data.get("points/repetitions", []))
-        self.point_axis = {a: self.data[f"points/{a}"] for a in self.axes}
+        # A boundary search has grid axes but no /points table: every figure kind then skips.
+        self.point_axis = {a: self.data.get(f"points/{a}", []) for a in self.axes}
         self.index = {a: np.array([list(self.grid[a]).index(v) for v in self.point_axis[a]], dtype=int)
                       for a in self.axes}
         self.repetitions = self.spec.get("repetitions", 0)
