@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/plot_script.hpp"
 #include "cli/slurm.hpp"
 #include "sweep/boundary.hpp"
 #include "sweep/cluster.hpp"
@@ -66,7 +67,7 @@ struct SweepArgs {
   std::string out;
   std::string shard;  // "K/N"
   int threads = 0;
-  bool resume = false, restart = false, validate = false, quiet = false;
+  bool resume = false, restart = false, validate = false, quiet = false, no_plots = false;
 };
 
 int sweep_main(const SweepArgs& args) {
@@ -196,6 +197,7 @@ int sweep_main(const SweepArgs& args) {
                 options.dir.c_str());
   else
     std::printf("results in %s: %s\n", options.dir.c_str(), output_names(outcome.outputs).c_str());
+  if (shard_count == 1 && !args.no_plots) plot_after_sweep(options.dir.string());
   return 0;
 }
 
@@ -215,6 +217,7 @@ int merge_main(const std::string& out, const std::vector<std::string>& inputs) {
     }
     std::printf("results in %s: %s\n", out.c_str(),
                 spec.boundary ? "results.h5, boundary.csv" : "results.h5, phase_diagram.csv, phase_diagram.svg");
+    plot_after_sweep(out);
     return 0;
   } catch (const config::InputError& e) {
     std::fprintf(stderr, "clogmap merge: %s\n", e.what());
@@ -272,6 +275,7 @@ void add_sweep_commands(CLI::App& app, int& exit_status) {
       ->excludes(resume);
   sweep->add_flag("--validate", args->validate, "Only check the spec and print the task count");
   sweep->add_flag("--quiet", args->quiet, "No progress line");
+  sweep->add_flag("--no-plots", args->no_plots, "Do not draw the figures into DIR/plots/ at the end (clogmap plot)");
   sweep->add_option(
       "--shard", args->shard,
       "Run only shard K of N (tasks balanced by expected cost, the same split on every machine; default "

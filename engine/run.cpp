@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -28,6 +29,13 @@ Snapshot take_snapshot(const Simulation& sim, const char* label) {
   for (std::size_t i = 0; i < p.size(); ++i)
     s.particles.push_back({p.id[i], p.radius[i], p.x[i], p.y[i], p.vx[i], p.vy[i], p.omega[i]});
   return s;
+}
+
+// "t_0040.0ms": zero-padded so the files of a movie sort by name in time order.
+std::string snapshot_label(double t_s) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "t_%06.1fms", t_s * 1e3);
+  return buffer;
 }
 
 }  // namespace
@@ -121,8 +129,14 @@ RunResult run(const RunConfig& config, const RunHooks& hooks) {
     phase_limit = result.max_time_s;
     next_progress = 0;
     Discharge discharge(sim, hopper, observer, {n, t_drain, result.max_time_s, mean_d}, &result.bond_during_flow);
+    const double snapshot_every = hooks.capture_snapshots ? hooks.snapshot_interval_s : 0.0;
+    double next_snapshot = snapshot_every;
     while (discharge.advance()) {
       discharged = discharge.criteria().exits();
+      if (snapshot_every > 0 && discharge.time_s() >= next_snapshot) {
+        result.snapshots.push_back(take_snapshot(sim, snapshot_label(next_snapshot).c_str()));
+        next_snapshot += snapshot_every;
+      }
       check(discharge.time_s());
     }
     result.status = discharge.status();
