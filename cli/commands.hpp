@@ -2,6 +2,9 @@
 // stores the process exit status (0 ok, 1 runtime failure, 2 bad input, 130/143 signals).
 #pragma once
 
+#include <functional>
+#include <string>
+
 #include <CLI/CLI.hpp>
 
 namespace clogmap::cli {
@@ -9,6 +12,20 @@ namespace clogmap::cli {
 void add_run_command(CLI::App& app, int& exit_status);      // cli/run_cmd.cpp
 void add_contact_command(CLI::App& app, int& exit_status);  // cli/contact_cmd.cpp
 void add_export_command(CLI::App& app, int& exit_status);   // cli/export_cmd.cpp
-void add_sweep_commands(CLI::App& app, int& exit_status);   // cli/sweep_cmd.cpp: sweep, status
+void add_sweep_commands(CLI::App& app, int& exit_status);   // cli/sweep_cmd.cpp: sweep, status, merge
+
+// The error handling of every subcommand: runs `body` and returns its status; bad input
+// (config::InputError, std::invalid_argument) prints one line and gives 2, any other failure
+// one line and 1.
+int guarded(const char* command, const std::function<int()>& body);  // cli/common.cpp
+
+// One line "clogmap SUBCOMMAND: error: ..." for a command line CLI11 could not parse.
+std::string parse_error_line(const CLI::App* app, const CLI::Error& error);
+
+// This binary's absolute path (for commands printed to be pasted), else "clogmap".
+std::string binary_path();
+
+// `text` quoted for a POSIX shell where it needs quoting.
+std::string shell_quote(const std::string& text);
 
 }  // namespace clogmap::cli

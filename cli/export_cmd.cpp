@@ -4,18 +4,18 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
-#include "cli/output_files.hpp"
+#include "cli/run_config_options.hpp"
 #include "config/lammps_export.hpp"
+#include "config/output_paths.hpp"
 #include "config/run_config_json.hpp"
 #include "engine/run.hpp"
+#include "sweep/journal.hpp"
 
 namespace clogmap::cli {
 namespace {
 
 struct ExportArgs {
-  std::string config_path;
-  std::vector<std::string> sets;
-  std::optional<std::uint64_t> seed;
+  std::unique_ptr<RunConfigOptions> config;
   std::string out_dir;
   std::string pair_style = "auto";
   std::int64_t steps = 0;
@@ -23,23 +23,19 @@ struct ExportArgs {
 
 int export_command(const ExportArgs& args) {
   // Everything that can be bad input is checked before the (long) fill and before any write.
-  std::vector<std::string> sets = args.sets;
-  if (args.seed) sets.push_back("seed=" + std::to_string(*args.seed));
-  const config::json resolved = config::resolve_run_file(args.config_path, sets);
+  const config::json resolved = args.config->resolve();
   const engine::RunConfig run_config = config::to_run_config(resolved);
   config::LammpsExportOptions options;
   options.pair_style = config::parse_lammps_pair_style(args.pair_style);
   if (args.steps < 0) throw config::InputError("--steps", "must be >= 0 (0: max_time_s / dt)");
   options.steps = args.steps;
-  if (args.out_dir.empty()) throw config::InputError("--out", "an output directory is required");
-  if (std::filesystem::exists(args.out_dir) && !std::filesystem::is_directory(args.out_dir))
-    throw config::InputError("--out", args.out_dir + " exists and is not a directory");
-  options.provenance = "config " + (args.config_path.empty() ? std::string("(built-in defaults)") : args.config_path) +
+  options.provenance = "config " + args.config->source() +
                        ", preset " + run_config.preset + ", seed " + std::to_string(run_config.seed) +
                        ", clogmap " CLOGMAP_VERSION;
   // A dry export of the empty hopper rejects configs LAMMPS cannot express before the fill.
   const engine::Hopper empty_hopper = engine::make_hopper(run_config.hopper);
   config::export_lammps(run_config, empty_hopper, engine::Particles{}, options);
+  config::prepare_output_directory("--out", args.out_dir);
 
   const engine::FilledHopper filled = engine::fill_only(run_config);
   if (filled.simulation->unstable())
@@ -47,9 +43,9 @@ int export_command(const ExportArgs& args) {
   const config::LammpsExport ex =
       config::export_lammps(run_config, filled.hopper, filled.simulation->particles(), options);
 
-  std::filesystem::create_directories(args.out_dir);
-  write_file_atomic(args.out_dir + "/" + options.data_file_name, ex.data_file);
-  write_file_atomic(args.out_dir + "/in.clogmap", ex.input_script);
+  const std::filesystem::path out_dir(args.out_dir);
+  sweep::write_file_atomic(out_dir / options.data_file_name, ex.data_file);
+  sweep::write_file_atomic(out_dir / "in.clogmap", ex.input_script);
   std::cerr << "clogmap export-lammps: " << filled.simulation->particles().size() << " disks ("
             << (filled.fill.settled ? "settled" : "NOT settled") << " after " << filled.fill.time_s
             << " s of fill), pair style " << ex.pair_style << ", dt " << ex.dt_s << " s, " << ex.steps
@@ -63,12 +59,7 @@ void add_export_command(CLI::App& app, int& exit_status) {
   auto args = std::make_shared<ExportArgs>();
   CLI::App* cmd = app.add_subcommand(
       "export-lammps", "Write the filled hopper as a LAMMPS data file and an input script that runs it");
-  cmd->add_option("config", args->config_path, "Run config JSON (default: the built-in defaults)");
-  cmd->add_option("--set", args->sets, "Override a key by dotted path, e.g. material.cohesion_N_per_m=0.01")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
-      ->allow_extra_args(false);
-  cmd->add_option("--seed", args->seed, "Random seed (same as --set seed=N)");
+  args->config = std::make_unique<RunConfigOptions>(cmd, RunConfigOptions::File::positional, /*with_seed=*/true);
   cmd->add_option("--out", args->out_dir, "Directory for data.clogmap and in.clogmap")->required();
   cmd->add_option("--pair-style", args->pair_style,
                   "auto (gran/hertz/history where exact, else granular) | gran/hertz/history | granular");

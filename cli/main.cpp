@@ -1,13 +1,11 @@
 // clogmap: cohesive hopper DEM (run, contact, export-lammps) and phase-diagram sweeps.
-#include <cstdio>
-#include <exception>
-
 #include "cli/commands.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"clogmap: will cohesive regolith flow or clog in a hopper under low gravity?"};
   app.require_subcommand(1);
   app.set_version_flag("--version", CLOGMAP_VERSION);
+  app.failure_message(clogmap::cli::parse_error_line);
   int exit_status = 0;
   clogmap::cli::add_run_command(app, exit_status);
   clogmap::cli::add_contact_command(app, exit_status);

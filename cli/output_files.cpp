@@ -1,37 +1,8 @@
 #include "cli/output_files.hpp"
 
-#include <cstdio>
-#include <fstream>
-#include <iostream>
 #include <sstream>
-#include <stdexcept>
-
-#include <fcntl.h>
-#include <unistd.h>
-
-#include "config/run_config_json.hpp"
 
 namespace clogmap::cli {
-
-void write_file_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("write failed: " + tmp);
-  }
-  const int fd = ::open(tmp.c_str(), O_RDONLY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
-  }
-}
 
 std::string lammps_dump(const engine::Snapshot& s, double x_lo, double x_hi, double y_lo, double y_hi) {
   std::ostringstream out;
@@ -44,21 +15,6 @@ std::string lammps_dump(const engine::Snapshot& s, double x_lo, double x_hi, dou
     out << p.id + 1 << " 1 " << p.radius_m << ' ' << p.x_m << ' ' << p.y_m << " 0 " << p.vx_m_per_s << ' '
         << p.vy_m_per_s << " 0\n";
   return out.str();
-}
-
-int guarded(const char* command, const std::function<int()>& body) {
-  try {
-    return body();
-  } catch (const config::InputError& e) {
-    std::cerr << "clogmap " << command << ": error: " << e.what() << '\n';
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "clogmap " << command << ": error: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "clogmap " << command << ": failed: " << e.what() << '\n';
-    return 1;
-  }
 }
 
 }  // namespace clogmap::cli

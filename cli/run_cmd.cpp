@@ -6,17 +6,18 @@
 
 #include "cli/commands.hpp"
 #include "cli/output_files.hpp"
+#include "cli/run_config_options.hpp"
+#include "config/output_paths.hpp"
 #include "config/run_config_json.hpp"
 #include "engine/hopper.hpp"
 #include "engine/run.hpp"
+#include "sweep/journal.hpp"
 
 namespace clogmap::cli {
 namespace {
 
 struct RunArgs {
-  std::string config_path;
-  std::vector<std::string> sets;
-  std::optional<std::uint64_t> seed;
+  std::unique_ptr<RunConfigOptions> config;
   std::string out_path;
   std::string snapshot_dir;
 };
@@ -41,13 +42,11 @@ class ProgressPrinter {
 };
 
 int run_command(const RunArgs& args) {
-  std::vector<std::string> sets = args.sets;
-  if (args.seed) sets.push_back("seed=" + std::to_string(*args.seed));
-  const config::json resolved = config::resolve_run_file(args.config_path, sets);
+  // Everything that can be bad input, output paths included, is checked before the first step.
+  const config::json resolved = args.config->resolve();
   const engine::RunConfig run_config = config::to_run_config(resolved);
-  if (!args.snapshot_dir.empty() && std::filesystem::exists(args.snapshot_dir) &&
-      !std::filesystem::is_directory(args.snapshot_dir))
-    throw config::InputError("--snapshot-dir", args.snapshot_dir + " exists and is not a directory");
+  if (!args.snapshot_dir.empty()) config::prepare_output_directory("--snapshot-dir", args.snapshot_dir);
+  if (!args.out_path.empty()) config::prepare_output_file("--out", args.out_path);
 
   ProgressPrinter progress;
   engine::RunHooks hooks;
@@ -56,18 +55,17 @@ int run_command(const RunArgs& args) {
   const engine::RunResult result = engine::run(run_config, hooks);
 
   if (!args.snapshot_dir.empty()) {
-    std::filesystem::create_directories(args.snapshot_dir);
     const engine::Hopper hopper = engine::make_hopper(run_config.hopper);
     const double half = 0.5 * run_config.hopper.top_width_m;
     for (const auto& snapshot : result.snapshots)
-      write_file_atomic(args.snapshot_dir + "/" + snapshot.label + ".lammpstrj",
+      sweep::write_file_atomic(std::filesystem::path(args.snapshot_dir) / (snapshot.label + ".lammpstrj"),
                         lammps_dump(snapshot, -half, half, hopper.y_removal_m, hopper.y_top_m));
   }
-  const std::string text = config::result_to_json(result, resolved).dump(1) + "\n";
+  const std::string text = config::result_to_json(result, config::with_values_used(resolved, result)).dump(1) + "\n";
   if (args.out_path.empty()) {
     std::cout << text;
   } else {
-    write_file_atomic(args.out_path, text);
+    sweep::write_file_atomic(args.out_path, text);
   }
   std::fprintf(stderr, "clogmap run: %s, %d of %d discharged, %.3g s simulated + %.3g s fill, %.1f s wall, %.3g particle-steps/s\n",
                engine::to_string(result.status), result.discharged, result.n_particles, result.sim_time_s,
@@ -80,12 +78,7 @@ int run_command(const RunArgs& args) {
 void add_run_command(CLI::App& app, int& exit_status) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand("run", "Run one hopper simulation and write its result JSON");
-  cmd->add_option("config", args->config_path, "Run config JSON (default: the built-in defaults)");
-  cmd->add_option("--set", args->sets, "Override a key by dotted path, e.g. material.cohesion_N_per_m=0.01")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
-      ->allow_extra_args(false);
-  cmd->add_option("--seed", args->seed, "Random seed (same as --set seed=N)");
+  args->config = std::make_unique<RunConfigOptions>(cmd, RunConfigOptions::File::positional, /*with_seed=*/true);
   cmd->add_option("--out", args->out_path, "Write the result JSON here (default: stdout)");
   cmd->add_option("--snapshot-dir", args->snapshot_dir,
                   "Write LAMMPS text dumps at plug removal and at the end into this directory");

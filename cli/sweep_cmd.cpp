@@ -6,10 +6,12 @@
 #include <atomic>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "config/output_paths.hpp"
 #include "sweep/driver.hpp"
 
 namespace clogmap::cli {
@@ -52,52 +54,71 @@ class SignalGuard {
   }, old_term_{};
 };
 
-std::string shell_quote(const std::string& text) {
-  if (!text.empty() && text.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:") ==
-                           std::string::npos)
-    return text;
-  std::string out = "'";
-  for (char ch : text) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return out + "'";
+// "K/N" with 1 <= K <= N: plain decimal digits only (sscanf's %lu would take "-2" as 2^64 - 2).
+bool parse_shard(const std::string& text, std::size_t& index, std::size_t& count) {
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos) return false;
+  const std::string k = text.substr(0, slash), n = text.substr(slash + 1);
+  const auto digits = [](const std::string& t) {
+    return !t.empty() && t.size() <= 9 && t.find_first_not_of("0123456789") == std::string::npos;
+  };
+  if (!digits(k) || !digits(n)) return false;
+  const std::size_t kv = std::stoul(k), nv = std::stoul(n);
+  if (kv < 1 || kv > nv) return false;
+  index = kv - 1;
+  count = nv;
+  return true;
+}
+
+// The shard a folder named by the default layout (results/<name>/shard-K-of-N) holds.
+std::optional<std::string> shard_of_folder(const fs::path& dir) {
+  const std::string name = dir.filename().string();
+  const std::size_t of = name.find("-of-");
+  if (name.rfind("shard-", 0) != 0 || of == std::string::npos) return std::nullopt;
+  const std::string shard = name.substr(6, of - 6) + "/" + name.substr(of + 4);
+  std::size_t k = 0, n = 0;
+  return parse_shard(shard, k, n) ? std::optional<std::string>(shard) : std::nullopt;
 }
 
 struct SweepArgs {
   std::string spec_path;
   std::string out;
   std::string shard;  // "K/N"
-  int threads = 0;
+  std::optional<int> threads;
   bool resume = false, restart = false, validate = false, quiet = false;
 };
 
-int sweep_main(const SweepArgs& args) {
+int sweep_main(SweepArgs args) {
   using sweep::SweepSpec;
-  SweepSpec spec;
-  sweep::TaskSet tasks;
-  try {
-    if (!args.spec_path.empty())
-      spec = sweep::load_spec(args.spec_path);
-    else if (args.resume && !args.out.empty())
-      spec = sweep::load_spec((fs::path(args.out) / sweep::kSpecFile).string());
-    else
-      spec = sweep::parse_spec(sweep::default_spec_json());
-    tasks = sweep::expand_tasks(spec);
-  } catch (const config::InputError& e) {
-    std::fprintf(stderr, "clogmap sweep: %s\n", e.what());
-    return 2;
-  }
-  std::size_t shard_index = 0, shard_count = 1;
-  if (!args.shard.empty()) {
-    unsigned long k = 0, n = 0;
-    char rest = 0;
-    if (std::sscanf(args.shard.c_str(), "%lu/%lu%c", &k, &n, &rest) != 2 || k < 1 || k > n) {
-      std::fprintf(stderr, "clogmap sweep: --shard: expected K/N with 1 <= K <= N, got \"%s\"\n", args.shard.c_str());
-      return 2;
+  if (args.threads && *args.threads < 1)
+    throw config::InputError("--threads", "must be >= 1 (leave it out for OMP_NUM_THREADS, SLURM_CPUS_PER_TASK or "
+                                          "all cores), got " + std::to_string(*args.threads));
+  // A sweep folder's own spec.json (`clogmap sweep DIR/spec.json`) continues that folder, and
+  // a shard's folder that shard.
+  if (!args.spec_path.empty() && args.out.empty()) {
+    const fs::path folder = sweep::sweep_folder_of(args.spec_path);
+    if (!folder.empty()) {
+      args.out = folder.string();
+      if (args.shard.empty()) args.shard = shard_of_folder(folder).value_or("");
     }
-    shard_index = k - 1;
-    shard_count = n;
   }
+  const SweepSpec spec = !args.spec_path.empty()            ? sweep::load_spec(args.spec_path)
+                         : args.resume && !args.out.empty() ? sweep::load_spec(sweep::spec_file_of(args.out))
+                                                            : sweep::parse_spec(sweep::default_spec_json());
+  const sweep::TaskSet tasks = sweep::expand_tasks(spec);
+  std::size_t shard_index = 0, shard_count = 1;
+  if (!args.shard.empty() && !parse_shard(args.shard, shard_index, shard_count))
+    throw config::InputError("--shard", "expected K/N with 1 <= K <= N, got \"" + args.shard + "\"");
   const std::size_t total = tasks.tasks.size();
+  const fs::path dir = !args.out.empty() ? fs::path(args.out)
+                       : shard_count > 1
+                           ? fs::path("results") / spec.name /
+                                 ("shard-" + std::to_string(shard_index + 1) + "-of-" + std::to_string(shard_count))
+                           : fs::path("results") / spec.name;
   if (args.validate) {
+    // The folder too, when one is named: would this command run, resume or be refused there?
+    if (!args.out.empty() || args.resume || args.restart)
+      sweep::check_directory(spec, dir, args.restart, args.resume, /*restart_available=*/true);
     std::printf("%s: valid sweep '%s' (spec %s): %zu grid points x %d repetitions = %zu tasks\n",
                 args.spec_path.empty() ? "built-in spec" : args.spec_path.c_str(), spec.name.c_str(), spec.hash.c_str(),
                 tasks.points.size(), spec.repetitions, total);
@@ -105,42 +126,33 @@ int sweep_main(const SweepArgs& args) {
   }
 
   sweep::SweepOptions options;
-  options.dir = !args.out.empty() ? fs::path(args.out)
-                : shard_count > 1
-                    ? fs::path("results") / spec.name /
-                          ("shard-" + std::to_string(shard_index + 1) + "-of-" + std::to_string(shard_count))
-                    : fs::path("results") / spec.name;
+  options.dir = dir;
   options.shard_index = shard_index;
   options.shard_count = shard_count;
-  options.threads = args.threads > 0 ? args.threads : sweep::default_threads();
+  options.threads = args.threads ? *args.threads : sweep::default_threads();
   options.restart = args.restart;
   options.resume = args.resume;
   options.show_progress = !args.quiet;
   options.cancel = &g_cancel;
-  std::string resume_command = "clogmap sweep";
-  if (!args.spec_path.empty()) resume_command += " " + shell_quote(args.spec_path);
-  resume_command += " --out " + shell_quote(options.dir.string());
-  if (args.threads > 0) resume_command += " --threads " + std::to_string(args.threads);
+  // The folder's own spec.json resumes it from any working directory.
+  std::string resume_command = shell_quote(binary_path()) + " sweep " +
+                               shell_quote((fs::absolute(options.dir).lexically_normal() / sweep::kSpecFile).string());
+  if (args.threads) resume_command += " --threads " + std::to_string(*args.threads);
   if (shard_count > 1) resume_command += " --shard " + args.shard;
+
+  // The folder is checked (and created) before the first line of progress: a refusal is one line.
+  sweep::check_directory(spec, options.dir, options.restart, options.resume, /*restart_available=*/true);
+  config::prepare_output_directory("--out", options.dir);
 
   sweep::SweepOutcome outcome;
   {
     g_cancel = false;
     g_signal = 0;
     const SignalGuard guard;
-    try {
-      std::fprintf(stderr,
-                   "clogmap sweep: '%s', %zu tasks (%zu grid points x %d repetitions)%s into %s on %d thread(s)\n",
-                   spec.name.c_str(), total, tasks.points.size(), spec.repetitions,
-                   shard_count > 1 ? (", shard " + args.shard).c_str() : "", options.dir.c_str(), options.threads);
-      outcome = sweep::run_sweep(spec, tasks, options);
-    } catch (const config::InputError& e) {
-      std::fprintf(stderr, "clogmap sweep: %s\n", e.what());
-      return 2;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "clogmap sweep: error: %s\n", e.what());
-      return 1;
-    }
+    std::fprintf(stderr, "clogmap sweep: '%s', %zu tasks (%zu grid points x %d repetitions)%s into %s on %d thread(s)\n",
+                 spec.name.c_str(), total, tasks.points.size(), spec.repetitions,
+                 shard_count > 1 ? (", shard " + args.shard).c_str() : "", options.dir.c_str(), options.threads);
+    outcome = sweep::run_sweep(spec, tasks, options);
   }
   if (outcome.foreign > 0)
     std::fprintf(stderr,
@@ -172,52 +184,34 @@ int sweep_main(const SweepArgs& args) {
                  100.0 * overhead / (outcome.run.elapsed_s + outcome.output_s));
   }
   if (shard_count > 1)
-    std::printf("shard %s done in %s; join the shards with: clogmap merge --out DIR SHARD_DIR...\n", args.shard.c_str(),
-                options.dir.c_str());
+    std::printf("shard %s done in %s; join the shards with: %s merge --out DIR SHARD_DIR...\n", args.shard.c_str(),
+                options.dir.c_str(), shell_quote(binary_path()).c_str());
   else
     std::printf("results in %s: results.h5, phase_diagram.csv, phase_diagram.svg\n", options.dir.c_str());
   return 0;
 }
 
 int merge_main(const std::string& out, const std::vector<std::string>& inputs) {
-  try {
-    std::vector<fs::path> dirs(inputs.begin(), inputs.end());
-    const std::size_t recorded = sweep::merge_sweeps(out, dirs);
-    const sweep::SweepSpec spec = sweep::load_spec((fs::path(out) / sweep::kSpecFile).string());
-    const std::size_t total = sweep::expand_tasks(spec).tasks.size();
-    std::fprintf(stderr, "clogmap merge: %zu/%zu tasks recorded in %s\n", recorded, total, out.c_str());
-    if (recorded < total) {
-      std::fprintf(
-          stderr,
-          "clogmap merge: incomplete: run the missing shards, or resume with: clogmap sweep --resume --out %s\n",
-          shell_quote(out).c_str());
-      return 1;
-    }
-    std::printf("results in %s: results.h5, phase_diagram.csv, phase_diagram.svg\n", out.c_str());
-    return 0;
-  } catch (const config::InputError& e) {
-    std::fprintf(stderr, "clogmap merge: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "clogmap merge: error: %s\n", e.what());
+  std::vector<fs::path> dirs(inputs.begin(), inputs.end());
+  const std::size_t recorded = sweep::merge_sweeps(out, dirs);
+  const sweep::SweepSpec spec = sweep::load_spec(sweep::spec_file_of(out));
+  const std::size_t total = sweep::expand_tasks(spec).tasks.size();
+  std::fprintf(stderr, "clogmap merge: %zu/%zu tasks recorded in %s\n", recorded, total, out.c_str());
+  if (recorded < total) {
+    std::fprintf(stderr, "clogmap merge: incomplete: merge the missing shards too, or run them here with: %s sweep %s\n",
+                 shell_quote(binary_path()).c_str(),
+                 shell_quote((fs::absolute(out).lexically_normal() / sweep::kSpecFile).string()).c_str());
     return 1;
   }
+  std::printf("results in %s: results.h5, phase_diagram.csv, phase_diagram.svg\n", out.c_str());
+  return 0;
 }
 
 int status_main(const std::string& dir) {
-  try {
-    const sweep::SweepSpec spec = sweep::load_spec((fs::path(dir) / sweep::kSpecFile).string());
-    const sweep::TaskSet tasks = sweep::expand_tasks(spec);
-    std::fputs(sweep::status_text(spec, tasks, sweep::read_journal(fs::path(dir) / sweep::kJournalFile)).c_str(),
-               stdout);
-    return 0;
-  } catch (const config::InputError& e) {
-    std::fprintf(stderr, "clogmap status: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "clogmap status: error: %s\n", e.what());
-    return 1;
-  }
+  const sweep::SweepSpec spec = sweep::load_spec(sweep::spec_file_of(dir));
+  const sweep::TaskSet tasks = sweep::expand_tasks(spec);
+  std::fputs(sweep::status_text(spec, tasks, sweep::read_journal(fs::path(dir) / sweep::kJournalFile)).c_str(), stdout);
+  return 0;
 }
 
 }  // namespace
@@ -226,30 +220,34 @@ void add_sweep_commands(CLI::App& app, int& exit_status) {
   auto args = std::make_shared<SweepArgs>();
   CLI::App* sweep = app.add_subcommand(
       "sweep", "Run a phase-diagram sweep (resumable): tasks = grid points x repetitions, one engine run each");
-  sweep->add_option("spec", args->spec_path, "Sweep spec JSON (schemas/sweep.schema.json); default: the built-in spec");
+  sweep->add_option("spec", args->spec_path,
+                    "Sweep spec JSON (schemas/sweep.schema.json); default: the built-in spec. A sweep folder's own "
+                    "DIR/spec.json resumes DIR");
   sweep->add_option("--out", args->out, "Output folder (default results/<name>/)");
-  sweep
-      ->add_option("--threads", args->threads,
-                   "Worker threads (default OMP_NUM_THREADS, SLURM_CPUS_PER_TASK, all cores)")
-      ->check(CLI::PositiveNumber);
+  CLI::Option* threads = sweep->add_option(
+      "--threads", args->threads, "Worker threads, >= 1 (default OMP_NUM_THREADS, SLURM_CPUS_PER_TASK, all cores)");
   CLI::Option* resume = sweep->add_flag("--resume", args->resume,
                                         "Continue the sweep in --out (its spec.json when no SPEC is given); "
                                         "rerunning the same command resumes too. Recorded tasks are skipped, "
                                         "failed (unstable) ones included: they are results");
   sweep->add_flag("--restart", args->restart, "Discard the results in the output folder, even of another spec")
       ->excludes(resume);
-  sweep->add_flag("--validate", args->validate, "Only check the spec and print the task count");
-  sweep->add_flag("--quiet", args->quiet, "No progress line");
+  CLI::Option* quiet = sweep->add_flag("--quiet", args->quiet, "No progress line");
+  sweep
+      ->add_flag("--validate", args->validate,
+                 "Only check the spec (and the --out folder, when given) and print the task count")
+      ->excludes(threads)
+      ->excludes(quiet);
   sweep->add_option(
       "--shard", args->shard,
       "Run only shard K of N (tasks with index % N == K - 1; default folder results/<name>/shard-K-of-N); "
       "join with `clogmap merge`");
-  sweep->callback([args, &exit_status] { exit_status = sweep_main(*args); });
+  sweep->callback([args, &exit_status] { exit_status = guarded("sweep", [&] { return sweep_main(*args); }); });
 
   auto dir = std::make_shared<std::string>();
   CLI::App* status = app.add_subcommand("status", "Done / pending / failed tasks per grid point of a sweep folder");
   status->add_option("dir", *dir, "Sweep output folder")->required();
-  status->callback([dir, &exit_status] { exit_status = status_main(*dir); });
+  status->callback([dir, &exit_status] { exit_status = guarded("status", [&] { return status_main(*dir); }); });
 
   auto merge_out = std::make_shared<std::string>();
   auto merge_in = std::make_shared<std::vector<std::string>>();
@@ -258,7 +256,9 @@ void add_sweep_commands(CLI::App& app, int& exit_status) {
   merge->add_option("--out", *merge_out, "Folder of the merged sweep (created, or extended if it holds the same spec)")
       ->required();
   merge->add_option("shards", *merge_in, "Shard folders")->required();
-  merge->callback([merge_out, merge_in, &exit_status] { exit_status = merge_main(*merge_out, *merge_in); });
+  merge->callback([merge_out, merge_in, &exit_status] {
+    exit_status = guarded("merge", [&] { return merge_main(*merge_out, *merge_in); });
+  });
 }
 
 }  // namespace clogmap::cli

@@ -1,4 +1,4 @@
-// The LAMMPS bridge (issue 2 item 7): a LAMMPS data file of a hopper state and an input
+// The LAMMPS bridge: a LAMMPS data file of a hopper state and an input
 // script that runs it with the same walls, contact law, dt and gravity, for side-by-side
 // checks and the throughput benchmark. Pure text generation: callers write the files
 // (`clogmap export-lammps`, bench/throughput), so both share exactly one code path.

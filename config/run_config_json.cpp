@@ -1,10 +1,13 @@
 #include "config/run_config_json.hpp"
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
+#include "config/inert_keys.hpp"
+#include "config/json_path.hpp"
 #include "engine/material.hpp"
 
 namespace clogmap::config {
@@ -16,22 +19,48 @@ std::string join(const std::string& prefix, const std::string& key) {
 
 const char* type_name(const json& v) { return json_type_name(v); }
 
+// The JSON name of each value of an enum: one table both reads the config and writes its defaults.
+template <typename Enum, std::size_t N>
+using Names = std::array<std::pair<const char*, Enum>, N>;
+
+constexpr Names<engine::SizeDistribution, 5> kDistributions{{{"uniform_diameter", engine::SizeDistribution::uniform_diameter},
+                                                             {"uniform_radius", engine::SizeDistribution::uniform_radius},
+                                                             {"lognormal", engine::SizeDistribution::lognormal},
+                                                             {"monodisperse", engine::SizeDistribution::monodisperse},
+                                                             {"table", engine::SizeDistribution::table}}};
+constexpr Names<engine::TangentialStiffness, 2> kTangentialStiffness{
+    {{"lammps", engine::TangentialStiffness::lammps}, {"paper", engine::TangentialStiffness::paper}}};
+constexpr Names<engine::FrictionCap, 2> kFrictionCaps{{{"elastic_plus_cohesive", engine::FrictionCap::elastic_plus_cohesive},
+                                                       {"total_normal", engine::FrictionCap::total_normal}}};
+constexpr Names<engine::DampingMode, 2> kDampingModes{{{"restitution", engine::DampingMode::restitution},
+                                                       {"lammps_hertz_history", engine::DampingMode::lammps_hertz_history}}};
+// "auto" is the JSON default: the value when damping.gamma_n_per_m_s is given, else restitution.
+enum class GammaFrom { automatic, value, restitution, paper_formula };
+constexpr Names<GammaFrom, 4> kGammaFrom{{{"auto", GammaFrom::automatic},
+                                          {"value", GammaFrom::value},
+                                          {"restitution", GammaFrom::restitution},
+                                          {"paper_formula", GammaFrom::paper_formula}}};
+constexpr Names<bool, 2> kCohesionInputs{{{"work_of_adhesion", false}, {"lammps_surface_energy", true}}};
+
+template <typename Enum, std::size_t N>
+const char* name_of(const Names<Enum, N>& names, Enum value) {
+  for (const auto& [name, v] : names)
+    if (v == value) return name;
+  return names.front().first;
+}
+
+// Engine fields where 0 means "derive it": "auto" in JSON.
+json number_or_auto(double x) { return x > 0 ? json(x) : json("auto"); }
+
 // Typed readers over the resolved tree; each error names the key's full path.
 class Reader {
  public:
   explicit Reader(const json& root) : root_(root) {}
 
   const json& at(const std::string& path) const {
-    const json* node = &root_;
-    std::size_t start = 0;
-    while (true) {
-      const std::size_t dot = path.find('.', start);
-      const std::string key = path.substr(start, dot == std::string::npos ? dot : dot - start);
-      if (!node->is_object() || !node->contains(key)) throw InputError(path, "missing");
-      node = &(*node)[key];
-      if (dot == std::string::npos) return *node;
-      start = dot + 1;
-    }
+    const json* node = find_path(root_, path);
+    if (node == nullptr) throw InputError(path, "missing");
+    return *node;
   }
 
   double number(const std::string& path) const {
@@ -80,14 +109,14 @@ class Reader {
     if (!v.is_boolean()) throw InputError(path, std::string("expected true or false, got ") + type_name(v));
     return v.get<bool>();
   }
-  template <typename Enum>
-  Enum choice(const std::string& path, std::initializer_list<std::pair<const char*, Enum>> options) const {
+  template <typename Enum, std::size_t N>
+  Enum choice(const std::string& path, const Names<Enum, N>& names) const {
     const json& v = at(path);
     std::string allowed;
-    for (const auto& [name, value] : options) allowed += std::string(allowed.empty() ? "" : "|") + name;
+    for (const auto& [name, value] : names) allowed += std::string(allowed.empty() ? "" : "|") + name;
     if (!v.is_string()) throw InputError(path, "expected one of " + allowed + ", got " + type_name(v));
     const std::string s = v.get<std::string>();
-    for (const auto& [name, value] : options)
+    for (const auto& [name, value] : names)
       if (s == name) return value;
     throw InputError(path, "expected one of " + allowed + ", got \"" + s + "\"");
   }
@@ -119,48 +148,64 @@ json parse_value_text(const std::string& text) {
 }  // namespace
 
 json default_run_json() {
+  // The defaults live in engine/config.hpp; this is their JSON form.
+  const engine::RunConfig d{};
+  const engine::SizeParams& size = d.particles.diameter;
+  const engine::MaterialParams& m = d.material;
+  json table = json::array();
+  for (const auto& [diameter, fraction] : size.table) table.push_back({diameter, fraction});
   return {
-      {"preset", "fast"},
+      {"preset", d.preset},
       {"particles",
-       {{"count", 1500},
+       {{"count", d.particles.count},
         {"diameter",
-         {{"distribution", "uniform_diameter"},
-          {"min_m", 0.1e-3},
-          {"max_m", 0.3e-3},
-          {"median_m", 0.2e-3},
-          {"sigma", 0.3},
-          {"table", json::array()}}},
-        {"density_kg_m3", 400.0}}},
+         {{"distribution", name_of(kDistributions, size.distribution)},
+          {"min_m", size.min_m},
+          {"max_m", size.max_m},
+          {"median_m", size.median_m},
+          {"sigma", size.sigma},
+          {"table", table}}},
+        {"density_kg_m3", d.particles.density_kg_m3}}},
       {"material",
-       {{"youngs_modulus_Pa", 60e6},
-        {"poisson_ratio", 2.0 / 7.0},
-        {"friction", 0.5},
-        {"restitution", 0.5},
-        {"cohesion_N_per_m", 0.0},
-        {"wall_cohesion_N_per_m", nullptr},
-        {"cohesion_input", "work_of_adhesion"},
-        {"tangential_stiffness", "lammps"},
-        {"friction_cap", "elastic_plus_cohesive"}}},
+       {{"youngs_modulus_Pa", m.youngs_modulus_Pa},
+        {"poisson_ratio", m.poisson_ratio},
+        {"friction", m.friction},
+        {"restitution", m.restitution},
+        {"cohesion_N_per_m", m.cohesion_N_per_m},
+        {"wall_cohesion_N_per_m", m.wall_cohesion_N_per_m < 0 ? json(nullptr) : json(m.wall_cohesion_N_per_m)},
+        {"cohesion_input", name_of(kCohesionInputs, false)},
+        {"tangential_stiffness", name_of(kTangentialStiffness, m.tangential_stiffness)},
+        {"friction_cap", name_of(kFrictionCaps, m.friction_cap)}}},
       {"damping",
-       {{"mode", "restitution"},
-        {"gamma_n_from", "auto"},
+       {{"mode", name_of(kDampingModes, d.damping.mode)},
+        {"gamma_n_from", name_of(kGammaFrom, GammaFrom::automatic)},
         {"gamma_n_per_m_s", nullptr},
-        {"reference_radius_m", 0.05e-3},
-        {"reference_speed_m_per_s", 0.1}}},
+        {"reference_radius_m", d.damping.reference_radius_m},
+        {"reference_speed_m_per_s", d.damping.reference_speed_m_per_s}}},
       {"hopper",
-       {{"included_angle_deg", 75.0},
-        {"top_width_m", 20e-3},
-        {"height_m", 40e-3},
-        {"orifice_m", 1.75e-3},
-        {"throat_length_m", 10e-3}}},
-      {"fill", {{"batch_fraction", 0.1}, {"settle_speed_factor", 1e-3}, {"max_time_s", "auto"}}},
-      {"gravity_G", 1.0},
-      {"dt_s", "auto"},
-      {"force_dt", false},
-      {"max_overlap_ratio", 0.05},
-      {"max_time_s", "auto"},
-      {"seed", 1},
+       {{"included_angle_deg", d.hopper.included_angle_deg},
+        {"top_width_m", d.hopper.top_width_m},
+        {"height_m", d.hopper.height_m},
+        {"orifice_m", d.hopper.orifice_m},
+        {"throat_length_m", d.hopper.throat_length_m}}},
+      {"fill",
+       {{"batch_fraction", d.fill.batch_fraction},
+        {"settle_speed_factor", d.fill.settle_speed_factor},
+        {"max_time_s", number_or_auto(d.fill.max_time_s)}}},
+      {"gravity_G", d.gravity_G},
+      {"dt_s", number_or_auto(d.dt_s)},
+      {"force_dt", d.force_dt},
+      {"max_overlap_ratio", d.max_overlap_ratio},
+      {"max_time_s", number_or_auto(d.max_time_s)},
+      {"seed", d.seed},
   };
+}
+
+json preset_defaults(const std::string& preset) {
+  json tree = default_run_json();
+  merge_checked(tree, preset_overrides(preset, "preset"));
+  tree["preset"] = preset;
+  return tree;
 }
 
 void merge_checked(json& base, const json& overrides, const std::string& path_prefix) {
@@ -184,16 +229,8 @@ void apply_set(json& tree, const std::string& assignment) {
   if (eq == std::string::npos || eq == 0)
     throw InputError("--set", "expected path=value, got \"" + assignment + "\"");
   const std::string path = assignment.substr(0, eq);
-  json* node = &tree;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t dot = path.find('.', start);
-    const std::string key = path.substr(start, dot == std::string::npos ? dot : dot - start);
-    if (!node->is_object() || !node->contains(key)) throw InputError(path, "unknown key");
-    node = &(*node)[key];
-    if (dot == std::string::npos) break;
-    start = dot + 1;
-  }
+  json* node = find_path(tree, path);
+  if (node == nullptr) throw InputError(path, "unknown key");
   json value = parse_value_text(assignment.substr(eq + 1));
   if (node->is_object()) {
     merge_checked(*node, value, path);
@@ -205,8 +242,7 @@ void apply_set(json& tree, const std::string& assignment) {
 
 json resolve_run_json(const json& user, const std::vector<std::string>& sets) {
   if (!user.is_object()) throw InputError("", std::string("expected an object, got ") + type_name(user));
-  std::string preset = "fast";
-  std::string preset_path = "preset";
+  std::string preset = default_run_json()["preset"];
   if (user.contains("preset")) {
     if (!user["preset"].is_string()) throw InputError("preset", "expected a string (paper|fast)");
     preset = user["preset"].get<std::string>();
@@ -218,8 +254,7 @@ json resolve_run_json(const json& user, const std::vector<std::string>& sets) {
       preset = v.get<std::string>();
     }
   }
-  json tree = default_run_json();
-  merge_checked(tree, preset_overrides(preset, preset_path));
+  json tree = preset_defaults(preset);
   merge_checked(tree, user);
   tree["preset"] = preset;
   for (const std::string& s : sets) apply_set(tree, s);
@@ -242,13 +277,7 @@ engine::RunConfig to_run_config(const json& resolved) {
 
   c.particles.count = static_cast<int>(r.integer("particles.count", 1, 10'000'000));
   SizeParams& d = c.particles.diameter;
-  d.distribution = r.choice<SizeDistribution>(
-      "particles.diameter.distribution",
-      {{"uniform_diameter", SizeDistribution::uniform_diameter},
-       {"uniform_radius", SizeDistribution::uniform_radius},
-       {"lognormal", SizeDistribution::lognormal},
-       {"monodisperse", SizeDistribution::monodisperse},
-       {"table", SizeDistribution::table}});
+  d.distribution = r.choice("particles.diameter.distribution", kDistributions);
   d.min_m = r.positive("particles.diameter.min_m");
   d.max_m = r.positive("particles.diameter.max_m");
   if (d.max_m < d.min_m)
@@ -278,38 +307,29 @@ engine::RunConfig to_run_config(const json& resolved) {
   m.poisson_ratio = r.in_range("material.poisson_ratio", -0.99, 0.49);
   m.friction = r.in_range("material.friction", 0.0, 10.0);
   m.restitution = r.in_range("material.restitution", 0.01, 1.0);
-  const bool lammps_gamma = r.choice<bool>(
-      "material.cohesion_input", {{"work_of_adhesion", false}, {"lammps_surface_energy", true}});
+  const bool lammps_gamma = r.choice("material.cohesion_input", kCohesionInputs);
   const double cohesion_scale = lammps_gamma ? 2.0 : 1.0;  // phi = 2 gamma (physics.md §2)
   m.cohesion_N_per_m = cohesion_scale * r.non_negative("material.cohesion_N_per_m");
   m.wall_cohesion_N_per_m = r.at("material.wall_cohesion_N_per_m").is_null()
                                 ? m.cohesion_N_per_m
                                 : cohesion_scale * r.non_negative("material.wall_cohesion_N_per_m");
-  m.tangential_stiffness = r.choice<TangentialStiffness>(
-      "material.tangential_stiffness", {{"lammps", TangentialStiffness::lammps}, {"paper", TangentialStiffness::paper}});
-  m.friction_cap = r.choice<FrictionCap>(
-      "material.friction_cap",
-      {{"elastic_plus_cohesive", FrictionCap::elastic_plus_cohesive}, {"total_normal", FrictionCap::total_normal}});
+  m.tangential_stiffness = r.choice("material.tangential_stiffness", kTangentialStiffness);
+  m.friction_cap = r.choice("material.friction_cap", kFrictionCaps);
 
   DampingParams& dp = c.damping;
-  dp.mode = r.choice<DampingMode>(
-      "damping.mode",
-      {{"restitution", DampingMode::restitution}, {"lammps_hertz_history", DampingMode::lammps_hertz_history}});
+  dp.mode = r.choice("damping.mode", kDampingModes);
   const bool gamma_given = !r.at("damping.gamma_n_per_m_s").is_null();
-  enum class From { automatic, value, restitution, paper_formula };
-  const From from = r.choice<From>("damping.gamma_n_from", {{"auto", From::automatic},
-                                                            {"value", From::value},
-                                                            {"restitution", From::restitution},
-                                                            {"paper_formula", From::paper_formula}});
-  if (from == From::value && !gamma_given)
-    throw InputError("damping.gamma_n_per_m_s", "required when damping.gamma_n_from is \"value\"");
-  if (gamma_given && (from == From::restitution || from == From::paper_formula))
-    throw InputError("damping.gamma_n_per_m_s", "given, but damping.gamma_n_from derives it; drop one");
-  if (gamma_given && dp.mode != DampingMode::lammps_hertz_history)
-    throw InputError("damping.gamma_n_per_m_s", "only used with damping.mode \"lammps_hertz_history\"");
-  dp.gamma_n_from = gamma_given                    ? GammaSource::value
-                    : from == From::paper_formula ? GammaSource::paper_formula
-                                                  : GammaSource::restitution;
+  const GammaFrom from = r.choice("damping.gamma_n_from", kGammaFrom);
+  // Under restitution damping these keys are inert, which refuse_inert_keys reports below.
+  if (dp.mode == DampingMode::lammps_hertz_history) {
+    if (from == GammaFrom::value && !gamma_given)
+      throw InputError("damping.gamma_n_per_m_s", "required when damping.gamma_n_from is \"value\"");
+    if (gamma_given && (from == GammaFrom::restitution || from == GammaFrom::paper_formula))
+      throw InputError("damping.gamma_n_per_m_s", "given, but damping.gamma_n_from derives it; drop one");
+  }
+  dp.gamma_n_from = gamma_given                        ? GammaSource::value
+                    : from == GammaFrom::paper_formula ? GammaSource::paper_formula
+                                                       : GammaSource::restitution;
   if (gamma_given) dp.gamma_n_per_m_s = r.non_negative("damping.gamma_n_per_m_s");
   dp.reference_radius_m = r.positive("damping.reference_radius_m");
   dp.reference_speed_m_per_s = r.positive("damping.reference_speed_m_per_s");
@@ -348,7 +368,14 @@ engine::RunConfig to_run_config(const json& resolved) {
       throw InputError("dt_s", Reader::format(c.dt_s) + " s exceeds the stable bound " + Reader::format(bound) +
                                    " s (physics.md §3); set force_dt=true to run anyway");
   }
+  refuse_inert_keys(c, resolved, preset_defaults(c.preset));
   return c;
+}
+
+json with_values_used(json resolved, const engine::RunResult& result) {
+  resolved["dt_s"] = result.dt_s;
+  resolved["max_time_s"] = result.max_time_s;
+  return resolved;
 }
 
 std::string canonical_dump(const json& value) { return value.dump(); }

@@ -27,10 +27,14 @@ class InputError : public std::runtime_error {
   std::string path_;
 };
 
-// The full config tree with every key at its built-in default (the `fast` preset).
+// The full config tree with every key at its built-in default (the `fast` preset): the JSON
+// form of engine::RunConfig's defaults.
 json default_run_json();
 
-// Resolution order (issue 2): built-in defaults, then the preset (taken from `user` or from a
+// default_run_json() with `preset`'s values (InputError for an unknown preset).
+json preset_defaults(const std::string& preset);
+
+// Resolution order: built-in defaults, then the preset (taken from `user` or from a
 // `--set preset=...`), then the keys of `user`, then each `sets` entry ("a.b.c=value") in
 // order. Unknown keys and wrong types throw InputError. The result is complete and canonical.
 json resolve_run_json(const json& user, const std::vector<std::string>& sets = {});
@@ -45,10 +49,14 @@ void apply_set(json& tree, const std::string& assignment);
 // Validate ranges and build the typed config. Throws InputError naming the key.
 engine::RunConfig to_run_config(const json& resolved);
 
+// `resolved` with the values a run used where it says "auto" (dt_s, max_time_s), so that the
+// config in a result reruns the same run bit for bit.
+json with_values_used(json resolved, const engine::RunResult& result);
+
 // Canonical text of a JSON value: sorted keys, shortest round-trip doubles, no spaces.
 std::string canonical_dump(const json& value);
 
-// The result JSON of `clogmap run` (keys of issue 2), with the resolved config embedded.
+// The result JSON of `clogmap run`, with the resolved config embedded.
 json result_to_json(const engine::RunResult& result, const json& resolved_config);
 
 // Read a JSON file; a missing file or a syntax error throws InputError naming the file.

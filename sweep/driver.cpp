@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "config/output_paths.hpp"
 #include "config/run_config_json.hpp"
 #include "sweep/aggregate.hpp"
 #include "sweep/hash.hpp"
@@ -56,7 +57,8 @@ bool is_failure(const json& record) {
 
 }  // namespace
 
-void check_directory(const SweepSpec& spec, const fs::path& dir, bool restart, bool resume) {
+void check_directory(const SweepSpec& spec, const fs::path& dir, bool restart, bool resume, bool restart_available) {
+  const std::string discard = restart_available ? "use --restart to discard it" : "remove it or give another --out";
   std::error_code ec;
   if (!fs::exists(dir, ec)) {
     if (resume) throw InputError("--out", "no sweep to resume in " + dir.string());
@@ -67,7 +69,7 @@ void check_directory(const SweepSpec& spec, const fs::path& dir, bool restart, b
   const fs::path spec_path = dir / kSpecFile;
   if (!fs::exists(spec_path, ec)) {
     if (fs::exists(dir / kJournalFile, ec))
-      throw InputError("--out", dir.string() + " has a journal but no spec.json; use --restart to discard it");
+      throw InputError("--out", dir.string() + " has a journal but no spec.json; " + discard);
     if (resume) throw InputError("--out", "no sweep to resume in " + dir.string());
     return;
   }
@@ -75,12 +77,28 @@ void check_directory(const SweepSpec& spec, const fs::path& dir, bool restart, b
   try {
     existing = load_spec(spec_path.string());
   } catch (const InputError& e) {
-    throw InputError("--out",
-                     spec_path.string() + " is not a valid spec (" + e.what() + "); use --restart to discard it");
+    throw InputError("--out", spec_path.string() + " is not a valid spec (" + e.what() + "); " + discard);
   }
   if (existing.hash != spec.hash)
     throw InputError("--out", dir.string() + " holds a different sweep (spec hash " + existing.hash + ", this spec " +
-                                  spec.hash + "); use --restart to discard its results, or another --out");
+                                  spec.hash + "); " +
+                                  (restart_available ? "use --restart to discard its results, or another --out"
+                                                     : "give another --out"));
+}
+
+std::string spec_file_of(const fs::path& dir) { return (dir / kSpecFile).string(); }
+
+fs::path sweep_folder_of(const fs::path& spec_file) {
+  if (spec_file.filename() != kSpecFile) return {};
+  json document;
+  try {
+    document = config::read_json_file(spec_file.string());
+  } catch (const InputError&) {
+    return {};  // load_spec reports it
+  }
+  if (!document.is_object() || !document.contains("spec_hash")) return {};
+  const fs::path folder = spec_file.parent_path();
+  return folder.empty() ? fs::path(".") : folder;
 }
 
 std::vector<json> records_by_task(const TaskSet& tasks, const std::vector<json>& journal_records,
@@ -110,10 +128,10 @@ std::vector<fs::path> write_sweep_outputs(const SweepSpec& spec, const TaskSet& 
 }
 
 SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepOptions& options) {
-  check_directory(spec, options.dir, options.restart, options.resume);
-  fs::create_directories(options.dir);
+  check_directory(spec, options.dir, options.restart, options.resume, /*restart_available=*/true);
+  config::prepare_output_directory("--out", options.dir);
   const DirectoryLock lock(options.dir);
-  if (!options.restart) check_directory(spec, options.dir, false, options.resume);  // as it is now, locked
+  if (!options.restart) check_directory(spec, options.dir, false, options.resume, true);  // as it is now, locked
   std::error_code ec;
   if (options.restart)
     for (const char* name : kOwnedFiles) fs::remove(options.dir / name, ec);
@@ -164,8 +182,8 @@ std::size_t merge_sweeps(const fs::path& out, const std::vector<fs::path>& input
     if (!fs::exists(in / kJournalFile)) throw InputError(in.string(), "has no journal");
   }
   const TaskSet tasks = expand_tasks(spec);
-  check_directory(spec, out, /*restart=*/false, /*resume=*/false);
-  fs::create_directories(out);
+  check_directory(spec, out, /*restart=*/false, /*resume=*/false, /*restart_available=*/false);
+  config::prepare_output_directory("--out", out);
   const DirectoryLock lock(out);
   if (!fs::exists(out / kSpecFile)) write_file_atomic(out / kSpecFile, spec_file_text(spec));
   std::size_t recorded = 0;

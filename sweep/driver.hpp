@@ -40,7 +40,16 @@ struct SweepOutcome {
 
 // Refusals (a different spec in DIR, --resume of nothing, DIR not a folder) throw
 // config::InputError with path "--out"; nothing is created or changed before that check.
-void check_directory(const SweepSpec& spec, const std::filesystem::path& dir, bool restart, bool resume);
+// `restart_available`: whether the command has --restart to suggest.
+void check_directory(const SweepSpec& spec, const std::filesystem::path& dir, bool restart, bool resume,
+                     bool restart_available);
+
+// DIR/spec.json as a path string.
+std::string spec_file_of(const std::filesystem::path& dir);
+
+// The folder of `spec_file` when it is a sweep folder's own spec.json (named so, and carrying
+// the spec_hash a sweep writes), else empty: `clogmap sweep DIR/spec.json` continues DIR.
+std::filesystem::path sweep_folder_of(const std::filesystem::path& spec_file);
 
 SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepOptions& options);
 

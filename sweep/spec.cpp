@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "config/json_path.hpp"
 #include "config/run_config_json.hpp"
 #include "sweep/hash.hpp"
 
@@ -53,20 +54,6 @@ bool is_valid_name(const std::string& name) {
   return true;
 }
 
-// Leaf of the default run-config tree at a dotted path, or nullptr.
-const json* run_config_leaf(const json& tree, const std::string& dotted) {
-  const json* node = &tree;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t dot = dotted.find('.', start);
-    const std::string key = dotted.substr(start, dot == std::string::npos ? dot : dot - start);
-    if (key.empty() || !node->is_object() || !node->contains(key)) return nullptr;
-    node = &(*node)[key];
-    if (dot == std::string::npos) return node;
-    start = dot + 1;
-  }
-}
-
 double range_number(const json& range, const std::string& path, std::size_t i) {
   const json& v = range[i];
   if (!v.is_number()) throw InputError(index_path(path, i), std::string("expected a number, got ") + type_name(v));
@@ -110,7 +97,7 @@ Axis parse_axis(const std::string& key, const json& axis, const json& defaults) 
   const std::string path = axis_path(key);
   if (key == "seed")
     throw InputError(path, "tasks derive their seeds from the spec's top-level \"seed\"; it cannot be an axis");
-  const json* leaf = run_config_leaf(defaults, key);
+  const json* leaf = config::find_path(defaults, key);
   if (leaf == nullptr) throw InputError(path, "no such run-config key");
   if (leaf->is_object())
     throw InputError(path, "names a group of keys; give a single key such as " + key + "." + leaf->begin().key());
@@ -150,7 +137,7 @@ std::string value_text(const json& value) {
 
 SweepSpec parse_spec(const json& document) {
   if (!document.is_object()) throw InputError("", std::string("expected a JSON object, got ") + type_name(document));
-  // "$schema" (for editors) and "spec_hash" (written into DIR/spec.json) are ignored on input.
+  // "$schema" is for editors; "spec_hash" (written into DIR/spec.json) must match the content.
   static const char* const kKeys[] = {"$schema", "spec_hash", "name",        "description",
                                       "base",    "grid",      "repetitions", "seed"};
   for (const auto& [key, value] : document.items()) {
@@ -224,6 +211,9 @@ SweepSpec parse_spec(const json& document) {
 
   spec.canonical = std::move(canonical);
   spec.hash = hex64(fnv1a64(config::canonical_dump(spec.canonical)));
+  if (document.contains("spec_hash") && document["spec_hash"] != spec.hash)
+    throw InputError("spec_hash", document["spec_hash"].dump() + " is not the hash of this spec (" + spec.hash +
+                                      "): it was edited after a sweep wrote it; remove spec_hash to use it as a new spec");
   return spec;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <unordered_set>
 
+#include "config/json_path.hpp"
 #include "config/run_config_json.hpp"
 #include "engine/config.hpp"
 #include "sweep/hash.hpp"
@@ -12,24 +13,6 @@ namespace clogmap::sweep {
 namespace {
 
 using config::InputError;
-
-// Sets a dotted key inside a user config, creating the objects on the way.
-void set_dotted(json& tree, const std::string& dotted, const json& value) {
-  json* node = &tree;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t dot = dotted.find('.', start);
-    const std::string key = dotted.substr(start, dot == std::string::npos ? dot : dot - start);
-    if (dot == std::string::npos) {
-      (*node)[key] = value;
-      return;
-    }
-    json& child = (*node)[key];
-    if (!child.is_object()) child = json::object();
-    node = &child;
-    start = dot + 1;
-  }
-}
 
 bool path_within(const std::string& path, const std::string& axis) {
   return path == axis || (path.size() > axis.size() && path.compare(0, axis.size(), axis) == 0 &&
@@ -48,7 +31,7 @@ std::string describe_point(const SweepSpec& spec, const std::vector<std::size_t>
 json resolve_point(const SweepSpec& spec, const std::vector<std::size_t>& index, const std::vector<bool>& use) {
   json user = spec.base;
   for (std::size_t a = 0; a < spec.grid.size(); ++a)
-    if (use[a]) set_dotted(user, spec.grid[a].path, spec.grid[a].values[index[a]]);
+    if (use[a]) config::set_path(user, spec.grid[a].path, spec.grid[a].values[index[a]]);
   try {
     return config::resolve_run_json(user);
   } catch (const InputError& e) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "config/json_path.hpp"
 #include "config/run_config_json.hpp"
 #include "engine/material.hpp"
 #include "test_helpers.hpp"
@@ -127,14 +128,9 @@ TEST_CASE("schemas/run.schema.json documents exactly the config keys, with their
   for (const std::string& path : actual) {
     config::json node = schema;
     config::json value = defaults;
-    std::size_t start = 0;
-    while (true) {
-      const std::size_t dot = path.find('.', start);
-      const std::string key = path.substr(start, dot == std::string::npos ? dot : dot - start);
+    for (const std::string& key : config::split_path(path)) {
       node = node["properties"][key];
       value = value[key];
-      if (dot == std::string::npos) break;
-      start = dot + 1;
     }
     CAPTURE(path);
     if (value.is_number()) {
@@ -156,4 +152,105 @@ TEST_CASE("clogmap run: --set takes one value each, so a config file may follow 
   CHECK(result["n_particles"] == 40);
   CHECK(result["seed"] == 3);
   CHECK(result["config"]["max_time_s"].get<double>() == 0.0005);
+}
+
+namespace {
+
+// The InputError of resolving `user` with `sets`, or "" when it resolves.
+std::string resolve_error(const config::json& user, const std::vector<std::string>& sets = {}) {
+  try {
+    config::resolve_run_json(user, sets);
+  } catch (const config::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("no key silently ignored: a key without effect under the chosen mode is refused, naming key and mode") {
+  struct Case {
+    std::vector<std::string> sets;
+    const char* key;
+    const char* mode;
+  };
+  const Case cases[] = {
+      {{"damping.gamma_n_from=paper_formula"}, "damping.gamma_n_from", "damping.mode=restitution"},
+      {{"damping.reference_speed_m_per_s=0.3"}, "damping.reference_speed_m_per_s", "damping.mode=restitution"},
+      {{"damping.reference_radius_m=1e-4"}, "damping.reference_radius_m", "damping.mode=restitution"},
+      {{"damping.gamma_n_per_m_s=1e9"}, "damping.gamma_n_per_m_s", "damping.mode=restitution"},
+      {{"particles.diameter.sigma=0.5"}, "particles.diameter.sigma", "distribution=uniform_diameter"},
+      {{"particles.diameter.median_m=2.5e-4"}, "particles.diameter.median_m", "distribution=uniform_diameter"},
+      {{"particles.diameter.table=[[2e-4, 1]]"}, "particles.diameter.table", "distribution=uniform_diameter"},
+      {{"particles.diameter.distribution=monodisperse", "particles.diameter.min_m=5e-5"},
+       "particles.diameter.min_m", "distribution=monodisperse"},
+      {{"particles.diameter.distribution=table", "particles.diameter.table=[[2e-4, 1]]",
+        "particles.diameter.max_m=5e-4"},
+       "particles.diameter.max_m", "distribution=table"},
+      {{"particles.diameter.distribution=lognormal", "particles.diameter.table=[[2e-4, 1]]"},
+       "particles.diameter.table", "distribution=lognormal"},
+      {{"damping.mode=lammps_hertz_history", "damping.gamma_n_per_m_s=1e9", "damping.reference_speed_m_per_s=1"},
+       "damping.reference_speed_m_per_s", "damping.gamma_n_per_m_s given"},
+      {{"damping.mode=lammps_hertz_history", "damping.gamma_n_per_m_s=1e9", "material.restitution=0.7"},
+       "material.restitution", "damping.gamma_n_per_m_s given"},
+      {{"damping.mode=lammps_hertz_history", "damping.gamma_n_from=paper_formula",
+        "damping.reference_speed_m_per_s=1"},
+       "damping.reference_speed_m_per_s", "damping.gamma_n_from=paper_formula"},
+      {{"force_dt=true"}, "force_dt", "dt_s=auto"},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.key);
+    const std::string error = resolve_error(config::json::object(), c.sets);
+    CHECK(error.rfind(std::string(c.key) + ": has no effect under ", 0) == 0);
+    CHECK(error.find(c.mode) != std::string::npos);
+    CHECK(error.find('\n') == std::string::npos);
+  }
+  // A config file is held to the same rule as --set.
+  CHECK(resolve_error({{"particles", {{"diameter", {{"sigma", 0.5}}}}}}).rfind("particles.diameter.sigma:", 0) == 0);
+  // Where the mode uses them they are fine, and so is any key at its default under any mode.
+  CHECK(resolve_error(config::json::object(), {"particles.diameter.distribution=lognormal", "particles.diameter.sigma=0.5"}).empty());
+  CHECK(resolve_error(config::json::object(), {"damping.mode=lammps_hertz_history", "damping.reference_speed_m_per_s=0.3"}).empty());
+  CHECK(resolve_error(config::json::object(), {"particles.diameter.sigma=0.3", "damping.gamma_n_from=auto", "force_dt=false",
+                           "damping.reference_speed_m_per_s=0.1"})
+            .empty());
+  // The preset's value is the default: paper's min_m under monodisperse is not the user's.
+  CHECK(resolve_error({{"preset", "paper"}}, {"particles.diameter.distribution=monodisperse"}).empty());
+  CHECK(resolve_error(config::json::object(), {"dt_s=1e-8", "force_dt=true"}).empty());
+}
+
+TEST_CASE("--seed and --set seed= apply in command-line order, like every --set") {
+  const std::string dir = test::scratch_dir("seed_order");
+  const std::string run = test::binary() + " run --set particles.count=20 --set hopper.throat_length_m=0.002 "
+                                           "--set max_time_s=0.0001 --set fill.max_time_s=0.01";
+  for (const auto& [args, seed] : {std::pair<std::string, int>{"--seed 5 --set seed=7", 7},
+                                   {"--set seed=7 --seed 5", 5},
+                                   {"--seed 5 --set seed=7 --seed 9", 9}}) {
+    CAPTURE(args);
+    const auto r = test::run_command(run + " " + args + " --out " + dir + "/r.json");
+    REQUIRE_MESSAGE(r.exit_status == 0, r.output);
+    std::ifstream in(dir + "/r.json");
+    CHECK(config::json::parse(in)["seed"] == seed);
+  }
+}
+
+TEST_CASE("a result's config holds the dt_s and max_time_s used and reruns the same run bit for bit") {
+  const std::string dir = test::scratch_dir("rerun_config");
+  const auto first = test::run_command(test::binary() +
+                                       " run --set particles.count=40 --set hopper.throat_length_m=0.002 "
+                                       "--set material.cohesion_N_per_m=0.002 --seed 4 --out " + dir + "/a.json");
+  REQUIRE_MESSAGE(first.exit_status == 0, first.output);
+  config::json a = config::json::parse(std::ifstream(dir + "/a.json"));
+  CHECK(a["config"]["dt_s"].is_number());
+  CHECK(a["config"]["dt_s"] == a["dt_s"]);
+  CHECK(a["config"]["max_time_s"].is_number());
+  CHECK(a["config"]["max_time_s"] == a["max_time_s"]);
+  std::ofstream(dir + "/config.json") << a["config"].dump();
+  const auto second = test::run_command(test::binary() + " run " + dir + "/config.json --out " + dir + "/b.json");
+  REQUIRE_MESSAGE(second.exit_status == 0, second.output);
+  config::json b = config::json::parse(std::ifstream(dir + "/b.json"));
+  for (config::json* r : {&a, &b}) {
+    r->erase("wall_time_s");
+    r->erase("particle_steps_per_s");
+  }
+  CHECK(config::canonical_dump(a) == config::canonical_dump(b));
 }

@@ -1,4 +1,4 @@
-// `clogmap export-lammps` (issue 2 item 7): the data file is the filled hopper of fill_only for
+// `clogmap export-lammps`: the data file is the filled hopper of fill_only for
 // the same config and seed, the script names the right dt and pair style, bad input exits 2
 // with nothing written. Runs without LAMMPS; with `lmp` on the PATH the script is also run.
 #include <doctest/doctest.h>

@@ -100,11 +100,14 @@ TEST_CASE("sweep spec: defaults and ranges and canonical form") {
   CHECK(spec.grid[1].values.size() == 5);
   CHECK(spec.grid[1].values[4].get<double>() == 0.1);
   CHECK(spec.hash.size() == 16);
-  // Cosmetic keys do not change the identity of a sweep.
+  // Neither "$schema" nor the spec_hash a sweep writes into DIR/spec.json changes the identity
+  // of a sweep; a spec_hash that does not match the content (an edited DIR/spec.json) is refused.
   json with_schema = doc;
   with_schema["$schema"] = "../schemas/sweep.schema.json";
-  with_schema["spec_hash"] = "0000000000000000";
+  with_schema["spec_hash"] = spec.hash;
   CHECK(clogmap::sweep::parse_spec(with_schema).hash == spec.hash);
+  with_schema["spec_hash"] = "0000000000000000";
+  CHECK(error_of(with_schema).rfind("spec_hash: \"0000000000000000\" is not the hash of this spec", 0) == 0);
   json other = doc;
   other["repetitions"] = 4;
   CHECK(clogmap::sweep::parse_spec(other).hash != spec.hash);

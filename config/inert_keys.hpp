@@ -1,0 +1,28 @@
+// Keys that have no effect under the modes a run config chooses: a lognormal's sigma under a
+// uniform distribution, a reference speed when nothing derives gamma_n from it, ... Setting
+// one is bad input (the run would silently not do what the config says). A key at its
+// default is accepted, so that a result's fully resolved config reruns as it is.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/config.hpp"
+
+namespace clogmap::config {
+
+struct InertKey {
+  std::string key;   // dotted path
+  std::string mode;  // what makes it inert, e.g. "damping.mode=restitution"
+};
+
+// The keys of `resolved` (whose typed form is `typed`) that its modes leave without effect.
+std::vector<InertKey> inert_keys(const engine::RunConfig& typed, const nlohmann::json& resolved);
+
+// Throws InputError naming the first inert key whose value differs from `defaults` (the
+// built-in defaults of the config's preset), and the mode that makes it inert.
+void refuse_inert_keys(const engine::RunConfig& typed, const nlohmann::json& resolved, const nlohmann::json& defaults);
+
+}  // namespace clogmap::config
