@@ -145,7 +145,8 @@ TEST_CASE(
     const int status = t::wait_exit(child);
     CHECK(status == 128 + sig);
     const std::string err = t::read_file(tmp / "e.txt");
-    CHECK(err.find("resume with: clogmap sweep " + kTiny + " --out " + out.string()) != std::string::npos);
+    CHECK(err.find("resume with: " + std::string(CLOGMAP_BINARY) + " sweep " + (out / "spec.json").string() +
+                   " --threads 2") != std::string::npos);
     const clogmap::sweep::JournalScan scan = clogmap::sweep::read_journal(out / "journal.log");
     CHECK(scan.clean);  // a signal never leaves a torn record
     CHECK(scan.records.size() > before);
