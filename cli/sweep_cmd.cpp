@@ -93,6 +93,12 @@ int sweep_main(SweepArgs args) {
   if (args.threads && *args.threads < 1)
     throw config::InputError("--threads", "must be >= 1 (leave it out for OMP_NUM_THREADS, SLURM_CPUS_PER_TASK or "
                                           "all cores), got " + std::to_string(*args.threads));
+  std::error_code ec;
+  if (!args.spec_path.empty() && fs::exists(fs::path(args.spec_path) / sweep::kSpecFile, ec))
+    throw config::InputError("spec", args.spec_path + " is a sweep folder; continue it with: clogmap sweep " +
+                                         shell_quote(sweep::spec_file_of(args.spec_path)));
+  if (args.spec_path.empty() && args.resume && !args.out.empty() && !fs::exists(sweep::spec_file_of(args.out), ec))
+    throw config::InputError("--out", "no sweep to resume in " + args.out + " (no " + sweep::kSpecFile + ")");
   // A sweep folder's own spec.json (`clogmap sweep DIR/spec.json`) continues that folder, and
   // a shard's folder that shard.
   if (!args.spec_path.empty() && args.out.empty()) {
@@ -208,6 +214,9 @@ int merge_main(const std::string& out, const std::vector<std::string>& inputs) {
 }
 
 int status_main(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::exists(sweep::spec_file_of(dir), ec))
+    throw config::InputError(dir, std::string("not a sweep folder (no ") + sweep::kSpecFile + ")");
   const sweep::SweepSpec spec = sweep::load_spec(sweep::spec_file_of(dir));
   const sweep::TaskSet tasks = sweep::expand_tasks(spec);
   std::fputs(sweep::status_text(spec, tasks, sweep::read_journal(fs::path(dir) / sweep::kJournalFile)).c_str(), stdout);

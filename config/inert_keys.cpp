@@ -5,6 +5,13 @@
 
 namespace clogmap::config {
 
+bool is_mode_key(const std::string& dotted) {
+  for (const char* key : {"preset", "particles.diameter.distribution", "damping.mode", "damping.gamma_n_from",
+                          "damping.gamma_n_per_m_s", "dt_s"})
+    if (dotted == key) return true;
+  return false;
+}
+
 std::vector<InertKey> inert_keys(const engine::RunConfig& c, const json& resolved) {
   using engine::SizeDistribution;
   std::vector<InertKey> out;

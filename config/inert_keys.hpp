@@ -18,6 +18,9 @@ struct InertKey {
   std::string mode;  // what makes it inert, e.g. "damping.mode=restitution"
 };
 
+// The keys whose values choose the modes above (a grid axis over one may make a base key matter).
+bool is_mode_key(const std::string& dotted);
+
 // The keys of `resolved` (whose typed form is `typed`) that its modes leave without effect.
 std::vector<InertKey> inert_keys(const engine::RunConfig& typed, const nlohmann::json& resolved);
 

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -240,7 +241,7 @@ void apply_set(json& tree, const std::string& assignment) {
   }
 }
 
-json resolve_run_json(const json& user, const std::vector<std::string>& sets) {
+json resolve_run_json(const json& user, const std::vector<std::string>& sets, InertKeys inert) {
   if (!user.is_object()) throw InputError("", std::string("expected an object, got ") + type_name(user));
   std::string preset = default_run_json()["preset"];
   if (user.contains("preset")) {
@@ -259,7 +260,9 @@ json resolve_run_json(const json& user, const std::vector<std::string>& sets) {
   tree["preset"] = preset;
   for (const std::string& s : sets) apply_set(tree, s);
   tree["preset"] = preset;
-  to_run_config(tree);  // validate now so every caller gets the error at resolution time
+  // Validate now so every caller gets the error at resolution time.
+  const engine::RunConfig typed = to_run_config(tree);
+  if (inert == InertKeys::refuse) refuse_inert_keys(typed, tree, preset_defaults(preset));
   return tree;
 }
 
@@ -368,7 +371,6 @@ engine::RunConfig to_run_config(const json& resolved) {
       throw InputError("dt_s", Reader::format(c.dt_s) + " s exceeds the stable bound " + Reader::format(bound) +
                                    " s (physics.md §3); set force_dt=true to run anyway");
   }
-  refuse_inert_keys(c, resolved, preset_defaults(c.preset));
   return c;
 }
 
@@ -394,6 +396,8 @@ json resolve_run_file(const std::string& path, const std::vector<std::string>& s
 }
 
 json read_json_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a directory, not a JSON file");
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot open file");
   std::stringstream buffer;

@@ -37,7 +37,10 @@ json preset_defaults(const std::string& preset);
 // Resolution order: built-in defaults, then the preset (taken from `user` or from a
 // `--set preset=...`), then the keys of `user`, then each `sets` entry ("a.b.c=value") in
 // order. Unknown keys and wrong types throw InputError. The result is complete and canonical.
-json resolve_run_json(const json& user, const std::vector<std::string>& sets = {});
+// Keys without effect under the chosen modes (config/inert_keys.hpp) are refused too, unless
+// `inert` is allow: for a sweep's base alone, whose modes a grid axis may still change.
+enum class InertKeys { refuse, allow };
+json resolve_run_json(const json& user, const std::vector<std::string>& sets = {}, InertKeys inert = InertKeys::refuse);
 
 // Overlay `overrides` onto `base` key by key (objects merge, everything else replaces);
 // unknown keys or wrong types throw InputError with `path_prefix` + the key's path.

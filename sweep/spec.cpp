@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "config/inert_keys.hpp"
 #include "config/json_path.hpp"
 #include "config/run_config_json.hpp"
 #include "sweep/hash.hpp"
@@ -166,16 +167,20 @@ SweepSpec parse_spec(const json& document) {
     throw InputError("base", std::string("expected an object (a run config), got ") + type_name(spec.base));
   if (spec.base.contains("seed"))
     throw InputError("base.seed", "tasks derive their seeds from the spec's top-level \"seed\"; set that instead");
+  if (!document.contains("grid")) throw InputError("grid", "required (an object of axes)");
+  const json& grid = document["grid"];
+  if (!grid.is_object()) throw InputError("grid", std::string("expected an object of axes, got ") + type_name(grid));
+  // A base key without effect under the base's modes is the base's error, unless an axis
+  // changes a mode: then it is judged at each grid point (expand_tasks).
+  bool mode_axis = false;
+  for (const auto& [key, axis] : grid.items()) mode_axis = mode_axis || config::is_mode_key(key);
   try {
-    (void)config::resolve_run_json(spec.base);
+    (void)config::resolve_run_json(spec.base, {}, mode_axis ? config::InertKeys::allow : config::InertKeys::refuse);
   } catch (const InputError& e) {
     throw InputError(e.path().empty() ? "base" : "base." + e.path(), error_reason(e));
   }
   canonical["base"] = spec.base;
 
-  if (!document.contains("grid")) throw InputError("grid", "required (an object of axes)");
-  const json& grid = document["grid"];
-  if (!grid.is_object()) throw InputError("grid", std::string("expected an object of axes, got ") + type_name(grid));
   const json defaults = config::default_run_json();
   std::size_t points = 1;
   for (const auto& [key, axis] : grid.items()) {

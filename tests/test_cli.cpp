@@ -71,6 +71,7 @@ TEST_CASE("cli: arguments that make no sense are refused with one line naming th
   check_refused(run_command(binary() + " run --bogus"), "--bogus");
   check_refused(run_command(binary() + " export-lammps --out x --steps 1e30"), "--steps");
   check_refused(run_command(binary() + " status /nonexistent"), "/nonexistent");
+  check_refused(run_command(binary() + " sweep --resume --out /nonexistent/x"), "--out");
   // contact: inf and NaN used to hang in a 1e8-step loop; --dt <= 0 silently meant the default.
   const std::string contact = "timeout 20 " + binary() + " contact";
   check_refused(run_command(contact + " --r1 5e-5 --r2 5e-5 --speed inf"), "--speed");

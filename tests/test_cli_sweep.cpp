@@ -40,6 +40,11 @@ TEST_CASE("sweep: DIR/spec.json resumes DIR, from any working directory, as sche
   CHECK(again.err.find("2/2 tasks done (0 ran now, 2 already in the journal)") != std::string::npos);
   CHECK_FALSE(fs::exists(tmp / "elsewhere" / "results"));
   CHECK(t::read_file(out / "journal.log") == journal);
+  // The folder itself is not a spec: the one line says what to type.
+  const t::Result folder = t::run({CLOGMAP_BINARY, "sweep", out.string()}, tmp.path());
+  CHECK(folder.status == 2);
+  CHECK(lines(folder.err) == 1);
+  CHECK(folder.err.find(out.string() + "/spec.json") != std::string::npos);
 
   SUBCASE("an edited DIR/spec.json is refused, not run over the old journal") {
     std::string spec = t::read_file(out / "spec.json");
