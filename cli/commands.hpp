@@ -13,6 +13,7 @@ void add_run_command(CLI::App& app, int& exit_status);      // cli/run_cmd.cpp
 void add_contact_command(CLI::App& app, int& exit_status);  // cli/contact_cmd.cpp
 void add_export_command(CLI::App& app, int& exit_status);   // cli/export_cmd.cpp
 void add_sweep_commands(CLI::App& app, int& exit_status);   // cli/sweep_cmd.cpp: sweep, status, merge
+void add_slurm_command(CLI::App& app, int& exit_status);    // cli/slurm_cmd.cpp
 
 // The error handling of every subcommand: runs `body` and returns its status; bad input
 // (config::InputError, std::invalid_argument) prints one line and gives 2, any other failure
@@ -24,8 +25,5 @@ std::string parse_error_line(const CLI::App* app, const CLI::Error& error);
 
 // This binary's absolute path (for commands printed to be pasted), else "clogmap".
 std::string binary_path();
-
-// `text` quoted for a POSIX shell where it needs quoting.
-std::string shell_quote(const std::string& text);
 
 }  // namespace clogmap::cli

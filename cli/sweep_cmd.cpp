@@ -11,7 +11,9 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/slurm.hpp"
 #include "config/output_paths.hpp"
+#include "sweep/cluster.hpp"
 #include "sweep/driver.hpp"
 
 namespace clogmap::cli {
@@ -70,8 +72,11 @@ bool parse_shard(const std::string& text, std::size_t& index, std::size_t& count
   return true;
 }
 
-// The shard a folder named by the default layout (results/<name>/shard-K-of-N) holds.
+// The shard a sweep folder holds: the one its journal header records, else the one its name
+// says (results/<name>/shard-K-of-N, as shards were kept before the header recorded them).
 std::optional<std::string> shard_of_folder(const fs::path& dir) {
+  if (const auto held = sweep::journal_shard(sweep::read_journal(dir / sweep::kJournalFile)))
+    return std::to_string(held->index + 1) + "/" + std::to_string(held->count);
   const std::string name = dir.filename().string();
   const std::size_t of = name.find("-of-");
   if (name.rfind("shard-", 0) != 0 || of == std::string::npos) return std::nullopt;
@@ -104,6 +109,10 @@ int sweep_main(SweepArgs args) {
   if (!args.spec_path.empty() && args.out.empty()) {
     const fs::path folder = sweep::sweep_folder_of(args.spec_path);
     if (!folder.empty()) {
+      if (const auto shards = sweep::shard_count_in(folder); shards && *shards > 1)
+        throw config::InputError("spec", folder.string() + " is split into " + std::to_string(*shards) +
+                                             " shards: run one with --out " + shell_quote((folder / "shard-K-of-N").string()) +
+                                             " --shard K/N, or see clogmap status " + shell_quote(folder.string()));
       args.out = folder.string();
       if (args.shard.empty()) args.shard = shard_of_folder(folder).value_or("");
     }
@@ -219,7 +228,19 @@ int status_main(const std::string& dir) {
     throw config::InputError(dir, std::string("not a sweep folder (no ") + sweep::kSpecFile + ")");
   const sweep::SweepSpec spec = sweep::load_spec(sweep::spec_file_of(dir));
   const sweep::TaskSet tasks = sweep::expand_tasks(spec);
-  std::fputs(sweep::status_text(spec, tasks, sweep::read_journal(fs::path(dir) / sweep::kJournalFile)).c_str(), stdout);
+  sweep::JournalScan journal = sweep::read_journal(fs::path(dir) / sweep::kJournalFile);
+  const std::optional<std::size_t> shards = sweep::shard_count_in(dir);
+  if (!shards) {
+    std::fputs(sweep::status_text(spec, tasks, journal).c_str(), stdout);
+    return 0;
+  }
+  // A folder split into shards: the grid table over every journal in it, then the shards.
+  const sweep::ClusterProgress progress = sweep::cluster_progress(tasks, dir, *shards);
+  journal.records.clear();
+  for (const sweep::json& r : progress.records)
+    if (!r.is_null()) journal.records.push_back(r);
+  std::fputs(sweep::status_text(spec, tasks, journal).c_str(), stdout);
+  std::fputs(cluster_status_text(spec, tasks, dir, *shards).c_str(), stdout);
   return 0;
 }
 
@@ -249,12 +270,14 @@ void add_sweep_commands(CLI::App& app, int& exit_status) {
       ->excludes(quiet);
   sweep->add_option(
       "--shard", args->shard,
-      "Run only shard K of N (tasks with index % N == K - 1; default folder results/<name>/shard-K-of-N); "
-      "join with `clogmap merge`");
+      "Run only shard K of N (tasks balanced by expected cost, the same split on every machine; default "
+      "folder results/<name>/shard-K-of-N); join with `clogmap merge`");
   sweep->callback([args, &exit_status] { exit_status = guarded("sweep", [&] { return sweep_main(*args); }); });
 
   auto dir = std::make_shared<std::string>();
-  CLI::App* status = app.add_subcommand("status", "Done / pending / failed tasks per grid point of a sweep folder");
+  CLI::App* status = app.add_subcommand(
+      "status", "Done / pending / failed tasks per grid point of a sweep folder; per shard (and its SLURM jobs) "
+                "for a folder split by `clogmap slurm`");
   status->add_option("dir", *dir, "Sweep output folder")->required();
   status->callback([dir, &exit_status] { exit_status = guarded("status", [&] { return status_main(*dir); }); });
 

@@ -380,8 +380,6 @@ json with_values_used(json resolved, const engine::RunResult& result) {
   return resolved;
 }
 
-std::string canonical_dump(const json& value) { return value.dump(); }
-
 const char* json_type_name(const json& v) {
   if (v.is_null()) return "null";
   if (v.is_boolean()) return "a boolean";
