@@ -13,6 +13,7 @@
 #include "cli/commands.hpp"
 #include "cli/slurm.hpp"
 #include "config/output_paths.hpp"
+#include "sweep/boundary.hpp"
 #include "sweep/cluster.hpp"
 #include "sweep/driver.hpp"
 
@@ -85,6 +86,12 @@ std::optional<std::string> shard_of_folder(const fs::path& dir) {
   return parse_shard(shard, k, n) ? std::optional<std::string>(shard) : std::nullopt;
 }
 
+std::string output_names(const std::vector<fs::path>& paths) {
+  std::string names;
+  for (const fs::path& p : paths) names += (names.empty() ? "" : ", ") + p.filename().string();
+  return names;
+}
+
 struct SweepArgs {
   std::string spec_path;
   std::string out;
@@ -121,6 +128,7 @@ int sweep_main(SweepArgs args) {
                          : args.resume && !args.out.empty() ? sweep::load_spec(sweep::spec_file_of(args.out))
                                                             : sweep::parse_spec(sweep::default_spec_json());
   const sweep::TaskSet tasks = sweep::expand_tasks(spec);
+  if (spec.boundary) sweep::check_boundary_range(spec, tasks);
   std::size_t shard_index = 0, shard_count = 1;
   if (!args.shard.empty() && !parse_shard(args.shard, shard_index, shard_count))
     throw config::InputError("--shard", "expected K/N with 1 <= K <= N, got \"" + args.shard + "\"");
@@ -130,13 +138,23 @@ int sweep_main(SweepArgs args) {
                            ? fs::path("results") / spec.name /
                                  ("shard-" + std::to_string(shard_index + 1) + "-of-" + std::to_string(shard_count))
                            : fs::path("results") / spec.name;
+  // What the sweep is, for the messages: a grid's task count, or a boundary search's size.
+  std::string shape = std::to_string(total) + " tasks (" + std::to_string(tasks.points.size()) + " grid points x " +
+                      std::to_string(spec.repetitions) + " repetitions)";
+  if (spec.boundary)
+    shape = "boundary search over " + spec.boundary->axis + " at " + std::to_string(tasks.points.size()) +
+            " grid point(s), rounds of " + std::to_string(spec.boundary->settings.batch) + " up to " +
+            std::to_string(spec.boundary->settings.max_runs) + " runs each";
   if (args.validate) {
     // The folder too, when one is named: would this command run, resume or be refused there?
     if (!args.out.empty() || args.resume || args.restart)
       sweep::check_directory(spec, dir, args.restart, args.resume, /*restart_available=*/true);
-    std::printf("%s: valid sweep '%s' (spec %s): %zu grid points x %d repetitions = %zu tasks\n",
-                args.spec_path.empty() ? "built-in spec" : args.spec_path.c_str(), spec.name.c_str(), spec.hash.c_str(),
-                tasks.points.size(), spec.repetitions, total);
+    const std::string size = spec.boundary ? shape
+                                           : std::to_string(tasks.points.size()) + " grid points x " +
+                                                 std::to_string(spec.repetitions) + " repetitions = " +
+                                                 std::to_string(total) + " tasks";
+    std::printf("%s: valid sweep '%s' (spec %s): %s\n", args.spec_path.empty() ? "built-in spec" : args.spec_path.c_str(),
+                spec.name.c_str(), spec.hash.c_str(), size.c_str());
     return 0;
   }
 
@@ -164,8 +182,7 @@ int sweep_main(SweepArgs args) {
     g_cancel = false;
     g_signal = 0;
     const SignalGuard guard;
-    std::fprintf(stderr, "clogmap sweep: '%s', %zu tasks (%zu grid points x %d repetitions)%s into %s on %d thread(s)\n",
-                 spec.name.c_str(), total, tasks.points.size(), spec.repetitions,
+    std::fprintf(stderr, "clogmap sweep: '%s', %s%s into %s on %d thread(s)\n", spec.name.c_str(), shape.c_str(),
                  shard_count > 1 ? (", shard " + args.shard).c_str() : "", options.dir.c_str(), options.threads);
     outcome = sweep::run_sweep(spec, tasks, options);
   }
@@ -202,23 +219,24 @@ int sweep_main(SweepArgs args) {
     std::printf("shard %s done in %s; join the shards with: %s merge --out DIR SHARD_DIR...\n", args.shard.c_str(),
                 options.dir.c_str(), shell_quote(binary_path()).c_str());
   else
-    std::printf("results in %s: results.h5, phase_diagram.csv, phase_diagram.svg\n", options.dir.c_str());
+    std::printf("results in %s: %s\n", options.dir.c_str(), output_names(outcome.outputs).c_str());
   return 0;
 }
 
 int merge_main(const std::string& out, const std::vector<std::string>& inputs) {
   std::vector<fs::path> dirs(inputs.begin(), inputs.end());
-  const std::size_t recorded = sweep::merge_sweeps(out, dirs);
+  (void)sweep::merge_sweeps(out, dirs);
   const sweep::SweepSpec spec = sweep::load_spec(sweep::spec_file_of(out));
-  const std::size_t total = sweep::expand_tasks(spec).tasks.size();
-  std::fprintf(stderr, "clogmap merge: %zu/%zu tasks recorded in %s\n", recorded, total, out.c_str());
-  if (recorded < total) {
+  const sweep::Completion done = sweep::sweep_completion(spec, sweep::expand_tasks(spec), out);
+  std::fprintf(stderr, "clogmap merge: %zu/%zu tasks recorded in %s\n", done.recorded, done.total, out.c_str());
+  if (!done.complete) {
     std::fprintf(stderr, "clogmap merge: incomplete: merge the missing shards too, or run them here with: %s sweep %s\n",
                  shell_quote(binary_path()).c_str(),
                  shell_quote((fs::absolute(out).lexically_normal() / sweep::kSpecFile).string()).c_str());
     return 1;
   }
-  std::printf("results in %s: results.h5, phase_diagram.csv, phase_diagram.svg\n", out.c_str());
+  std::printf("results in %s: %s\n", out.c_str(),
+              spec.boundary ? "results.h5, boundary.csv" : "results.h5, phase_diagram.csv, phase_diagram.svg");
   return 0;
 }
 

@@ -152,13 +152,29 @@ TEST_CASE(
     CHECK(value.contains("description"));
   }
   CHECK(keys ==
-        std::set<std::string>{"$schema", "spec_hash", "name", "description", "base", "grid", "repetitions", "seed"});
+        std::set<std::string>{"$schema", "spec_hash", "name", "description", "base", "grid", "repetitions", "seed",
+                              "boundary"});
   CHECK(schema["required"] == json({"name", "grid"}));
   const clogmap::sweep::SweepSpec defaults = clogmap::sweep::parse_spec(json::parse(R"({"name": "d", "grid": {}})"));
   CHECK(props["repetitions"]["default"] == defaults.repetitions);
   CHECK(props["repetitions"]["maximum"] == clogmap::sweep::kMaxRepetitions);
   CHECK(props["seed"]["default"] == defaults.seed);
   CHECK(props["seed"]["maximum"] == clogmap::sweep::kMaxSeed);
+  // The boundary block's keys and defaults, as the parser fills them into the canonical spec.
+  const clogmap::sweep::SweepSpec searched = clogmap::sweep::parse_spec(json::parse(
+      R"({"name": "b", "grid": {}, "boundary": {"axis": "material.cohesion_N_per_m", "range": [1e-4, 1]}})"));
+  const json& block = props["boundary"]["properties"];
+  std::set<std::string> block_keys;
+  for (const auto& [key, value] : block.items()) {
+    block_keys.insert(key);
+    CAPTURE(key);
+    CHECK(value.contains("description"));
+    CHECK(searched.canonical["boundary"].contains(key));
+    if (value.contains("default")) CHECK(value["default"] == searched.canonical["boundary"][key]);
+  }
+  CHECK(block_keys.size() == searched.canonical["boundary"].size());
+  CHECK(props["boundary"]["required"] == json({"axis", "range"}));
+  CHECK_FALSE(searched.canonical.contains("repetitions"));
   for (const std::string& file : shipped_specs()) {
     const json example = clogmap::config::read_json_file(file);
     for (const auto& [key, value] : example.items()) {
