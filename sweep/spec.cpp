@@ -151,7 +151,7 @@ int boundary_count(const json& block, const char* key, int fallback, int max) {
 // there the search would silently override it.
 void check_boundary_axis(const std::string& axis, const json& defaults, const SweepSpec& spec) {
   if (axis == "seed") throw InputError("boundary.axis", "tasks derive their seeds from the spec's top-level \"seed\"");
-  const json* leaf = run_config_leaf(defaults, axis);
+  const json* leaf = config::find_path(defaults, axis);
   if (leaf == nullptr) throw InputError("boundary.axis", "no such run-config key: " + axis);
   if (leaf->is_object())
     throw InputError("boundary.axis", "names a group of keys; give a single key such as " + axis + "." +
@@ -163,7 +163,7 @@ void check_boundary_axis(const std::string& axis, const json& defaults, const Sw
   for (const Axis& a : spec.grid)
     if (a.path == axis)
       throw InputError(axis_path(axis), "is also boundary.axis: the search sets it in every run; remove it from grid");
-  if (run_config_leaf(spec.base, axis) != nullptr)
+  if (config::find_path(spec.base, axis) != nullptr)
     throw InputError("base." + axis, "has no effect: boundary.axis sets it in every run; remove it from base");
 }
 

@@ -123,8 +123,8 @@ TEST_CASE("boundary e2e: SIGINT stops the search with 130 and resuming equals un
   REQUIRE_FALSE(t::wait_for_records(out / "journal.log", 3, child).has_value());
   ::kill(child, SIGINT);
   CHECK(t::wait_exit(child) == 130);
-  CHECK(t::read_file(tmp / "e.txt").find("resume with: clogmap sweep " + kSpec + " --out " + out.string()) !=
-        std::string::npos);
+  CHECK(t::read_file(tmp / "e.txt").find("resume with: " + std::string(CLOGMAP_BINARY) + " sweep " +
+                                         (out / "spec.json").string()) != std::string::npos);
   CHECK(clogmap::sweep::read_journal(out / "journal.log").clean);
   CHECK_FALSE(fs::exists(out / "boundary.csv"));
   const t::Result resumed = t::run({CLOGMAP_BINARY, "sweep", "--resume", "--out", out.string(), "--quiet"}, tmp.path());
