@@ -1,38 +1,14 @@
 #include "cli/output_files.hpp"
 
-#include <cstdio>
-#include <fstream>
-#include <iostream>
 #include <sstream>
 #include <stdexcept>
-
-#include <fcntl.h>
-#include <unistd.h>
 
 #include "config/run_config_json.hpp"
 #include "engine/material.hpp"
 
-namespace clogmap::cli {
+#include "sweep/journal.hpp"
 
-void write_file_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("write failed: " + tmp);
-  }
-  const int fd = ::open(tmp.c_str(), O_RDONLY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
-  }
-}
+namespace clogmap::cli {
 
 std::string lammps_dump(const engine::Snapshot& s, double time_s, double x_lo, double x_hi, double y_lo,
                         double y_hi) {
@@ -64,7 +40,7 @@ std::size_t write_snapshots(const std::string& dir, const engine::RunConfig& con
   const engine::Segment& plug = hopper.walls[static_cast<std::size_t>(hopper.plug_index)];
   for (const auto& s : result.snapshots) {
     const std::string file = s.label + ".lammpstrj";
-    write_file_atomic(dir + "/" + file, lammps_dump(s, s.time_s - t0, -half, half, hopper.y_removal_m, hopper.y_top_m));
+    sweep::write_file_atomic(dir + "/" + file, lammps_dump(s, s.time_s - t0, -half, half, hopper.y_removal_m, hopper.y_top_m));
     frames.push_back({{"file", file}, {"label", s.label}, {"time_s", s.time_s - t0}, {"step", s.step},
                       {"particles", s.particles.size()}, {"plug_in", s.label == "plug_removal"}});
   }
@@ -85,23 +61,8 @@ std::size_t write_snapshots(const std::string& dir, const engine::RunConfig& con
       {"y_exit_m", hopper.y_exit_m},
       {"frames", frames},
   };
-  write_file_atomic(dir + "/snapshots.json", sidecar.dump(1) + "\n");
+  sweep::write_file_atomic(dir + "/snapshots.json", sidecar.dump(1) + "\n");
   return result.snapshots.size();
-}
-
-int guarded(const char* command, const std::function<int()>& body) {
-  try {
-    return body();
-  } catch (const config::InputError& e) {
-    std::cerr << "clogmap " << command << ": error: " << e.what() << '\n';
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "clogmap " << command << ": error: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "clogmap " << command << ": failed: " << e.what() << '\n';
-    return 1;
-  }
 }
 
 }  // namespace clogmap::cli

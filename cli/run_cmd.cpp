@@ -6,16 +6,17 @@
 
 #include "cli/commands.hpp"
 #include "cli/output_files.hpp"
+#include "cli/run_config_options.hpp"
+#include "config/output_paths.hpp"
 #include "config/run_config_json.hpp"
 #include "engine/run.hpp"
+#include "sweep/journal.hpp"
 
 namespace clogmap::cli {
 namespace {
 
 struct RunArgs {
-  std::string config_path;
-  std::vector<std::string> sets;
-  std::optional<std::uint64_t> seed;
+  std::unique_ptr<RunConfigOptions> config;
   std::string out_path;
   std::string snapshot_dir;
   std::optional<double> snapshot_every_ms;
@@ -41,17 +42,15 @@ class ProgressPrinter {
 };
 
 int run_command(const RunArgs& args) {
-  std::vector<std::string> sets = args.sets;
-  if (args.seed) sets.push_back("seed=" + std::to_string(*args.seed));
-  const config::json resolved = config::resolve_run_file(args.config_path, sets);
+  // Everything that can be bad input, output paths included, is checked before the first step.
+  const config::json resolved = args.config->resolve();
   const engine::RunConfig run_config = config::to_run_config(resolved);
-  if (!args.snapshot_dir.empty() && std::filesystem::exists(args.snapshot_dir) &&
-      !std::filesystem::is_directory(args.snapshot_dir))
-    throw config::InputError("--snapshot-dir", args.snapshot_dir + " exists and is not a directory");
   if (args.snapshot_every_ms && args.snapshot_dir.empty())
     throw config::InputError("--snapshot-every-ms", "has no effect without --snapshot-dir");
   if (args.snapshot_every_ms && !(*args.snapshot_every_ms >= 0.1))
     throw config::InputError("--snapshot-every-ms", "must be at least 0.1 (ms of simulated time)");
+  if (!args.snapshot_dir.empty()) config::prepare_output_directory("--snapshot-dir", args.snapshot_dir);
+  if (!args.out_path.empty()) config::prepare_output_file("--out", args.out_path);
 
   ProgressPrinter progress;
   engine::RunHooks hooks;
@@ -64,11 +63,11 @@ int run_command(const RunArgs& args) {
     std::filesystem::create_directories(args.snapshot_dir);
     write_snapshots(args.snapshot_dir, run_config, result);
   }
-  const std::string text = config::result_to_json(result, resolved).dump(1) + "\n";
+  const std::string text = config::result_to_json(result, config::with_values_used(resolved, result)).dump(1) + "\n";
   if (args.out_path.empty()) {
     std::cout << text;
   } else {
-    write_file_atomic(args.out_path, text);
+    sweep::write_file_atomic(args.out_path, text);
   }
   std::fprintf(stderr, "clogmap run: %s, %d of %d discharged, %.3g s simulated + %.3g s fill, %.1f s wall, %.3g particle-steps/s\n",
                engine::to_string(result.status), result.discharged, result.n_particles, result.sim_time_s,
@@ -81,12 +80,7 @@ int run_command(const RunArgs& args) {
 void add_run_command(CLI::App& app, int& exit_status) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand("run", "Run one hopper simulation and write its result JSON");
-  cmd->add_option("config", args->config_path, "Run config JSON (default: the built-in defaults)");
-  cmd->add_option("--set", args->sets, "Override a key by dotted path, e.g. material.cohesion_N_per_m=0.01")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
-      ->allow_extra_args(false);
-  cmd->add_option("--seed", args->seed, "Random seed (same as --set seed=N)");
+  args->config = std::make_unique<RunConfigOptions>(cmd, RunConfigOptions::File::positional, /*with_seed=*/true);
   cmd->add_option("--out", args->out_path, "Write the result JSON here (default: stdout)");
   cmd->add_option("--snapshot-dir", args->snapshot_dir,
                   "Write LAMMPS text dumps at plug removal and at the end into this directory, with "

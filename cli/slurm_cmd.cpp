@@ -77,12 +77,6 @@ std::string slurm_time(double seconds) {
   return buffer;
 }
 
-fs::path own_binary() {
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::path("clogmap") : self;
-}
-
 struct SlurmArgs {
   std::string spec_path, out, time, partition, account;
   std::size_t shards = 0;
@@ -114,7 +108,7 @@ std::string array_script(const SlurmArgs& args, const sweep::SweepSpec& spec, co
          "#SBATCH --array=" + ranges_text(shards) + "\n" +
          directives(args, job_name(spec), dir, args.cpus_per_task, time, "shard-%a-of-" + n + ".out") +
          "set -euo pipefail\n"
-         "clogmap=" + shell_quote(own_binary().string()) + "\n"
+         "clogmap=" + shell_quote(binary_path()) + "\n"
          "dir=" + shell_quote(dir.string()) + "\n"
          "k=$SLURM_ARRAY_TASK_ID\n"
          "exec \"$clogmap\" sweep \"$dir/spec.json\" --out \"$dir/shard-$k-of-" + n + "\" --shard \"$k/" + n +
@@ -131,7 +125,7 @@ std::string merge_script(const SlurmArgs& args, const sweep::SweepSpec& spec, co
          "# the unfinished shards, exits 1, and `clogmap slurm` run again submits just those.\n" +
          directives(args, job_name(spec) + "-merge", dir, 1, "00:30:00", "merge.out") +
          "set -uo pipefail\n"
-         "clogmap=" + shell_quote(own_binary().string()) + "\n"
+         "clogmap=" + shell_quote(binary_path()) + "\n"
          "dir=" + shell_quote(dir.string()) + "\n"
          "\"$clogmap\" status \"$dir\"\n"
          "shards=()\n"
@@ -181,7 +175,7 @@ int slurm_main(const SlurmArgs& args) {
     dir = fs::absolute(args.out).lexically_normal();
     if (!dir.has_filename()) dir = dir.parent_path();  // "runs/x/" -> "runs/x"
     check_args(args, tasks.tasks.size(), dir);
-    sweep::check_directory(spec, dir, /*restart=*/false, /*resume=*/false);
+    sweep::check_directory(spec, dir, /*restart=*/false, /*resume=*/false, /*restart_available=*/false);
     if (fs::exists(dir)) {
       const std::optional<std::size_t> existing = sweep::shard_count_in(dir);
       if (existing && *existing != args.shards)

@@ -6,12 +6,14 @@
 #include <atomic>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cli/commands.hpp"
 #include "cli/plot_script.hpp"
 #include "cli/slurm.hpp"
+#include "config/output_paths.hpp"
 #include "sweep/boundary.hpp"
 #include "sweep/cluster.hpp"
 #include "sweep/driver.hpp"
@@ -56,6 +58,35 @@ class SignalGuard {
   }, old_term_{};
 };
 
+// "K/N" with 1 <= K <= N: plain decimal digits only (sscanf's %lu would take "-2" as 2^64 - 2).
+bool parse_shard(const std::string& text, std::size_t& index, std::size_t& count) {
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos) return false;
+  const std::string k = text.substr(0, slash), n = text.substr(slash + 1);
+  const auto digits = [](const std::string& t) {
+    return !t.empty() && t.size() <= 9 && t.find_first_not_of("0123456789") == std::string::npos;
+  };
+  if (!digits(k) || !digits(n)) return false;
+  const std::size_t kv = std::stoul(k), nv = std::stoul(n);
+  if (kv < 1 || kv > nv) return false;
+  index = kv - 1;
+  count = nv;
+  return true;
+}
+
+// The shard a sweep folder holds: the one its journal header records, else the one its name
+// says (results/<name>/shard-K-of-N, as shards were kept before the header recorded them).
+std::optional<std::string> shard_of_folder(const fs::path& dir) {
+  if (const auto held = sweep::journal_shard(sweep::read_journal(dir / sweep::kJournalFile)))
+    return std::to_string(held->index + 1) + "/" + std::to_string(held->count);
+  const std::string name = dir.filename().string();
+  const std::size_t of = name.find("-of-");
+  if (name.rfind("shard-", 0) != 0 || of == std::string::npos) return std::nullopt;
+  const std::string shard = name.substr(6, of - 6) + "/" + name.substr(of + 4);
+  std::size_t k = 0, n = 0;
+  return parse_shard(shard, k, n) ? std::optional<std::string>(shard) : std::nullopt;
+}
+
 std::string output_names(const std::vector<fs::path>& paths) {
   std::string names;
   for (const fs::path& p : paths) names += (names.empty() ? "" : ", ") + p.filename().string();
@@ -66,39 +97,48 @@ struct SweepArgs {
   std::string spec_path;
   std::string out;
   std::string shard;  // "K/N"
-  int threads = 0;
+  std::optional<int> threads;
   bool resume = false, restart = false, validate = false, quiet = false, no_plots = false;
 };
 
-int sweep_main(const SweepArgs& args) {
+int sweep_main(SweepArgs args) {
   using sweep::SweepSpec;
-  SweepSpec spec;
-  sweep::TaskSet tasks;
-  try {
-    if (!args.spec_path.empty())
-      spec = sweep::load_spec(args.spec_path);
-    else if (args.resume && !args.out.empty())
-      spec = sweep::load_spec((fs::path(args.out) / sweep::kSpecFile).string());
-    else
-      spec = sweep::parse_spec(sweep::default_spec_json());
-    tasks = sweep::expand_tasks(spec);
-    if (spec.boundary) sweep::check_boundary_range(spec, tasks);
-  } catch (const config::InputError& e) {
-    std::fprintf(stderr, "clogmap sweep: %s\n", e.what());
-    return 2;
-  }
-  std::size_t shard_index = 0, shard_count = 1;
-  if (!args.shard.empty()) {
-    unsigned long k = 0, n = 0;
-    char rest = 0;
-    if (std::sscanf(args.shard.c_str(), "%lu/%lu%c", &k, &n, &rest) != 2 || k < 1 || k > n) {
-      std::fprintf(stderr, "clogmap sweep: --shard: expected K/N with 1 <= K <= N, got \"%s\"\n", args.shard.c_str());
-      return 2;
+  if (args.threads && *args.threads < 1)
+    throw config::InputError("--threads", "must be >= 1 (leave it out for OMP_NUM_THREADS, SLURM_CPUS_PER_TASK or "
+                                          "all cores), got " + std::to_string(*args.threads));
+  std::error_code ec;
+  if (!args.spec_path.empty() && fs::exists(fs::path(args.spec_path) / sweep::kSpecFile, ec))
+    throw config::InputError("spec", args.spec_path + " is a sweep folder; continue it with: clogmap sweep " +
+                                         shell_quote(sweep::spec_file_of(args.spec_path)));
+  if (args.spec_path.empty() && args.resume && !args.out.empty() && !fs::exists(sweep::spec_file_of(args.out), ec))
+    throw config::InputError("--out", "no sweep to resume in " + args.out + " (no " + sweep::kSpecFile + ")");
+  // A sweep folder's own spec.json (`clogmap sweep DIR/spec.json`) continues that folder, and
+  // a shard's folder that shard.
+  if (!args.spec_path.empty() && args.out.empty()) {
+    const fs::path folder = sweep::sweep_folder_of(args.spec_path);
+    if (!folder.empty()) {
+      if (const auto shards = sweep::shard_count_in(folder); shards && *shards > 1)
+        throw config::InputError("spec", folder.string() + " is split into " + std::to_string(*shards) +
+                                             " shards: run one with --out " + shell_quote((folder / "shard-K-of-N").string()) +
+                                             " --shard K/N, or see clogmap status " + shell_quote(folder.string()));
+      args.out = folder.string();
+      if (args.shard.empty()) args.shard = shard_of_folder(folder).value_or("");
     }
-    shard_index = k - 1;
-    shard_count = n;
   }
+  const SweepSpec spec = !args.spec_path.empty()            ? sweep::load_spec(args.spec_path)
+                         : args.resume && !args.out.empty() ? sweep::load_spec(sweep::spec_file_of(args.out))
+                                                            : sweep::parse_spec(sweep::default_spec_json());
+  const sweep::TaskSet tasks = sweep::expand_tasks(spec);
+  if (spec.boundary) sweep::check_boundary_range(spec, tasks);
+  std::size_t shard_index = 0, shard_count = 1;
+  if (!args.shard.empty() && !parse_shard(args.shard, shard_index, shard_count))
+    throw config::InputError("--shard", "expected K/N with 1 <= K <= N, got \"" + args.shard + "\"");
   const std::size_t total = tasks.tasks.size();
+  const fs::path dir = !args.out.empty() ? fs::path(args.out)
+                       : shard_count > 1
+                           ? fs::path("results") / spec.name /
+                                 ("shard-" + std::to_string(shard_index + 1) + "-of-" + std::to_string(shard_count))
+                           : fs::path("results") / spec.name;
   // What the sweep is, for the messages: a grid's task count, or a boundary search's size.
   std::string shape = std::to_string(total) + " tasks (" + std::to_string(tasks.points.size()) + " grid points x " +
                       std::to_string(spec.repetitions) + " repetitions)";
@@ -106,53 +146,46 @@ int sweep_main(const SweepArgs& args) {
     shape = "boundary search over " + spec.boundary->axis + " at " + std::to_string(tasks.points.size()) +
             " grid point(s), rounds of " + std::to_string(spec.boundary->settings.batch) + " up to " +
             std::to_string(spec.boundary->settings.max_runs) + " runs each";
-  if (args.validate && spec.boundary) {
-    std::printf("%s: valid sweep '%s' (spec %s): %s\n", args.spec_path.empty() ? "built-in spec" : args.spec_path.c_str(),
-                spec.name.c_str(), spec.hash.c_str(), shape.c_str());
-    return 0;
-  }
   if (args.validate) {
-    std::printf("%s: valid sweep '%s' (spec %s): %zu grid points x %d repetitions = %zu tasks\n",
-                args.spec_path.empty() ? "built-in spec" : args.spec_path.c_str(), spec.name.c_str(), spec.hash.c_str(),
-                tasks.points.size(), spec.repetitions, total);
+    // The folder too, when one is named: would this command run, resume or be refused there?
+    if (!args.out.empty() || args.resume || args.restart)
+      sweep::check_directory(spec, dir, args.restart, args.resume, /*restart_available=*/true);
+    const std::string size = spec.boundary ? shape
+                                           : std::to_string(tasks.points.size()) + " grid points x " +
+                                                 std::to_string(spec.repetitions) + " repetitions = " +
+                                                 std::to_string(total) + " tasks";
+    std::printf("%s: valid sweep '%s' (spec %s): %s\n", args.spec_path.empty() ? "built-in spec" : args.spec_path.c_str(),
+                spec.name.c_str(), spec.hash.c_str(), size.c_str());
     return 0;
   }
 
   sweep::SweepOptions options;
-  options.dir = !args.out.empty() ? fs::path(args.out)
-                : shard_count > 1
-                    ? fs::path("results") / spec.name /
-                          ("shard-" + std::to_string(shard_index + 1) + "-of-" + std::to_string(shard_count))
-                    : fs::path("results") / spec.name;
+  options.dir = dir;
   options.shard_index = shard_index;
   options.shard_count = shard_count;
-  options.threads = args.threads > 0 ? args.threads : sweep::default_threads();
+  options.threads = args.threads ? *args.threads : sweep::default_threads();
   options.restart = args.restart;
   options.resume = args.resume;
   options.show_progress = !args.quiet;
   options.cancel = &g_cancel;
-  std::string resume_command = "clogmap sweep";
-  if (!args.spec_path.empty()) resume_command += " " + shell_quote(args.spec_path);
-  resume_command += " --out " + shell_quote(options.dir.string());
-  if (args.threads > 0) resume_command += " --threads " + std::to_string(args.threads);
+  // The folder's own spec.json resumes it from any working directory.
+  std::string resume_command = shell_quote(binary_path()) + " sweep " +
+                               shell_quote((fs::absolute(options.dir).lexically_normal() / sweep::kSpecFile).string());
+  if (args.threads) resume_command += " --threads " + std::to_string(*args.threads);
   if (shard_count > 1) resume_command += " --shard " + args.shard;
+
+  // The folder is checked (and created) before the first line of progress: a refusal is one line.
+  sweep::check_directory(spec, options.dir, options.restart, options.resume, /*restart_available=*/true);
+  config::prepare_output_directory("--out", options.dir);
 
   sweep::SweepOutcome outcome;
   {
     g_cancel = false;
     g_signal = 0;
     const SignalGuard guard;
-    try {
-      std::fprintf(stderr, "clogmap sweep: '%s', %s%s into %s on %d thread(s)\n", spec.name.c_str(), shape.c_str(),
-                   shard_count > 1 ? (", shard " + args.shard).c_str() : "", options.dir.c_str(), options.threads);
-      outcome = sweep::run_sweep(spec, tasks, options);
-    } catch (const config::InputError& e) {
-      std::fprintf(stderr, "clogmap sweep: %s\n", e.what());
-      return 2;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "clogmap sweep: error: %s\n", e.what());
-      return 1;
-    }
+    std::fprintf(stderr, "clogmap sweep: '%s', %s%s into %s on %d thread(s)\n", spec.name.c_str(), shape.c_str(),
+                 shard_count > 1 ? (", shard " + args.shard).c_str() : "", options.dir.c_str(), options.threads);
+    outcome = sweep::run_sweep(spec, tasks, options);
   }
   if (outcome.foreign > 0)
     std::fprintf(stderr,
@@ -193,8 +226,8 @@ int sweep_main(const SweepArgs& args) {
                  100 * c.tail / sum);
   }
   if (shard_count > 1)
-    std::printf("shard %s done in %s; join the shards with: clogmap merge --out DIR SHARD_DIR...\n", args.shard.c_str(),
-                options.dir.c_str());
+    std::printf("shard %s done in %s; join the shards with: %s merge --out DIR SHARD_DIR...\n", args.shard.c_str(),
+                options.dir.c_str(), shell_quote(binary_path()).c_str());
   else
     std::printf("results in %s: %s\n", options.dir.c_str(), output_names(outcome.outputs).c_str());
   if (shard_count == 1 && !args.no_plots) plot_after_sweep(options.dir.string());
@@ -202,57 +235,43 @@ int sweep_main(const SweepArgs& args) {
 }
 
 int merge_main(const std::string& out, const std::vector<std::string>& inputs) {
-  try {
-    std::vector<fs::path> dirs(inputs.begin(), inputs.end());
-    (void)sweep::merge_sweeps(out, dirs);
-    const sweep::SweepSpec spec = sweep::load_spec((fs::path(out) / sweep::kSpecFile).string());
-    const sweep::Completion done = sweep::sweep_completion(spec, sweep::expand_tasks(spec), out);
-    std::fprintf(stderr, "clogmap merge: %zu/%zu tasks recorded in %s\n", done.recorded, done.total, out.c_str());
-    if (!done.complete) {
-      std::fprintf(
-          stderr,
-          "clogmap merge: incomplete: run the missing shards, or resume with: clogmap sweep --resume --out %s\n",
-          shell_quote(out).c_str());
-      return 1;
-    }
-    std::printf("results in %s: %s\n", out.c_str(),
-                spec.boundary ? "results.h5, boundary.csv" : "results.h5, phase_diagram.csv, phase_diagram.svg");
-    plot_after_sweep(out);
-    return 0;
-  } catch (const config::InputError& e) {
-    std::fprintf(stderr, "clogmap merge: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "clogmap merge: error: %s\n", e.what());
+  std::vector<fs::path> dirs(inputs.begin(), inputs.end());
+  (void)sweep::merge_sweeps(out, dirs);
+  const sweep::SweepSpec spec = sweep::load_spec(sweep::spec_file_of(out));
+  const sweep::Completion done = sweep::sweep_completion(spec, sweep::expand_tasks(spec), out);
+  std::fprintf(stderr, "clogmap merge: %zu/%zu tasks recorded in %s\n", done.recorded, done.total, out.c_str());
+  if (!done.complete) {
+    std::fprintf(stderr, "clogmap merge: incomplete: merge the missing shards too, or run them here with: %s sweep %s\n",
+                 shell_quote(binary_path()).c_str(),
+                 shell_quote((fs::absolute(out).lexically_normal() / sweep::kSpecFile).string()).c_str());
     return 1;
   }
+  std::printf("results in %s: %s\n", out.c_str(),
+              spec.boundary ? "results.h5, boundary.csv" : "results.h5, phase_diagram.csv, phase_diagram.svg");
+  plot_after_sweep(out);
+  return 0;
 }
 
 int status_main(const std::string& dir) {
-  try {
-    const sweep::SweepSpec spec = sweep::load_spec((fs::path(dir) / sweep::kSpecFile).string());
-    const sweep::TaskSet tasks = sweep::expand_tasks(spec);
-    sweep::JournalScan journal = sweep::read_journal(fs::path(dir) / sweep::kJournalFile);
-    const std::optional<std::size_t> shards = sweep::shard_count_in(dir);
-    if (!shards) {
-      std::fputs(sweep::status_text(spec, tasks, journal).c_str(), stdout);
-      return 0;
-    }
-    // A folder split into shards: the grid table over every journal in it, then the shards.
-    const sweep::ClusterProgress progress = sweep::cluster_progress(tasks, dir, *shards);
-    journal.records.clear();
-    for (const sweep::json& r : progress.records)
-      if (!r.is_null()) journal.records.push_back(r);
+  std::error_code ec;
+  if (!fs::exists(sweep::spec_file_of(dir), ec))
+    throw config::InputError(dir, std::string("not a sweep folder (no ") + sweep::kSpecFile + ")");
+  const sweep::SweepSpec spec = sweep::load_spec(sweep::spec_file_of(dir));
+  const sweep::TaskSet tasks = sweep::expand_tasks(spec);
+  sweep::JournalScan journal = sweep::read_journal(fs::path(dir) / sweep::kJournalFile);
+  const std::optional<std::size_t> shards = sweep::shard_count_in(dir);
+  if (!shards) {
     std::fputs(sweep::status_text(spec, tasks, journal).c_str(), stdout);
-    std::fputs(cluster_status_text(spec, tasks, dir, *shards).c_str(), stdout);
     return 0;
-  } catch (const config::InputError& e) {
-    std::fprintf(stderr, "clogmap status: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "clogmap status: error: %s\n", e.what());
-    return 1;
   }
+  // A folder split into shards: the grid table over every journal in it, then the shards.
+  const sweep::ClusterProgress progress = sweep::cluster_progress(tasks, dir, *shards);
+  journal.records.clear();
+  for (const sweep::json& r : progress.records)
+    if (!r.is_null()) journal.records.push_back(r);
+  std::fputs(sweep::status_text(spec, tasks, journal).c_str(), stdout);
+  std::fputs(cluster_status_text(spec, tasks, dir, *shards).c_str(), stdout);
+  return 0;
 }
 
 }  // namespace
@@ -261,33 +280,37 @@ void add_sweep_commands(CLI::App& app, int& exit_status) {
   auto args = std::make_shared<SweepArgs>();
   CLI::App* sweep = app.add_subcommand(
       "sweep", "Run a phase-diagram sweep (resumable): tasks = grid points x repetitions, one engine run each");
-  sweep->add_option("spec", args->spec_path, "Sweep spec JSON (schemas/sweep.schema.json); default: the built-in spec");
+  sweep->add_option("spec", args->spec_path,
+                    "Sweep spec JSON (schemas/sweep.schema.json); default: the built-in spec. A sweep folder's own "
+                    "DIR/spec.json resumes DIR");
   sweep->add_option("--out", args->out, "Output folder (default results/<name>/)");
-  sweep
-      ->add_option("--threads", args->threads,
-                   "Worker threads (default OMP_NUM_THREADS, SLURM_CPUS_PER_TASK, all cores)")
-      ->check(CLI::PositiveNumber);
+  CLI::Option* threads = sweep->add_option(
+      "--threads", args->threads, "Worker threads, >= 1 (default OMP_NUM_THREADS, SLURM_CPUS_PER_TASK, all cores)");
   CLI::Option* resume = sweep->add_flag("--resume", args->resume,
                                         "Continue the sweep in --out (its spec.json when no SPEC is given); "
                                         "rerunning the same command resumes too. Recorded tasks are skipped, "
                                         "failed (unstable) ones included: they are results");
   sweep->add_flag("--restart", args->restart, "Discard the results in the output folder, even of another spec")
       ->excludes(resume);
-  sweep->add_flag("--validate", args->validate, "Only check the spec and print the task count");
-  sweep->add_flag("--quiet", args->quiet, "No progress line");
+  CLI::Option* quiet = sweep->add_flag("--quiet", args->quiet, "No progress line");
+  sweep
+      ->add_flag("--validate", args->validate,
+                 "Only check the spec (and the --out folder, when given) and print the task count")
+      ->excludes(threads)
+      ->excludes(quiet);
   sweep->add_flag("--no-plots", args->no_plots, "Do not draw the figures into DIR/plots/ at the end (clogmap plot)");
   sweep->add_option(
       "--shard", args->shard,
       "Run only shard K of N (tasks balanced by expected cost, the same split on every machine; default "
       "folder results/<name>/shard-K-of-N); join with `clogmap merge`");
-  sweep->callback([args, &exit_status] { exit_status = sweep_main(*args); });
+  sweep->callback([args, &exit_status] { exit_status = guarded("sweep", [&] { return sweep_main(*args); }); });
 
   auto dir = std::make_shared<std::string>();
   CLI::App* status = app.add_subcommand(
       "status", "Done / pending / failed tasks per grid point of a sweep folder; per shard (and its SLURM jobs) "
                 "for a folder split by `clogmap slurm`");
   status->add_option("dir", *dir, "Sweep output folder")->required();
-  status->callback([dir, &exit_status] { exit_status = status_main(*dir); });
+  status->callback([dir, &exit_status] { exit_status = guarded("status", [&] { return status_main(*dir); }); });
 
   auto merge_out = std::make_shared<std::string>();
   auto merge_in = std::make_shared<std::vector<std::string>>();
@@ -296,7 +319,9 @@ void add_sweep_commands(CLI::App& app, int& exit_status) {
   merge->add_option("--out", *merge_out, "Folder of the merged sweep (created, or extended if it holds the same spec)")
       ->required();
   merge->add_option("shards", *merge_in, "Shard folders")->required();
-  merge->callback([merge_out, merge_in, &exit_status] { exit_status = merge_main(*merge_out, *merge_in); });
+  merge->callback([merge_out, merge_in, &exit_status] {
+    exit_status = guarded("merge", [&] { return merge_main(*merge_out, *merge_in); });
+  });
 }
 
 }  // namespace clogmap::cli

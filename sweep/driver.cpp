@@ -10,6 +10,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "config/output_paths.hpp"
 #include "config/run_config_json.hpp"
 #include "sweep/aggregate.hpp"
 #include "sweep/boundary.hpp"
@@ -142,7 +143,8 @@ std::optional<ShardId> journal_shard(const JournalScan& journal) {
   return ShardId{static_cast<std::size_t>(k - 1), static_cast<std::size_t>(n)};
 }
 
-void check_directory(const SweepSpec& spec, const fs::path& dir, bool restart, bool resume) {
+void check_directory(const SweepSpec& spec, const fs::path& dir, bool restart, bool resume, bool restart_available) {
+  const std::string discard = restart_available ? "use --restart to discard it" : "remove it or give another --out";
   std::error_code ec;
   if (!fs::exists(dir, ec)) {
     if (resume) throw InputError("--out", "no sweep to resume in " + dir.string());
@@ -153,7 +155,7 @@ void check_directory(const SweepSpec& spec, const fs::path& dir, bool restart, b
   const fs::path spec_path = dir / kSpecFile;
   if (!fs::exists(spec_path, ec)) {
     if (fs::exists(dir / kJournalFile, ec))
-      throw InputError("--out", dir.string() + " has a journal but no spec.json; use --restart to discard it");
+      throw InputError("--out", dir.string() + " has a journal but no spec.json; " + discard);
     if (resume) throw InputError("--out", "no sweep to resume in " + dir.string());
     return;
   }
@@ -161,12 +163,28 @@ void check_directory(const SweepSpec& spec, const fs::path& dir, bool restart, b
   try {
     existing = load_spec(spec_path.string());
   } catch (const InputError& e) {
-    throw InputError("--out",
-                     spec_path.string() + " is not a valid spec (" + e.what() + "); use --restart to discard it");
+    throw InputError("--out", spec_path.string() + " is not a valid spec (" + e.what() + "); " + discard);
   }
   if (existing.hash != spec.hash)
     throw InputError("--out", dir.string() + " holds a different sweep (spec hash " + existing.hash + ", this spec " +
-                                  spec.hash + "); use --restart to discard its results, or another --out");
+                                  spec.hash + "); " +
+                                  (restart_available ? "use --restart to discard its results, or another --out"
+                                                     : "give another --out"));
+}
+
+std::string spec_file_of(const fs::path& dir) { return (dir / kSpecFile).string(); }
+
+fs::path sweep_folder_of(const fs::path& spec_file) {
+  if (spec_file.filename() != kSpecFile) return {};
+  json document;
+  try {
+    document = config::read_json_file(spec_file.string());
+  } catch (const InputError&) {
+    return {};  // load_spec reports it
+  }
+  if (!document.is_object() || !document.contains("spec_hash")) return {};
+  const fs::path folder = spec_file.parent_path();
+  return folder.empty() ? fs::path(".") : folder;
 }
 
 std::vector<json> records_by_task(const TaskSet& tasks, const std::vector<json>& journal_records,
@@ -220,12 +238,12 @@ void check_shard(const fs::path& dir, const SweepOptions& options) {
 }  // namespace
 
 SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepOptions& options) {
-  check_directory(spec, options.dir, options.restart, options.resume);
+  check_directory(spec, options.dir, options.restart, options.resume, /*restart_available=*/true);
   check_shard(options.dir, options);
-  fs::create_directories(options.dir);
+  config::prepare_output_directory("--out", options.dir);
   const DirectoryLock lock(options.dir);
   if (!options.restart) {  // as it is now, locked
-    check_directory(spec, options.dir, false, options.resume);
+    check_directory(spec, options.dir, false, options.resume, true);
     check_shard(options.dir, options);
   }
   std::error_code ec;
@@ -291,8 +309,8 @@ std::size_t merge_sweeps(const fs::path& out, const std::vector<fs::path>& input
     if (!fs::exists(in / kJournalFile)) throw InputError(in.string(), "has no journal");
   }
   const TaskSet tasks = expand_tasks(spec);
-  check_directory(spec, out, /*restart=*/false, /*resume=*/false);
-  fs::create_directories(out);
+  check_directory(spec, out, /*restart=*/false, /*resume=*/false, /*restart_available=*/false);
+  config::prepare_output_directory("--out", out);
   const DirectoryLock lock(out);
   if (!fs::exists(out / kSpecFile)) write_spec_file(spec, out);
   std::size_t recorded = 0;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "config/inert_keys.hpp"
+#include "config/json_path.hpp"
 #include "config/run_config_json.hpp"
 #include "sweep/hash.hpp"
 
@@ -53,20 +55,6 @@ bool is_valid_name(const std::string& name) {
   return true;
 }
 
-// Leaf of the default run-config tree at a dotted path, or nullptr.
-const json* run_config_leaf(const json& tree, const std::string& dotted) {
-  const json* node = &tree;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t dot = dotted.find('.', start);
-    const std::string key = dotted.substr(start, dot == std::string::npos ? dot : dot - start);
-    if (key.empty() || !node->is_object() || !node->contains(key)) return nullptr;
-    node = &(*node)[key];
-    if (dot == std::string::npos) return node;
-    start = dot + 1;
-  }
-}
-
 double range_number(const json& range, const std::string& path, std::size_t i) {
   const json& v = range[i];
   if (!v.is_number()) throw InputError(index_path(path, i), std::string("expected a number, got ") + type_name(v));
@@ -110,7 +98,7 @@ Axis parse_axis(const std::string& key, const json& axis, const json& defaults) 
   const std::string path = axis_path(key);
   if (key == "seed")
     throw InputError(path, "tasks derive their seeds from the spec's top-level \"seed\"; it cannot be an axis");
-  const json* leaf = run_config_leaf(defaults, key);
+  const json* leaf = config::find_path(defaults, key);
   if (leaf == nullptr) throw InputError(path, "no such run-config key");
   if (leaf->is_object())
     throw InputError(path, "names a group of keys; give a single key such as " + key + "." + leaf->begin().key());
@@ -163,7 +151,7 @@ int boundary_count(const json& block, const char* key, int fallback, int max) {
 // there the search would silently override it.
 void check_boundary_axis(const std::string& axis, const json& defaults, const SweepSpec& spec) {
   if (axis == "seed") throw InputError("boundary.axis", "tasks derive their seeds from the spec's top-level \"seed\"");
-  const json* leaf = run_config_leaf(defaults, axis);
+  const json* leaf = config::find_path(defaults, axis);
   if (leaf == nullptr) throw InputError("boundary.axis", "no such run-config key: " + axis);
   if (leaf->is_object())
     throw InputError("boundary.axis", "names a group of keys; give a single key such as " + axis + "." +
@@ -175,7 +163,7 @@ void check_boundary_axis(const std::string& axis, const json& defaults, const Sw
   for (const Axis& a : spec.grid)
     if (a.path == axis)
       throw InputError(axis_path(axis), "is also boundary.axis: the search sets it in every run; remove it from grid");
-  if (run_config_leaf(spec.base, axis) != nullptr)
+  if (config::find_path(spec.base, axis) != nullptr)
     throw InputError("base." + axis, "has no effect: boundary.axis sets it in every run; remove it from base");
 }
 
@@ -254,7 +242,7 @@ std::string value_text(const json& value) {
 
 SweepSpec parse_spec(const json& document) {
   if (!document.is_object()) throw InputError("", std::string("expected a JSON object, got ") + type_name(document));
-  // "$schema" (for editors) and "spec_hash" (written into DIR/spec.json) are ignored on input.
+  // "$schema" is for editors; "spec_hash" (written into DIR/spec.json) must match the content.
   static const char* const kKeys[] = {"$schema", "spec_hash",   "name", "description", "base",
                                       "grid",    "repetitions", "seed", "boundary"};
   for (const auto& [key, value] : document.items()) {
@@ -283,16 +271,20 @@ SweepSpec parse_spec(const json& document) {
     throw InputError("base", std::string("expected an object (a run config), got ") + type_name(spec.base));
   if (spec.base.contains("seed"))
     throw InputError("base.seed", "tasks derive their seeds from the spec's top-level \"seed\"; set that instead");
+  if (!document.contains("grid")) throw InputError("grid", "required (an object of axes)");
+  const json& grid = document["grid"];
+  if (!grid.is_object()) throw InputError("grid", std::string("expected an object of axes, got ") + type_name(grid));
+  // A base key without effect under the base's modes is the base's error, unless an axis
+  // changes a mode: then it is judged at each grid point (expand_tasks).
+  bool mode_axis = false;
+  for (const auto& [key, axis] : grid.items()) mode_axis = mode_axis || config::is_mode_key(key);
   try {
-    (void)config::resolve_run_json(spec.base);
+    (void)config::resolve_run_json(spec.base, {}, mode_axis ? config::InertKeys::allow : config::InertKeys::refuse);
   } catch (const InputError& e) {
     throw InputError(e.path().empty() ? "base" : "base." + e.path(), error_reason(e));
   }
   canonical["base"] = spec.base;
 
-  if (!document.contains("grid")) throw InputError("grid", "required (an object of axes)");
-  const json& grid = document["grid"];
-  if (!grid.is_object()) throw InputError("grid", std::string("expected an object of axes, got ") + type_name(grid));
   const json defaults = config::default_run_json();
   std::size_t points = 1;
   for (const auto& [key, axis] : grid.items()) {
@@ -339,6 +331,9 @@ SweepSpec parse_spec(const json& document) {
 
   spec.canonical = std::move(canonical);
   spec.hash = hex64(fnv1a64(config::canonical_dump(spec.canonical)));
+  if (document.contains("spec_hash") && document["spec_hash"] != spec.hash)
+    throw InputError("spec_hash", document["spec_hash"].dump() + " is not the hash of this spec (" + spec.hash +
+                                      "): it was edited after a sweep wrote it; remove spec_hash to use it as a new spec");
   return spec;
 }
 
