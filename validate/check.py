@@ -36,9 +36,10 @@ class Sweep:
             self.tasks = {k: f["tasks"][k][()] for k in f["tasks"] if f["tasks"][k].ndim == 1}
             self.status = f["tasks/status"].asstr()[()]
             self.points = {k: f["points"][k][()] for k in f["points"] if isinstance(f["points"][k], h5py.Dataset)}
-            self.exit_times = None
-            if "tasks/exit_time_s" in f:
-                self.exit_times = f["tasks/exit_time_s"][()]
+            self.exit_times = None  # per task: its exit times since plug removal [s]
+            if "tasks/exit_times_s" in f:
+                times, offset = f["tasks/exit_times_s"][()], f["tasks/exit_times_offset"][()]
+                self.exit_times = [times[offset[t]:offset[t + 1]] for t in range(len(offset) - 1)]
 
     def task_axis(self, axis):
         """The axis value of every task."""
@@ -56,6 +57,15 @@ class Sweep:
             wall = sum(float(c[2].split()[0]) for c in calls)
             text += f"; {wall / 60:.1f} min wall in {len(calls)} call(s) on {calls[-1][3]}"
         return text
+
+
+def finish(fig, ax, sweep, out):
+    """Legend, the what-ran footnote, and the file."""
+    ax.legend(fontsize=8)
+    fig.text(0.01, 0.01, sweep.label(), fontsize=6)
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
 
 
 def fit_line(x, y):
@@ -95,11 +105,7 @@ def check_beverloo_gravity(sweep, out):
     ax.set_xlabel("g [G = 9.8 m/s²]")
     ax.set_ylabel("discharge rate W [disks/s]")
     ax.set_title("Beverloo: rate against gravity (φ = 0)", fontsize=10)
-    ax.legend(fontsize=8)
-    fig.text(0.01, 0.01, sweep.label(), fontsize=6)
-    fig.tight_layout(rect=(0, 0.03, 1, 1))
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    finish(fig, ax, sweep, out)
 
     if sweep.exit_times is not None:
         rows.append(check_collapse(sweep, out.replace(".png", "_collapse.png")))
@@ -138,11 +144,7 @@ def check_collapse(sweep, out):
     ax.set_xlabel("t sqrt(g/G) [ms]")
     ax.set_ylabel("N_out / N")
     ax.set_title(f"Discharge curves in t sqrt(g) (φ = 0): largest gap to 1 G {worst:.3f}", fontsize=10)
-    ax.legend(fontsize=8)
-    fig.text(0.01, 0.01, sweep.label(), fontsize=6)
-    fig.tight_layout(rect=(0, 0.03, 1, 1))
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    finish(fig, ax, sweep, out)
     detail = ", ".join(f"{gv:g} G: {gap:.3f}" for gv, gap in sorted(gaps.items(), reverse=True))
     return ("discharge curves collapse in t sqrt(g)", f"largest |dN/N| to 1 G: {detail}", "<= 0.05",
             "pass" if worst <= 0.05 else "FAIL")
@@ -186,11 +188,7 @@ def check_beverloo_orifice(sweep, out, height_sweep=None):
     ax.set_xlabel("orifice D [mm]")
     ax.set_ylabel("W^(2/3) [(disks/s)^(2/3)]")
     ax.set_title("Beverloo in 2D: W^(2/3) against D (φ = 0, 1 G)", fontsize=10)
-    ax.legend(fontsize=8)
-    fig.text(0.01, 0.01, sweep.label(), fontsize=6)
-    fig.tight_layout(rect=(0, 0.03, 1, 1))
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    finish(fig, ax, sweep, out)
     return rows
 
 
@@ -249,11 +247,7 @@ def check_clog_noncohesive(sweep, out):
     ax.set_xlabel("g [G = 9.8 m/s²]")
     ax.set_ylabel("clog probability (95 % Wilson interval)")
     ax.set_title("Non-cohesive clogging: depends on D/<d>, not on g", fontsize=10)
-    ax.legend(fontsize=8)
-    fig.text(0.01, 0.01, sweep.label(), fontsize=6)
-    fig.tight_layout(rect=(0, 0.03, 1, 1))
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    finish(fig, ax, sweep, out)
     return rows
 
 
@@ -292,11 +286,7 @@ def check_avalanche(sweep, out):
     ax.set_xlabel("avalanche size s [disks out before the clog]")
     ax.set_ylabel("P(size >= s)")
     ax.set_title("Avalanche sizes of a small non-cohesive orifice", fontsize=10)
-    ax.legend(fontsize=8)
-    fig.text(0.01, 0.01, sweep.label(), fontsize=6)
-    fig.tight_layout(rect=(0, 0.03, 1, 1))
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    finish(fig, ax, sweep, out)
     return rows
 
 
