@@ -111,10 +111,13 @@ class Sweep:
                 return []
             found = [v for v in self.data[f"tasks/{key}"].tolist() if not (isinstance(v, float) and math.isnan(v))]
             return sorted({int(v) if isinstance(v, float) and v.is_integer() else v for v in found})
-        presets = values("preset") or ["?"]
-        counts = values("n_particles") or ["?"]
+        base = self.spec.get("base", {})
+        presets = values("preset") or [base.get("preset", "fast")]
+        counts = values("n_particles") or [base.get("particles", {}).get("count", "?")]
+        runs = (f"up to {self.spec['boundary'].get('max_runs_per_point', 64)} runs per point" if "boundary" in self.spec
+                else f"{self.repetitions} repetitions per point")
         return (f"sweep '{self.name}'  ·  preset {', '.join(map(str, presets))}  ·  "
-                f"N = {', '.join(map(str, counts))} disks  ·  {self.repetitions} repetitions per point")
+                f"N = {', '.join(map(str, counts))} disks  ·  {runs}")
 
     def numeric(self, axis):
         return np.asarray(self.grid[axis]).dtype.kind in "fiu"
@@ -518,6 +521,60 @@ def clog_probability(sweep):
     return finish(fig, sweep, "Clog probability")
 
 
+def boundary(sweep):
+    """The adaptive search's critical value against the outer axis (gravity) on log axes: the
+    posterior median with its 95 % interval (an end beyond the searched range drawn as an arrow
+    to the range's edge, never extrapolated), every run as a dot, and the fitted power law."""
+    sweep.need("boundary/critical", "boundary/critical_lo", "boundary/critical_hi", "boundary/run_point",
+               "boundary/run_value", "boundary/run_status", "boundary/stop_reason")
+    if "boundary/gravity_G" not in sweep.data:
+        raise Missing("the boundary figure needs gravity_G as the outer axis")
+    attrs = sweep.group_attrs.get("boundary", {})
+    axis = str(attrs.get("axis", "critical value"))
+    lo_range, hi_range = sweep.spec["boundary"]["range"]
+    g = np.asarray(sweep.data["boundary/gravity_G"], float)
+    crit, lo, hi = (np.asarray(sweep.data[f"boundary/critical{s}"], float) for s in ("", "_lo", "_hi"))
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    colours = {"clogged": "#c0392b", "drained": "#2471a3"}
+    run_g = g[np.asarray(sweep.data["boundary/run_point"], int)]
+    for status in ("drained", "clogged", "other"):
+        sel = np.array([(st == status) if status != "other" else (st not in colours)
+                        for st in sweep.data["boundary/run_status"]])
+        if sel.any():
+            jitter = np.exp(0.04 * np.sin(np.arange(sel.sum()) * 2.4))  # runs at one value stay visible
+            ax.scatter(run_g[sel] * jitter, np.asarray(sweep.data["boundary/run_value"], float)[sel], s=10,
+                       alpha=0.55, color=colours.get(status, "#888"), label=f"run: {status}", zorder=2)
+    for k in range(len(g)):
+        if not np.isfinite(crit[k]):
+            continue
+        bottom = lo[k] if np.isfinite(lo[k]) else lo_range
+        top = hi[k] if np.isfinite(hi[k]) else hi_range
+        ax.errorbar([g[k]], [crit[k]], yerr=[[crit[k] - bottom], [top - crit[k]]], fmt="ks", ms=5, capsize=4,
+                    zorder=3, label="critical value, 95 % interval" if k == 0 else None)
+        for end, edge, marker in ((lo[k], lo_range, "v"), (hi[k], hi_range, "^")):
+            if not np.isfinite(end):
+                ax.plot([g[k]], [edge], marker, color="k", ms=7, zorder=3)
+        ax.annotate(str(sweep.data["boundary/stop_reason"][k]), (g[k], crit[k]), textcoords="offset points",
+                    xytext=(6, 4), fontsize=7)
+    slope = sweep.data.get("boundary/law/slope")
+    if slope is not None and len(slope) and np.isfinite(slope[0]):
+        a, s, se = (float(sweep.data[f"boundary/law/{k}"][0]) for k in ("intercept", "slope", "slope_stderr"))
+        gg = np.logspace(np.log10(g.min()), np.log10(g.max()), 50)
+        err = f" +/- {se:.2f}" if np.isfinite(se) else ""
+        ax.plot(gg, 10 ** (a + s * np.log10(gg)), "k--", lw=1, label=f"fit: log10 crit = {a:.2f} + ({s:.2f}{err}) log10 g")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_ylim(lo_range / 1.5, hi_range * 1.5)
+    ax.set_xlabel(axis_label("gravity_G"))
+    ax.set_ylabel(axis_label(axis))
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7, loc="lower right")
+    fig.text(0.01, 0.012, "triangles: interval end beyond the searched range (not extrapolated); "
+             "labels: why the search stopped", fontsize=7)
+    fig.tight_layout(rect=(0, 0.03, 1, 0.88))
+    return finish(fig, sweep, f"Boundary search: {axis} where P_clog = {sweep.spec['boundary'].get('probability', 0.5)}")
+
+
 # name -> function; one more figure kind is one more entry.
 FIGURES = {
     "phase_map": phase_map,
@@ -526,6 +583,7 @@ FIGURES = {
     "bond_numbers": bond_numbers,
     "discharge_curves": discharge_curves,
     "clog_probability": clog_probability,
+    "boundary": boundary,
 }
 FORMATS = ("png", "svg", "pdf")
 
@@ -559,8 +617,10 @@ def main(argv):
         try:
             if name not in FIGURES:
                 raise Missing(f"unknown figure kind (known: {', '.join(FIGURES)})")
-            if sweep.points == 0:
+            if sweep.points == 0 and name != "boundary":
                 raise Missing("results.h5 has no grid points (/points)")
+            if name == "boundary" and "boundary" not in sweep.spec:
+                raise Missing("not a boundary search")
             fig = FIGURES[name](sweep)
         except Missing as why:
             skipped.append(f"{name} ({why})")
