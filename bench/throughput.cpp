@@ -1,4 +1,4 @@
-// bench/throughput (issue 2 item 9, issue 4): particle-steps per second of the FLOWING
+// bench/throughput: particle-steps per second of the FLOWING
 // 1500-disk hopper on one core, presets fast and paper at phi = 0 and 0.01, and, when `lmp` is
 // on the PATH, LAMMPS on the identical state through the export-lammps code path, at the same
 // dt and law, with the ratio clogmap/LAMMPS.
