@@ -166,7 +166,7 @@ inline void write_state(const std::string& path, const CachedState& s) {
 }
 
 // The default folder of the cached states.
-inline std::string state_cache_dir() { return "/tmp/clogmap_bench_cache"; }
+inline std::string state_cache_dir() { return (std::filesystem::temp_directory_path() / "clogmap_bench_cache").string(); }
 
 // One row of figures as a JSON line on stdout: {"bench": name, ...fields}.
 inline void print_json_row(const std::string& bench, nlohmann::json fields) {

@@ -17,7 +17,7 @@ reference=${2:-}
 clogmap=$build/clogmap
 spec=$PWD/examples/smoke.json
 started=$(date +%s)
-work=$(mktemp -d /tmp/clogmap-slurm-test-XXXXXX)
+work=$(mktemp -d -t clogmap-slurm-test-XXXXXX)
 state=$work/cluster
 chmod 755 "$work"  # munged runs as its own user and must reach its folder
 
