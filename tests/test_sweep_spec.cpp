@@ -119,10 +119,11 @@ TEST_CASE("sweep spec: a preset can be an axis and errors in combinations name t
   CHECK(error_of(json::parse(R"({"name": "p", "grid": {"preset": ["fast", "slow"]}})")).find("grid.preset[1]: ") == 0);
 }
 
-// Every sweep spec the repository ships: examples/ and the validation suite's validate/specs/.
+// Every sweep spec the repository ships: examples/, the validation suite's validate/specs/ and
+// the science sweeps' science/specs/.
 static std::vector<std::string> shipped_specs() {
   std::vector<std::string> files;
-  for (const char* folder : {"/examples", "/validate/specs"})
+  for (const char* folder : {"/examples", "/validate/specs", "/science/specs"})
     for (const auto& entry : std::filesystem::directory_iterator(std::string(CLOGMAP_SOURCE_DIR) + folder))
       if (entry.path().extension() == ".json") files.push_back(entry.path().string());
   std::sort(files.begin(), files.end());
