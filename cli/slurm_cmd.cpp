@@ -166,115 +166,101 @@ std::string sbatch(const std::vector<std::string>& words) {
 }
 
 int slurm_main(const SlurmArgs& args) {
-  sweep::SweepSpec spec;
-  sweep::TaskSet tasks;
-  fs::path dir;
-  try {
-    spec = sweep::load_spec(args.spec_path);
-    tasks = sweep::expand_tasks(spec);
-    dir = fs::absolute(args.out).lexically_normal();
-    if (!dir.has_filename()) dir = dir.parent_path();  // "runs/x/" -> "runs/x"
-    check_args(args, tasks.tasks.size(), dir);
-    sweep::check_directory(spec, dir, /*restart=*/false, /*resume=*/false, /*restart_available=*/false);
-    if (fs::exists(dir)) {
-      const std::optional<std::size_t> existing = sweep::shard_count_in(dir);
-      if (existing && *existing != args.shards)
-        throw InputError("--shards", dir.string() + " holds shards of " + std::to_string(*existing) +
-                                         "; use --shards " + std::to_string(*existing) +
-                                         " (or another --out for a new split)");
-    }
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "clogmap slurm: %s\n", e.what());
-    return 2;
+  // Everything is checked before the first file is written (exit 2, nothing written).
+  const sweep::SweepSpec spec = sweep::load_spec(args.spec_path);
+  const sweep::TaskSet tasks = sweep::expand_tasks(spec);
+  fs::path dir = fs::absolute(args.out).lexically_normal();
+  if (!dir.has_filename()) dir = dir.parent_path();  // "runs/x/" -> "runs/x"
+  check_args(args, tasks.tasks.size(), dir);
+  sweep::check_directory(spec, dir, /*restart=*/false, /*resume=*/false, /*restart_available=*/false);
+  if (fs::exists(dir)) {
+    const std::optional<std::size_t> existing = sweep::shard_count_in(dir);
+    if (existing && *existing != args.shards)
+      throw InputError("--shards", dir.string() + " holds shards of " + std::to_string(*existing) +
+                                       "; use --shards " + std::to_string(*existing) +
+                                       " (or another --out for a new split)");
   }
 
-  try {
-    fs::create_directories(dir / "slurm" / "logs");
-    if (!fs::exists(dir / sweep::kSpecFile)) sweep::write_spec_file(spec, dir);
-    sweep::write_shard_count(dir, args.shards);
-    const sweep::ClusterProgress progress = sweep::cluster_progress(tasks, dir, args.shards);
-    const std::optional<std::vector<QueuedJob>> queue = queued_jobs(dir);
-    std::set<std::size_t> in_flight;
-    std::set<std::string> in_flight_arrays;
-    if (queue)
-      for (const QueuedJob& job : *queue)
-        if (job.shard) {
-          in_flight.insert(*job.shard);
-          in_flight_arrays.insert(job.array_job_id);
-        }
+  // Then the scripts, and the submission if asked for.
+  fs::create_directories(dir / "slurm" / "logs");
+  if (!fs::exists(dir / sweep::kSpecFile)) sweep::write_spec_file(spec, dir);
+  sweep::write_shard_count(dir, args.shards);
+  const sweep::ClusterProgress progress = sweep::cluster_progress(tasks, dir, args.shards);
+  const std::optional<std::vector<QueuedJob>> queue = queued_jobs(dir);
+  std::set<std::size_t> in_flight;
+  std::set<std::string> in_flight_arrays;
+  if (queue)
+    for (const QueuedJob& job : *queue)
+      if (job.shard) {
+        in_flight.insert(*job.shard);
+        in_flight_arrays.insert(job.array_job_id);
+      }
 
-    std::vector<std::size_t> to_run;
-    double heaviest_s = 0, total_s = 0, left_s = 0;
-    for (const sweep::ShardProgress& s : progress.shards) {
-      total_s += s.cost_s;
-      left_s += s.pending_cost_s;
-      if (s.finished() || in_flight.count(s.shard)) continue;
-      to_run.push_back(s.shard);
-      // A shard's wall time: its work over its cores, but never less than its longest task.
-      heaviest_s = std::max(heaviest_s, std::max(s.pending_cost_s / args.cpus_per_task, s.longest_pending_s));
-    }
-    const double scale = progress.measured_over_expected.value_or(1.0);
-    const std::string time = !args.time.empty() ? args.time : slurm_time(kTimeMargin * scale * heaviest_s + kTimeSlack_s);
-    std::string cost = "expected cost " + duration_text(total_s) + " of one core in all, " + duration_text(left_s) +
-                       " left; heaviest shard to run " + duration_text(heaviest_s) + " on " +
-                       std::to_string(args.cpus_per_task) + " CPU(s)";
-    if (progress.measured_over_expected) {
-      char ratio[32];
-      std::snprintf(ratio, sizeof ratio, "%.2f", scale);
-      cost += "; measured/expected up to " + std::string(ratio) + " over " + std::to_string(progress.measured_tasks) +
-              " finished tasks, applied";
-    }
-    if (args.time.empty()) cost += "; --time " + time + " = 3 x that + 10 min";
+  std::vector<std::size_t> to_run;
+  double heaviest_s = 0, total_s = 0, left_s = 0;
+  for (const sweep::ShardProgress& s : progress.shards) {
+    total_s += s.cost_s;
+    left_s += s.pending_cost_s;
+    if (s.finished() || in_flight.count(s.shard)) continue;
+    to_run.push_back(s.shard);
+    // A shard's wall time: its work over its cores, but never less than its longest task.
+    heaviest_s = std::max(heaviest_s, std::max(s.pending_cost_s / args.cpus_per_task, s.longest_pending_s));
+  }
+  const double scale = progress.measured_over_expected.value_or(1.0);
+  const std::string time = !args.time.empty() ? args.time : slurm_time(kTimeMargin * scale * heaviest_s + kTimeSlack_s);
+  std::string cost = "expected cost " + duration_text(total_s) + " of one core in all, " + duration_text(left_s) +
+                     " left; heaviest shard to run " + duration_text(heaviest_s) + " on " +
+                     std::to_string(args.cpus_per_task) + " CPU(s)";
+  if (progress.measured_over_expected) {
+    char ratio[32];
+    std::snprintf(ratio, sizeof ratio, "%.2f", scale);
+    cost += "; measured/expected up to " + std::string(ratio) + " over " + std::to_string(progress.measured_tasks) +
+            " finished tasks, applied";
+  }
+  if (args.time.empty()) cost += "; --time " + time + " = 3 x that + 10 min";
 
-    const fs::path array_file = dir / "slurm" / "array.sbatch", merge_file = dir / "slurm" / "merge.sbatch";
-    if (!to_run.empty()) sweep::write_file_atomic(array_file, array_script(args, spec, dir, to_run, time, cost));
-    sweep::write_file_atomic(merge_file, merge_script(args, spec, dir));
-    std::fprintf(stderr, "clogmap slurm: sweep '%s', %zu tasks in %zu shards; %s\n", spec.name.c_str(),
-                 tasks.tasks.size(), args.shards, cost.c_str());
-    std::vector<std::size_t> flying(in_flight.begin(), in_flight.end());
-    if (!flying.empty())
-      std::fprintf(stderr, "clogmap slurm: shards %s are queued or running already: not submitted again\n",
-                   ranges_text(flying).c_str());
-    if (to_run.empty() && flying.empty())
-      std::fprintf(stderr, "clogmap slurm: every shard is finished; only the merge is left\n");
-    else if (!to_run.empty())
-      std::fprintf(stderr, "clogmap slurm: wrote %s (shards %s) and %s\n", array_file.c_str(),
-                   ranges_text(to_run).c_str(), merge_file.c_str());
+  const fs::path array_file = dir / "slurm" / "array.sbatch", merge_file = dir / "slurm" / "merge.sbatch";
+  if (!to_run.empty()) sweep::write_file_atomic(array_file, array_script(args, spec, dir, to_run, time, cost));
+  sweep::write_file_atomic(merge_file, merge_script(args, spec, dir));
+  std::fprintf(stderr, "clogmap slurm: sweep '%s', %zu tasks in %zu shards; %s\n", spec.name.c_str(),
+               tasks.tasks.size(), args.shards, cost.c_str());
+  std::vector<std::size_t> flying(in_flight.begin(), in_flight.end());
+  if (!flying.empty())
+    std::fprintf(stderr, "clogmap slurm: shards %s are queued or running already: not submitted again\n",
+                 ranges_text(flying).c_str());
+  if (to_run.empty() && flying.empty())
+    std::fprintf(stderr, "clogmap slurm: every shard is finished; only the merge is left\n");
+  else if (!to_run.empty())
+    std::fprintf(stderr, "clogmap slurm: wrote %s (shards %s) and %s\n", array_file.c_str(),
+                 ranges_text(to_run).c_str(), merge_file.c_str());
 
-    if (!args.submit) {
-      if (!to_run.empty())
-        std::printf("submit with: jid=$(sbatch --parsable %s) && sbatch --dependency=afterany:$jid %s\n",
-                    shell_quote(array_file.string()).c_str(), shell_quote(merge_file.string()).c_str());
-      else
-        std::printf("merge with: sbatch %s\n", shell_quote(merge_file.string()).c_str());
-      return 0;
-    }
-    if (!have_program("sbatch")) {
-      std::fprintf(stderr, "clogmap slurm: --submit: sbatch is not installed here\n");
-      return 1;
-    }
-    std::vector<std::string> after(in_flight_arrays.begin(), in_flight_arrays.end());
-    if (!to_run.empty()) {
-      const std::string array_id = sbatch({array_file.string()});
-      std::printf("array job %s: shards %s\n", array_id.c_str(), ranges_text(to_run).c_str());
-      after.push_back(array_id);
-    }
-    std::vector<std::string> merge_words;
-    if (!after.empty()) {
-      std::string dependency = "--dependency=afterany";
-      for (const std::string& id : after) dependency += ":" + id;
-      merge_words.push_back(dependency);
-    }
-    merge_words.push_back(merge_file.string());
-    std::printf("merge job %s\n", sbatch(merge_words).c_str());
+  if (!args.submit) {
+    if (!to_run.empty())
+      std::printf("submit with: jid=$(sbatch --parsable %s) && sbatch --dependency=afterany:$jid %s\n",
+                  shell_quote(array_file.string()).c_str(), shell_quote(merge_file.string()).c_str());
+    else
+      std::printf("merge with: sbatch %s\n", shell_quote(merge_file.string()).c_str());
     return 0;
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "clogmap slurm: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "clogmap slurm: error: %s\n", e.what());
+  }
+  if (!have_program("sbatch")) {
+    std::fprintf(stderr, "clogmap slurm: --submit: sbatch is not installed here\n");
     return 1;
   }
+  std::vector<std::string> after(in_flight_arrays.begin(), in_flight_arrays.end());
+  if (!to_run.empty()) {
+    const std::string array_id = sbatch({array_file.string()});
+    std::printf("array job %s: shards %s\n", array_id.c_str(), ranges_text(to_run).c_str());
+    after.push_back(array_id);
+  }
+  std::vector<std::string> merge_words;
+  if (!after.empty()) {
+    std::string dependency = "--dependency=afterany";
+    for (const std::string& id : after) dependency += ":" + id;
+    merge_words.push_back(dependency);
+  }
+  merge_words.push_back(merge_file.string());
+  std::printf("merge job %s\n", sbatch(merge_words).c_str());
+  return 0;
 }
 
 }  // namespace
@@ -372,7 +358,7 @@ void add_slurm_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--partition", args->partition, "SLURM partition");
   cmd->add_option("--account", args->account, "SLURM account");
   cmd->add_flag("--submit", args->submit, "Run sbatch for the array and the merge job and print their job ids");
-  cmd->callback([args, &exit_status] { exit_status = slurm_main(*args); });
+  cmd->callback([args, &exit_status] { exit_status = guarded("slurm", [&] { return slurm_main(*args); }); });
 }
 
 }  // namespace clogmap::cli

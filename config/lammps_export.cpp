@@ -9,6 +9,7 @@
 
 #include "config/run_config_json.hpp"
 #include "engine/beverloo.hpp"
+#include "engine/discharge.hpp"
 #include "engine/fill.hpp"
 #include "engine/material.hpp"
 
@@ -132,16 +133,9 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
   ex.dt_s = setup.dt_s;
   const double g = config.gravity_G * engine::kStandardGravity;
   const std::size_t n = p.size();
-  double max_time = config.max_time_s;
-  if (!(max_time > 0)) {  // as engine::run: 3 T_drain from the Beverloo rate of these disks
-    double d_sum = 0, a_sum = 0;
-    for (const double r : p.radius) {
-      d_sum += 2 * r;
-      a_sum += std::numbers::pi * r * r;
-    }
-    const double nd = static_cast<double>(std::max<std::size_t>(n, 1));
-    max_time = n > 0 ? 3.0 * nd / engine::beverloo_rate_per_s(g, config.hopper.orifice_m, d_sum / nd, a_sum / nd) : 0.0;
-  }
+  // engine::run's cap after plug removal, from the disks present.
+  const double max_time =
+      n > 0 ? engine::estimate_drain(p, hopper, config.hopper.orifice_m, g, config.max_time_s).max_time_s : 0.0;
   ex.steps = options.steps > 0 ? options.steps : std::max<std::int64_t>(1, std::llround(max_time / ex.dt_s));
   const std::int64_t thermo =
       options.thermo_every > 0 ? options.thermo_every : std::max<std::int64_t>(1, ex.steps / 100);

@@ -2,11 +2,32 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+
+#include "engine/beverloo.hpp"
 
 namespace clogmap::engine {
 
 double default_max_time_s(double t_drain_s, double pile_top_m, double removal_line_m, double gravity_m_per_s2) {
   return 3.0 * t_drain_s + std::sqrt(2.0 * std::max(pile_top_m - removal_line_m, 0.0) / gravity_m_per_s2);
+}
+
+DrainEstimate estimate_drain(const Particles& p, const Hopper& hopper, double orifice_m, double gravity_m_per_s2,
+                             double max_time_s_setting) {
+  const double n = static_cast<double>(p.size());
+  double diameter_sum = 0, area_sum = 0, pile_top = hopper.y_exit_m;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    diameter_sum += 2 * p.radius[i];
+    area_sum += std::numbers::pi * p.radius[i] * p.radius[i];
+    pile_top = std::max(pile_top, p.y[i] + p.radius[i]);
+  }
+  DrainEstimate e;
+  e.mean_diameter_m = diameter_sum / n;
+  e.t_drain_s = n / beverloo_rate_per_s(gravity_m_per_s2, orifice_m, e.mean_diameter_m, area_sum / n);
+  e.max_time_s = max_time_s_setting > 0
+                     ? max_time_s_setting
+                     : default_max_time_s(e.t_drain_s, pile_top, hopper.y_removal_m, gravity_m_per_s2);
+  return e;
 }
 
 StopCriteria::StopCriteria(int n_particles, double t_drain_s)

@@ -18,6 +18,14 @@ namespace clogmap::engine {
 // fall can still drain.
 double default_max_time_s(double t_drain_s, double pile_top_m, double removal_line_m, double gravity_m_per_s2);
 
+// The filled pile's mean diameter, its Beverloo drain time and the time cap after plug removal
+// (`max_time_s_setting` when > 0, else default_max_time_s), from the disks present.
+struct DrainEstimate {
+  double mean_diameter_m, t_drain_s, max_time_s;
+};
+DrainEstimate estimate_drain(const Particles& p, const Hopper& hopper, double orifice_m, double gravity_m_per_s2,
+                             double max_time_s_setting);
+
 // Drained / clogged / restarts from the exit times alone, plus the two state tests of the clog
 // criterion given by the caller. Times from plug removal.
 class StopCriteria {

@@ -105,18 +105,9 @@ RunResult run(const RunConfig& config, const RunHooks& hooks) {
   result.fill_settled = fill.settled;
   result.packing_fraction = fill.packing_fraction;
 
-  double diameter_sum = 0, area_sum = 0, pile_top = hopper.y_exit_m;
-  const Particles& p = sim.particles();
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    diameter_sum += 2 * p.radius[i];
-    area_sum += std::numbers::pi * p.radius[i] * p.radius[i];
-    pile_top = std::max(pile_top, p.y[i] + p.radius[i]);
-  }
-  const double mean_d = diameter_sum / n;
-  const double t_drain = n / beverloo_rate_per_s(g, config.hopper.orifice_m, mean_d, area_sum / n);
-  result.t_drain_estimate_s = t_drain;
-  result.max_time_s =
-      config.max_time_s > 0 ? config.max_time_s : default_max_time_s(t_drain, pile_top, hopper.y_removal_m, g);
+  const DrainEstimate drain = estimate_drain(sim.particles(), hopper, config.hopper.orifice_m, g, config.max_time_s);
+  result.t_drain_estimate_s = drain.t_drain_s;
+  result.max_time_s = drain.max_time_s;
 
   DischargeObserver observer(hopper, n, g, derive_material(config).cohesion_N_per_m, config.particles.density_kg_m3);
   if (hooks.capture_snapshots) result.snapshots.push_back(take_snapshot(sim, "plug_removal"));
@@ -128,7 +119,7 @@ RunResult run(const RunConfig& config, const RunHooks& hooks) {
     phase = "discharge";
     phase_limit = result.max_time_s;
     next_progress = 0;
-    Discharge discharge(sim, hopper, observer, {n, t_drain, result.max_time_s, mean_d}, &result.bond_during_flow);
+    Discharge discharge(sim, hopper, observer, {n, drain.t_drain_s, drain.max_time_s, drain.mean_diameter_m}, &result.bond_during_flow);
     const double snapshot_every = hooks.capture_snapshots ? hooks.snapshot_interval_s : 0.0;
     double next_snapshot = snapshot_every;
     while (discharge.advance()) {
