@@ -145,6 +145,25 @@ class Writer {
 
 double or_missing(const std::optional<double>& v) { return v ? *v : kMissing; }
 
+// A fitted line per slice (grid boundary or boundary-search law): the columns both write.
+struct LineFitColumns {
+  std::vector<std::string> label;
+  std::vector<double> intercept, slope, slope_stderr;
+  void add(const std::string& name, const std::optional<double>& a, const std::optional<double>& s,
+           const std::optional<double>& s_err) {
+    label.push_back(name);
+    intercept.push_back(or_missing(a));
+    slope.push_back(or_missing(s));
+    slope_stderr.push_back(or_missing(s_err));
+  }
+  void write(Writer& w, hid_t group) const {
+    w.strings(group, "slice", label);
+    w.doubles(group, "intercept", intercept, "1");
+    w.doubles(group, "slope", slope, "1");
+    w.doubles(group, "slope_stderr", slope_stderr, "1");
+  }
+};
+
 double number_or_missing(const json& object, const char* key) {
   if (!object.is_object() || !object.contains(key) || !object[key].is_number()) return kMissing;
   return object[key].get<double>();
@@ -412,15 +431,12 @@ std::string file_image(const SweepData& d) {
     const hid_t boundary = w.group(root, "boundary");
     string_attribute(boundary, "equation",
                      "log10(phi_c / (N/m)) = intercept + slope * log10(g / G), through the P_clog = 0.5 crossings");
-    std::vector<std::string> label;
-    std::vector<double> intercept, slope, stderr_s, cg, cphi;
+    LineFitColumns fits;
+    std::vector<double> cg, cphi;
     std::vector<std::uint64_t> n, cslice;
     for (std::size_t s = 0; s < d.aggregate.slices.size(); ++s) {
       const BoundaryFit& f = d.aggregate.slices[s].fit;
-      label.push_back(d.aggregate.slices[s].label);
-      intercept.push_back(or_missing(f.intercept));
-      slope.push_back(or_missing(f.slope));
-      stderr_s.push_back(or_missing(f.slope_stderr));
+      fits.add(d.aggregate.slices[s].label, f.intercept, f.slope, f.slope_stderr);
       n.push_back(f.g.size());
       for (std::size_t i = 0; i < f.g.size(); ++i) {
         cslice.push_back(s);
@@ -428,10 +444,7 @@ std::string file_image(const SweepData& d) {
         cphi.push_back(f.phi_c[i]);
       }
     }
-    w.strings(boundary, "slice", label);
-    w.doubles(boundary, "intercept", intercept, "1");
-    w.doubles(boundary, "slope", slope, "1");
-    w.doubles(boundary, "slope_stderr", stderr_s, "1");
+    fits.write(w, boundary);
     w.uints(boundary, "crossings", n, "1");
     w.uints(boundary, "crossing_slice", cslice, "1");
     w.doubles(boundary, "crossing_gravity_G", cg, "G (9.8 m/s^2)");
@@ -521,21 +534,15 @@ std::string boundary_image(const BoundaryData& d) {
                        "with a critical value and both interval ends (sigma from the 95% interval in log10); "
                        "slope_stderr from the intervals, times sqrt(reduced_chi2) when that exceeds 1 (needs "
                        ">= 3 points); empty without a gravity_G outer axis");
-  std::vector<std::string> label;
-  std::vector<double> intercept, slope, stderr_s, chi2;
+  LineFitColumns fits;
+  std::vector<double> chi2;
   std::vector<std::uint64_t> n;
   for (const LawFit& f : d.law) {
-    label.push_back(f.label);
-    intercept.push_back(or_missing(f.intercept));
-    slope.push_back(or_missing(f.slope));
-    stderr_s.push_back(or_missing(f.slope_stderr));
+    fits.add(f.label, f.intercept, f.slope, f.slope_stderr);
     chi2.push_back(or_missing(f.reduced_chi2));
     n.push_back(f.points.size());
   }
-  w.strings(law, "slice", label);
-  w.doubles(law, "intercept", intercept, "1");
-  w.doubles(law, "slope", slope, "1");
-  w.doubles(law, "slope_stderr", stderr_s, "1");
+  fits.write(w, law);
   w.doubles(law, "reduced_chi2", chi2, "1");
   w.uints(law, "points", n, "1");
   return w.image();

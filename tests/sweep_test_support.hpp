@@ -1,6 +1,8 @@
 // Helpers for the sweep tests that drive the clogmap binary: temporary folders, child
-// processes with captured output, whole-file reads.
+// processes with captured output, whole-file reads, and one spec's reference outputs.
 #pragma once
+
+#include <doctest/doctest.h>
 
 #include <fcntl.h>
 #include <sys/wait.h>
@@ -10,11 +12,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "sweep/journal.hpp"
 
 namespace clogmap::sweep_test {
 
@@ -109,6 +114,67 @@ inline std::optional<int> wait_for_records(const fs::path& journal, std::size_t 
       return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
+}
+
+// One spec swept by the binary and the output files compared between runs: the uninterrupted
+// single-thread sweep (run once, on first use) is the reference every interrupted, resumed or
+// multi-threaded run of the same spec must equal byte for byte.
+class SpecSweep {
+ public:
+  using Outputs = std::map<std::string, std::string>;
+
+  SpecSweep(std::string spec, std::vector<std::string> outputs) : spec_(std::move(spec)), outputs_(std::move(outputs)) {}
+
+  const std::string& spec() const { return spec_; }
+  const std::vector<std::string>& output_names() const { return outputs_; }
+
+  std::vector<std::string> args(const fs::path& out, int threads) const {
+    return {CLOGMAP_BINARY, "sweep", spec_, "--out", out.string(), "--threads", std::to_string(threads), "--quiet"};
+  }
+
+  Outputs outputs_of(const fs::path& dir) const {
+    Outputs o;
+    for (const std::string& name : outputs_) o[name] = read_file(dir / name);
+    return o;
+  }
+
+  const Outputs& reference() const {
+    if (!reference_) {
+      const Result r = run(args(reference_dir_ / "out", 1), reference_dir_.path());
+      REQUIRE_MESSAGE(r.status == 0, r.err);
+      reference_ = outputs_of(reference_dir_ / "out");
+    }
+    return *reference_;
+  }
+
+  void check_same_as_reference(const fs::path& dir) const {
+    const Outputs got = outputs_of(dir);
+    for (const std::string& name : outputs_) {
+      CAPTURE(name);
+      CHECK(!got.at(name).empty());
+      CHECK(got.at(name) == reference().at(name));  // bit-identical
+    }
+  }
+
+ private:
+  std::string spec_;
+  std::vector<std::string> outputs_;
+  TempDir reference_dir_;
+  mutable std::optional<Outputs> reference_;
+};
+
+// The start of an h5py check script: opens argv[1] as f and asserts that every dataset carries
+// a units attribute.
+inline const std::string kOpenH5WithUnits =
+    "import h5py, json, sys, math\n"
+    "f = h5py.File(sys.argv[1], 'r')\n"
+    "missing = []\n"
+    "f.visititems(lambda n, o: missing.append(n) if isinstance(o, h5py.Dataset) and 'units' not in o.attrs else None)\n"
+    "assert not missing, missing\n";
+
+// Records in a journal that a resume would keep.
+inline std::size_t valid_records(const fs::path& dir) {
+  return clogmap::sweep::read_journal(dir / "journal.log").records.size();
 }
 
 }  // namespace clogmap::sweep_test

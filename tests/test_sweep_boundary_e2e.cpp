@@ -4,9 +4,7 @@
 #include <doctest/doctest.h>
 #include <signal.h>
 
-#include <map>
 
-#include "sweep/journal.hpp"
 #include "tests/sweep_test_support.hpp"
 
 namespace {
@@ -14,44 +12,17 @@ namespace {
 namespace fs = std::filesystem;
 namespace t = clogmap::sweep_test;
 
-const std::string kSpec = std::string(CLOGMAP_SOURCE_DIR) + "/tests/data/boundary_tiny.json";
-const char* const kOutputs[] = {"results.h5", "boundary.csv"};
+const t::SpecSweep& sweep_under_test() {
+  static const t::SpecSweep sweep(std::string(CLOGMAP_SOURCE_DIR) + "/tests/data/boundary_tiny.json",
+                                   {"results.h5", "boundary.csv"});
+  return sweep;
+}
+
 constexpr std::size_t kRunsPerPoint = 6;  // the tiny spec's budget; it stops there (precision out of reach)
 
-std::vector<std::string> sweep_args(const fs::path& out, int threads) {
-  return {CLOGMAP_BINARY, "sweep", kSpec, "--out", out.string(), "--threads", std::to_string(threads), "--quiet"};
-}
-
-using Outputs = std::map<std::string, std::string>;
-
-Outputs outputs_of(const fs::path& dir) {
-  Outputs o;
-  for (const char* name : kOutputs) o[name] = t::read_file(dir / name);
-  return o;
-}
-
-const Outputs& reference() {
-  static t::TempDir dir;
-  static const Outputs outputs = [] {
-    const t::Result r = t::run(sweep_args(dir / "out", 1), dir.path());
-    REQUIRE_MESSAGE(r.status == 0, r.err);
-    return outputs_of(dir / "out");
-  }();
-  return outputs;
-}
-
-void check_same_as_reference(const fs::path& dir) {
-  const Outputs got = outputs_of(dir);
-  for (const char* name : kOutputs) {
-    CAPTURE(name);
-    CHECK(!got.at(name).empty());
-    CHECK(got.at(name) == reference().at(name));  // bit-identical
-  }
-}
-
-std::size_t valid_records(const fs::path& dir) {
-  return clogmap::sweep::read_journal(dir / "journal.log").records.size();
-}
+std::vector<std::string> sweep_args(const fs::path& out, int threads) { return sweep_under_test().args(out, threads); }
+void check_same_as_reference(const fs::path& dir) { sweep_under_test().check_same_as_reference(dir); }
+using t::valid_records;
 
 }  // namespace
 
@@ -61,7 +32,7 @@ TEST_CASE("boundary e2e: 1 and 2 threads give bit-identical boundary.csv and res
   REQUIRE_MESSAGE(r.status == 0, r.err);
   CHECK(r.out.find("results.h5, boundary.csv") != std::string::npos);
   check_same_as_reference(tmp / "out");
-  const std::string csv = reference().at("boundary.csv");
+  const std::string csv = sweep_under_test().reference().at("boundary.csv");
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 3);
   CHECK(csv.rfind("gravity_G,critical,critical_lo,critical_hi,width,runs,rounds,clogged,drained,other,stop_reason,"
                   "p_below_range,p_above_range\n",
@@ -83,14 +54,8 @@ TEST_CASE("boundary e2e: 1 and 2 threads give bit-identical boundary.csv and res
 
 TEST_CASE("boundary e2e: results.h5 holds every run's value and outcome and the fitted law, units everywhere") {
   t::TempDir tmp;
-  t::write_text(tmp / "results.h5", reference().at("results.h5"));
-  const std::string script =
-      "import h5py, json, sys, math\n"
-      "f = h5py.File(sys.argv[1], 'r')\n"
-      "missing = []\n"
-      "f.visititems(lambda n, o: missing.append(n) if isinstance(o, h5py.Dataset) and 'units' not in o.attrs else "
-      "None)\n"
-      "assert not missing, missing\n"
+  t::write_text(tmp / "results.h5", sweep_under_test().reference().at("results.h5"));
+  const std::string script = t::kOpenH5WithUnits +
       "spec = json.loads(f.attrs['spec'])\n"
       "assert spec['boundary']['axis'] == 'material.cohesion_N_per_m'\n"
       "b = f['boundary']\n"
@@ -119,7 +84,7 @@ TEST_CASE("boundary e2e: results.h5 holds every run's value and outcome and the 
 }
 
 TEST_CASE("boundary e2e: SIGINT stops the search with 130 and resuming equals uninterrupted") {
-  reference();
+  sweep_under_test().reference();
   t::TempDir tmp;
   const fs::path out = tmp / "out";
   const pid_t child = t::spawn(sweep_args(out, 2), tmp / "o.txt", tmp / "e.txt");
@@ -136,7 +101,7 @@ TEST_CASE("boundary e2e: SIGINT stops the search with 130 and resuming equals un
 }
 
 TEST_CASE("boundary e2e: kill -9 at several points (first round - later rounds - end) then resume equals uninterrupted") {
-  reference();
+  sweep_under_test().reference();
   t::TempDir tmp;
   const fs::path out = tmp / "out";
   for (const std::size_t after : {std::size_t{0}, std::size_t{3}, std::size_t{7}, std::size_t{10}}) {
@@ -157,7 +122,7 @@ TEST_CASE("boundary e2e: kill -9 at several points (first round - later rounds -
 }
 
 TEST_CASE("boundary e2e: shards by outer point, merged, equal the single-machine search") {
-  reference();
+  sweep_under_test().reference();
   t::TempDir tmp;
   std::vector<std::string> merge = {CLOGMAP_BINARY, "merge", "--out", (tmp / "merged").string()};
   for (const char* shard : {"1/2", "2/2"}) {

@@ -4,7 +4,6 @@
 #include <doctest/doctest.h>
 #include <signal.h>
 
-#include <map>
 
 #include "sweep/journal.hpp"
 #include "tests/sweep_test_support.hpp"
@@ -14,46 +13,17 @@ namespace {
 namespace fs = std::filesystem;
 namespace t = clogmap::sweep_test;
 
-const std::string kTiny = std::string(CLOGMAP_SOURCE_DIR) + "/tests/data/sweep_tiny.json";
-const char* const kOutputs[] = {"results.h5", "phase_diagram.csv", "phase_diagram.svg"};
+const t::SpecSweep& sweep_under_test() {
+  static const t::SpecSweep sweep(std::string(CLOGMAP_SOURCE_DIR) + "/tests/data/sweep_tiny.json",
+                                   {"results.h5", "phase_diagram.csv", "phase_diagram.svg"});
+  return sweep;
+}
+
 constexpr std::size_t kTasks = 8;
 
-std::vector<std::string> sweep_args(const fs::path& out, int threads) {
-  return {CLOGMAP_BINARY, "sweep", kTiny, "--out", out.string(), "--threads", std::to_string(threads), "--quiet"};
-}
-
-using Outputs = std::map<std::string, std::string>;
-
-Outputs outputs_of(const fs::path& dir) {
-  Outputs o;
-  for (const char* name : kOutputs) o[name] = t::read_file(dir / name);
-  return o;
-}
-
-// The uninterrupted single-thread sweep every other run is compared with (run once).
-const Outputs& reference() {
-  static t::TempDir dir;
-  static const Outputs outputs = [] {
-    const t::Result r = t::run(sweep_args(dir / "out", 1), dir.path());
-    REQUIRE_MESSAGE(r.status == 0, r.err);
-    return outputs_of(dir / "out");
-  }();
-  return outputs;
-}
-
-void check_same_as_reference(const fs::path& dir) {
-  const Outputs got = outputs_of(dir);
-  for (const char* name : kOutputs) {
-    CAPTURE(name);
-    CHECK(!got.at(name).empty());
-    CHECK(got.at(name) == reference().at(name));  // bit-identical
-  }
-}
-
-// Records in a journal that a resume would keep.
-std::size_t valid_records(const fs::path& dir) {
-  return clogmap::sweep::read_journal(dir / "journal.log").records.size();
-}
+std::vector<std::string> sweep_args(const fs::path& out, int threads) { return sweep_under_test().args(out, threads); }
+void check_same_as_reference(const fs::path& dir) { sweep_under_test().check_same_as_reference(dir); }
+using t::valid_records;
 
 }  // namespace
 
@@ -63,7 +33,7 @@ TEST_CASE("sweep e2e: 1 and 2 threads give bit-identical results.h5 and CSV and 
   REQUIRE_MESSAGE(r.status == 0, r.err);
   check_same_as_reference(tmp / "out");
   // The CSV has one row per grid point and the required columns.
-  const std::string csv = reference().at("phase_diagram.csv");
+  const std::string csv = sweep_under_test().reference().at("phase_diagram.csv");
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 5);
   CHECK(csv.rfind("gravity_G,material.cohesion_N_per_m,repetitions,clogged,drained,timeout,unstable,", 0) == 0);
   for (const char* column : {"clog_probability_lo", "clog_probability_hi", "discharged_fraction_mean",
@@ -95,14 +65,8 @@ TEST_CASE("sweep e2e: 1 and 2 threads give bit-identical results.h5 and CSV and 
 
 TEST_CASE("sweep e2e: results.h5 reads back with h5py with units on every dataset and the spec embedded") {
   t::TempDir tmp;
-  t::write_text(tmp / "results.h5", reference().at("results.h5"));
-  const std::string script =
-      "import h5py, json, sys, math\n"
-      "f = h5py.File(sys.argv[1], 'r')\n"
-      "missing = []\n"
-      "f.visititems(lambda n, o: missing.append(n) if isinstance(o, h5py.Dataset) and 'units' not in o.attrs else "
-      "None)\n"
-      "assert not missing, missing\n"
+  t::write_text(tmp / "results.h5", sweep_under_test().reference().at("results.h5"));
+  const std::string script = t::kOpenH5WithUnits +
       "spec = json.loads(f.attrs['spec'])\n"
       "assert spec['name'] == 'tiny' and isinstance(f.attrs['software_version'], str)\n"
       "assert f['points/clog_probability'].shape == (4,)\n"
@@ -132,7 +96,7 @@ TEST_CASE("sweep e2e: results.h5 reads back with h5py with units on every datase
 TEST_CASE(
     "sweep e2e: SIGTERM and SIGINT stop the sweep with 143 and 130 and a valid journal and resuming equals "
     "uninterrupted") {
-  reference();
+  sweep_under_test().reference();
   t::TempDir tmp;
   const fs::path out = tmp / "out";
   std::size_t before = 0;
@@ -163,7 +127,7 @@ TEST_CASE(
 }
 
 TEST_CASE("sweep e2e: kill -9 at several points (start - mid-sweep - end) then resume equals uninterrupted") {
-  reference();
+  sweep_under_test().reference();
   t::TempDir tmp;
   const fs::path out = tmp / "out";
   // Kill after these many journalled records: 0 = while the first tasks run, kTasks = while
@@ -211,7 +175,7 @@ TEST_CASE("sweep e2e: a folder holding another spec is refused and left untouche
   CHECK(t::read_file(out / "spec.json") == other);
   CHECK(t::read_file(out / "journal.log") == "precious\n");
   const t::Result nothing =
-      t::run({CLOGMAP_BINARY, "sweep", kTiny, "--resume", "--out", (tmp / "none").string()}, tmp.path());
+      t::run({CLOGMAP_BINARY, "sweep", sweep_under_test().spec(), "--resume", "--out", (tmp / "none").string()}, tmp.path());
   CHECK(nothing.status == 2);
   CHECK_FALSE(fs::exists(tmp / "none"));
 
@@ -248,7 +212,7 @@ TEST_CASE(
 }
 
 TEST_CASE("sweep e2e: shards 1/2 and 2/2 merged equal the single-machine sweep") {
-  reference();
+  sweep_under_test().reference();
   t::TempDir tmp;
   std::vector<std::string> merge = {CLOGMAP_BINARY, "merge", "--out", (tmp / "merged").string()};
   for (const char* shard : {"1/2", "2/2"}) {
@@ -265,7 +229,7 @@ TEST_CASE("sweep e2e: shards 1/2 and 2/2 merged equal the single-machine sweep")
   REQUIRE_MESSAGE(merged.status == 0, merged.err);
   check_same_as_reference(tmp / "merged");
   const t::Result bad =
-      t::run({CLOGMAP_BINARY, "sweep", kTiny, "--shard", "3/2", "--out", (tmp / "x").string()}, tmp.path());
+      t::run({CLOGMAP_BINARY, "sweep", sweep_under_test().spec(), "--shard", "3/2", "--out", (tmp / "x").string()}, tmp.path());
   CHECK(bad.status == 2);
   CHECK(bad.err.find("--shard: ") != std::string::npos);
   CHECK_FALSE(fs::exists(tmp / "x"));
