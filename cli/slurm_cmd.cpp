@@ -185,7 +185,7 @@ int slurm_main(const SlurmArgs& args) {
   fs::create_directories(dir / "slurm" / "logs");
   if (!fs::exists(dir / sweep::kSpecFile)) sweep::write_spec_file(spec, dir);
   sweep::write_shard_count(dir, args.shards);
-  const sweep::ClusterProgress progress = sweep::cluster_progress(tasks, dir, args.shards);
+  const sweep::ClusterProgress progress = sweep::cluster_progress(spec, tasks, dir, args.shards);
   const std::optional<std::vector<QueuedJob>> queue = queued_jobs(dir);
   std::set<std::size_t> in_flight;
   std::set<std::string> in_flight_arrays;
@@ -222,8 +222,11 @@ int slurm_main(const SlurmArgs& args) {
   const fs::path array_file = dir / "slurm" / "array.sbatch", merge_file = dir / "slurm" / "merge.sbatch";
   if (!to_run.empty()) sweep::write_file_atomic(array_file, array_script(args, spec, dir, to_run, time, cost));
   sweep::write_file_atomic(merge_file, merge_script(args, spec, dir));
-  std::fprintf(stderr, "clogmap slurm: sweep '%s', %zu tasks in %zu shards; %s\n", spec.name.c_str(),
-               tasks.tasks.size(), args.shards, cost.c_str());
+  const std::string units = spec.boundary ? " outer points (searches of up to " +
+                                               std::to_string(spec.boundary->settings.max_runs) + " runs)"
+                                         : " tasks";
+  std::fprintf(stderr, "clogmap slurm: sweep '%s', %zu%s in %zu shards; %s\n", spec.name.c_str(), tasks.tasks.size(),
+               units.c_str(), args.shards, cost.c_str());
   std::vector<std::size_t> flying(in_flight.begin(), in_flight.end());
   if (!flying.empty())
     std::fprintf(stderr, "clogmap slurm: shards %s are queued or running already: not submitted again\n",
@@ -316,10 +319,10 @@ std::optional<std::vector<QueuedJob>> queued_jobs(const fs::path& dir) {
 
 std::string cluster_status_text(const sweep::SweepSpec& spec, const sweep::TaskSet& tasks, const fs::path& dir,
                                 std::size_t shards) {
-  const sweep::ClusterProgress progress = sweep::cluster_progress(tasks, dir, shards);
+  const sweep::ClusterProgress progress = sweep::cluster_progress(spec, tasks, dir, shards);
   const std::optional<std::vector<QueuedJob>> queue = queued_jobs(dir);
   std::string out = "sweep " + spec.name + " split into " + std::to_string(shards) + " shards in " + dir.string() + "\n";
-  out += "shard\ttasks\tdone\tpending\tfailed\texpected_left\tslurm\n";
+  out += std::string("shard\t") + (spec.boundary ? "points" : "tasks") + "\tdone\tpending\tfailed\texpected_left\tslurm\n";
   std::vector<std::size_t> unfinished;
   for (const sweep::ShardProgress& s : progress.shards) {
     std::string state = queue ? "-" : "(no squeue)";

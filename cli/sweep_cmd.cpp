@@ -265,10 +265,8 @@ int status_main(const std::string& dir) {
     return 0;
   }
   // A folder split into shards: the grid table over every journal in it, then the shards.
-  const sweep::ClusterProgress progress = sweep::cluster_progress(tasks, dir, *shards);
-  journal.records.clear();
-  for (const sweep::json& r : progress.records)
-    if (!r.is_null()) journal.records.push_back(r);
+  const sweep::ClusterProgress progress = sweep::cluster_progress(spec, tasks, dir, *shards);
+  journal.records = progress.found;
   std::fputs(sweep::status_text(spec, tasks, journal).c_str(), stdout);
   std::fputs(cluster_status_text(spec, tasks, dir, *shards).c_str(), stdout);
   return 0;

@@ -236,7 +236,7 @@ std::vector<LawFit> fit_boundary_law(const SweepSpec& spec, const TaskSet& outer
 }
 
 std::string boundary_status_text(const SweepSpec& spec, const TaskSet& outer, const BoundaryPlan& plan,
-                                 std::size_t discarded) {
+                                 std::size_t discarded, const std::vector<bool>& in_this_shard) {
   const BoundarySpec& b = *spec.boundary;
   std::string out = "boundary search " + spec.name + " (spec " + spec.hash + ") over " + b.axis + " in [" +
                     value_text(json(b.settings.range_lo)) + ", " + value_text(json(b.settings.range_hi)) + "], " +
@@ -244,12 +244,18 @@ std::string boundary_status_text(const SweepSpec& spec, const TaskSet& outer, co
                     std::to_string(b.settings.max_runs) + " runs each\n";
   for (const Axis& axis : spec.grid) out += axis.path + "\t";
   out += "runs\tpending\trounds\tclogged\tdrained\tother\tstate\tcritical\tcritical_lo\tcritical_hi\n";
-  std::size_t runs = 0, pending = 0, done = 0;
+  std::size_t runs = 0, pending = 0, done = 0, elsewhere = 0;
   const auto text = [](const std::optional<double>& v) { return v ? value_text(json(*v)) : std::string("-"); };
   for (std::size_t p = 0; p < plan.points.size(); ++p) {
     const PointSearch& s = plan.points[p];
     for (std::size_t a = 0; a < spec.grid.size(); ++a)
       out += value_text(spec.grid[a].values[outer.points[p].axis_index[a]]) + "\t";
+    if (!in_this_shard.empty() && !in_this_shard[p] && s.recorded() == 0) {
+      // Another shard's point: its runs are in that shard's journal, not this one.
+      out += "-\t-\t-\t-\t-\t-\tother_shard\t-\t-\t-\n";
+      ++elsewhere;
+      continue;
+    }
     const std::size_t waiting = s.runs.size() - s.recorded();
     out += std::to_string(s.recorded()) + "\t" + std::to_string(waiting) + "\t" + std::to_string(s.rounds) + "\t" +
            std::to_string(s.clogged) + "\t" + std::to_string(s.drained) + "\t" + std::to_string(s.other) + "\t" +
@@ -261,8 +267,9 @@ std::string boundary_status_text(const SweepSpec& spec, const TaskSet& outer, co
     pending += waiting;
     done += s.done() ? 1 : 0;
   }
-  out += "total: " + std::to_string(done) + "/" + std::to_string(plan.points.size()) + " points done, " +
+  out += "total: " + std::to_string(done) + "/" + std::to_string(plan.points.size() - elsewhere) + " points done, " +
          std::to_string(runs) + " runs recorded, " + std::to_string(pending) + " pending in the current rounds";
+  if (elsewhere > 0) out += " (" + std::to_string(elsewhere) + " point(s) in other shards)";
   if (plan.foreign > 0)
     out += " (" + std::to_string(plan.foreign) + " journal record(s) of another model version or defaults ignored)";
   if (discarded > 0)

@@ -70,7 +70,9 @@ struct LawFit {
 std::vector<LawFit> fit_boundary_law(const SweepSpec& spec, const TaskSet& outer, const BoundaryPlan& plan);
 
 // `clogmap status` of a boundary search: runs, rounds, state and estimate per outer point.
+// `in_this_shard` (by outer point; empty: all) marks a shard's own points: the others, with no
+// run in this journal, are listed as other_shard.
 std::string boundary_status_text(const SweepSpec& spec, const TaskSet& outer, const BoundaryPlan& plan,
-                                 std::size_t discarded);
+                                 std::size_t discarded, const std::vector<bool>& in_this_shard = {});
 
 }  // namespace clogmap::sweep

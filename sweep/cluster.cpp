@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "config/run_config_json.hpp"
+#include "sweep/boundary.hpp"
 #include "sweep/driver.hpp"
 
 namespace clogmap::sweep {
@@ -42,18 +43,55 @@ std::optional<std::size_t> shard_count_in(const fs::path& dir) {
   return count;
 }
 
-ClusterProgress cluster_progress(const TaskSet& tasks, const fs::path& dir, std::size_t shards) {
+namespace {
+
+// A finished run's wall time over the cost the model expected for it.
+void add_ratio(std::vector<double>& ratios, const json& record, double expected_cost_s) {
+  const json& result = record.value("result", json());
+  if (result.is_object() && result.value("wall_time_s", json()).is_number() && expected_cost_s > 0)
+    ratios.push_back(result["wall_time_s"].get<double>() / expected_cost_s);
+}
+
+// A boundary search's shards hold outer points: a point is done when its search has stopped,
+// and what is left of it is its unspent budget, run in rounds of `batch`.
+void boundary_progress(const SweepSpec& spec, const TaskSet& outer, const std::vector<std::size_t>& shard_of,
+                       ClusterProgress& out, std::vector<double>& ratios) {
+  const BoundaryPlan plan = plan_boundary(spec, outer, out.found);
+  const SearchSettings& settings = spec.boundary->settings;
+  const auto budget = static_cast<std::size_t>(settings.max_runs);
+  for (const Task& t : outer.tasks) {
+    ShardProgress& s = out.shards[shard_of[t.index]];
+    const PointSearch& search = plan.points[t.index];
+    ++s.tasks;
+    s.cost_s += static_cast<double>(budget) * t.expected_cost_s;
+    s.failed += search.unstable + search.failed;
+    for (const BoundaryRun& run : search.runs)
+      if (!run.record.is_null()) add_ratio(ratios, run.record, run.task.expected_cost_s);
+    if (search.done()) {
+      ++s.done;
+      continue;
+    }
+    const std::size_t left = budget - std::min(budget, search.recorded());
+    const std::size_t rounds_left = (left + static_cast<std::size_t>(settings.batch) - 1) / settings.batch;
+    s.pending_cost_s += static_cast<double>(left) * t.expected_cost_s;
+    s.longest_pending_s = std::max(s.longest_pending_s, static_cast<double>(rounds_left) * t.expected_cost_s);
+  }
+}
+
+}  // namespace
+
+ClusterProgress cluster_progress(const SweepSpec& spec, const TaskSet& tasks, const fs::path& dir,
+                                 std::size_t shards) {
   ClusterProgress out;
-  out.records = records_by_task(tasks, read_journal(dir / kJournalFile).records);
+  out.found = read_journal(dir / kJournalFile).records;
   std::vector<bool> started(shards, false);
   for (std::size_t k = 1; k <= shards; ++k) {
     const fs::path journal = dir / shard_folder_name(k, shards) / kJournalFile;
     std::error_code ec;
     if (!fs::exists(journal, ec)) continue;
     started[k - 1] = true;
-    const std::vector<json> theirs = records_by_task(tasks, read_journal(journal).records);
-    for (std::size_t i = 0; i < theirs.size(); ++i)
-      if (out.records[i].is_null()) out.records[i] = theirs[i];
+    const std::vector<json> theirs = read_journal(journal).records;
+    out.found.insert(out.found.end(), theirs.begin(), theirs.end());
   }
   const std::vector<std::size_t> shard_of = task_shards(tasks, shards);
   out.shards.resize(shards);
@@ -62,22 +100,25 @@ ClusterProgress cluster_progress(const TaskSet& tasks, const fs::path& dir, std:
     out.shards[k].shard = k + 1;
     out.shards[k].started = started[k];
   }
-  for (const Task& t : tasks.tasks) {
-    ShardProgress& s = out.shards[shard_of[t.index]];
-    ++s.tasks;
-    s.cost_s += t.expected_cost_s;
-    const json& r = out.records[t.index];
-    if (r.is_null()) {
-      s.pending_cost_s += t.expected_cost_s;
-      s.longest_pending_s = std::max(s.longest_pending_s, t.expected_cost_s);
-      continue;
+  if (spec.boundary) {
+    boundary_progress(spec, tasks, shard_of, out, ratios);
+  } else {
+    const std::vector<json> records = records_by_task(tasks, out.found);
+    for (const Task& t : tasks.tasks) {
+      ShardProgress& s = out.shards[shard_of[t.index]];
+      ++s.tasks;
+      s.cost_s += t.expected_cost_s;
+      const json& r = records[t.index];
+      if (r.is_null()) {
+        s.pending_cost_s += t.expected_cost_s;
+        s.longest_pending_s = std::max(s.longest_pending_s, t.expected_cost_s);
+        continue;
+      }
+      ++s.done;
+      const std::string status = r.value("status", std::string("failed"));
+      s.failed += status == "failed" || status == "unstable" ? 1 : 0;
+      add_ratio(ratios, r, t.expected_cost_s);
     }
-    ++s.done;
-    const std::string status = r.value("status", std::string("failed"));
-    s.failed += status == "failed" || status == "unstable" ? 1 : 0;
-    const json& result = r.value("result", json());
-    if (result.is_object() && result.value("wall_time_s", json()).is_number() && t.expected_cost_s > 0)
-      ratios.push_back(result["wall_time_s"].get<double>() / t.expected_cost_s);
   }
   out.measured_tasks = ratios.size();
   if (ratios.size() >= 3) out.measured_over_expected = *std::max_element(ratios.begin(), ratios.end());

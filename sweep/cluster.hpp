@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sweep/journal.hpp"
+#include "sweep/spec.hpp"
 #include "sweep/tasks.hpp"
 
 namespace clogmap::sweep {
@@ -22,9 +23,11 @@ std::string shard_folder_name(std::size_t k, std::size_t n);
 std::optional<std::size_t> shard_count_in(const std::filesystem::path& dir);
 void write_shard_count(const std::filesystem::path& dir, std::size_t shards);
 
+// A grid sweep's shards hold tasks (grid point x repetition); a boundary search's hold outer
+// points, each done when its search has stopped, its cost the budget of runs.
 struct ShardProgress {
   std::size_t shard = 0;  // K, from 1
-  std::size_t tasks = 0, done = 0, failed = 0;
+  std::size_t tasks = 0, done = 0, failed = 0;  // failed: unstable or failed runs
   bool started = false;          // its folder has a journal
   double cost_s = 0.0;           // expected cost of all its tasks (one core) [s]
   double pending_cost_s = 0.0;   // of those not yet recorded [s]
@@ -34,7 +37,7 @@ struct ShardProgress {
 
 struct ClusterProgress {
   std::vector<ShardProgress> shards;
-  std::vector<json> records;  // by task index: DIR's journal and every shard's, first found
+  std::vector<json> found;  // every record of DIR's journal, then of each shard's (duplicates kept)
   // Largest measured wall time / expected cost over finished tasks that report a wall time
   // (nullopt below 3 such tasks): the cost model checked against this machine's runs.
   std::optional<double> measured_over_expected;
@@ -43,6 +46,7 @@ struct ClusterProgress {
 
 // A task counts as done when any journal under DIR (its own shard's, DIR's merged one)
 // records it: a result is a pure function of the task, wherever it ran.
-ClusterProgress cluster_progress(const TaskSet& tasks, const std::filesystem::path& dir, std::size_t shards);
+ClusterProgress cluster_progress(const SweepSpec& spec, const TaskSet& tasks, const std::filesystem::path& dir,
+                                 std::size_t shards);
 
 }  // namespace clogmap::sweep

@@ -366,12 +366,18 @@ Completion sweep_completion(const SweepSpec& spec, const TaskSet& tasks, const f
 }
 
 std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const JournalScan& journal) {
-  if (spec.boundary) return boundary_status_text(spec, tasks, plan_boundary(spec, tasks, journal.records), journal.discarded);
-  std::size_t foreign = 0;
-  const std::vector<json> records = records_by_task(tasks, journal.records, &foreign);
   const std::optional<ShardId> shard = journal_shard(journal);
   const std::vector<std::size_t> shard_of = task_shards(tasks, shard ? shard->count : 1);
   const std::size_t mine = shard ? shard->index : 0;
+  if (spec.boundary) {
+    std::vector<bool> in_this_shard;
+    if (shard)
+      for (const Task& t : tasks.tasks) in_this_shard.push_back(shard_of[t.index] == mine);
+    return boundary_status_text(spec, tasks, plan_boundary(spec, tasks, journal.records), journal.discarded,
+                                in_this_shard);
+  }
+  std::size_t foreign = 0;
+  const std::vector<json> records = records_by_task(tasks, journal.records, &foreign);
   const std::size_t points = tasks.points.size();
   std::vector<std::size_t> done(points), pending(points), failed(points), clogged(points), other(points);
   for (const Task& t : tasks.tasks) {

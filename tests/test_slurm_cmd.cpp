@@ -74,6 +74,38 @@ TEST_CASE("clogmap slurm: array and merge scripts, then only the unfinished shar
   CHECK(recount.err.find("--shards: ") != std::string::npos);
 }
 
+TEST_CASE("clogmap slurm: a boundary search's shards hold outer points, done when their search has stopped") {
+  t::TempDir tmp;
+  const fs::path dir = tmp / "search";
+  const std::string spec = std::string(CLOGMAP_SOURCE_DIR) + "/tests/data/boundary_tiny.json";
+  const t::Result first = t::run({CLOGMAP_BINARY, "slurm", spec, "--out", dir.string(), "--shards", "2"}, tmp.path());
+  REQUIRE_MESSAGE(first.status == 0, first.err);
+  CHECK(first.err.find("2 outer points (searches of up to 6 runs) in 2 shards") != std::string::npos);
+  CHECK(t::read_file(dir / "slurm" / "array.sbatch").find("#SBATCH --array=1-2\n") != std::string::npos);
+
+  const t::Result shard = t::run({CLOGMAP_BINARY, "sweep", (dir / "spec.json").string(), "--out",
+                                  (dir / "shard-1-of-2").string(), "--shard", "1/2", "--quiet"},
+                                 tmp.path());
+  REQUIRE_MESSAGE(shard.status == 0, shard.err);
+  // Its point's search stopped (6 runs in its journal): shard 1 is finished, only 2 resubmitted.
+  const t::Result status = t::run({CLOGMAP_BINARY, "status", dir.string()}, tmp.path());
+  REQUIRE(status.status == 0);
+  CAPTURE(status.out);
+  CHECK(status.out.find("shard\tpoints\tdone") != std::string::npos);
+  CHECK(status.out.find("\n1\t1\t1\t0\t") != std::string::npos);
+  CHECK(status.out.find("\n2\t1\t0\t1\t") != std::string::npos);
+  CHECK(status.out.find("total: 1/2 points done, 6 runs recorded") != std::string::npos);
+  CHECK(status.out.find("unfinished shards: 2;") != std::string::npos);
+  const t::Result second = t::run({CLOGMAP_BINARY, "slurm", spec, "--out", dir.string(), "--shards", "2"}, tmp.path());
+  REQUIRE_MESSAGE(second.status == 0, second.err);
+  CHECK(t::read_file(dir / "slurm" / "array.sbatch").find("#SBATCH --array=2\n") != std::string::npos);
+  // The shard's own folder lists the other shard's point apart.
+  const t::Result own = t::run({CLOGMAP_BINARY, "status", (dir / "shard-1-of-2").string()}, tmp.path());
+  CHECK(own.out.find("other_shard") != std::string::npos);
+  CHECK(own.out.find("total: 1/1 points done, 6 runs recorded, 0 pending in the current rounds (1 point(s) in other "
+                     "shards)") != std::string::npos);
+}
+
 TEST_CASE("clogmap slurm: bad options are refused in one line, exit 2, nothing written") {
   t::TempDir tmp;
   const fs::path dir = tmp / "sweep";
