@@ -16,7 +16,7 @@
 //
 //   bench_throughput [--quick] [--rows fast0,fast0.01,paper0,paper0.01[,fast0h]] [--seconds S]
 //                    [--steps K] [--warmup W] [--seed N] [--count N] [--no-lammps] [--lmp PATH]
-//                    [--cache DIR | --no-cache] [--keep DIR] [--fill-max-overlap R]
+//                    [--cache DIR | --no-cache] [--keep DIR] [--fill-max-overlap R] [--repeats R] [--json]
 // A row is <preset><phi>[h]; h: damping.mode=lammps_hertz_history, which LAMMPS runs with
 // pair gran/hertz/history (the others run pair granular dmt + mindlin + tsuji, the exact law).
 #include <unistd.h>
@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/support.hpp"
 #include "config/lammps_export.hpp"
 #include "config/run_config_json.hpp"
 #include "engine/discharge.hpp"
@@ -60,6 +61,8 @@ struct Options {
   std::string cache = "/tmp/clogmap_bench_cache";
   std::string keep;
   int count = 1500;
+  int repeats = 3;
+  bool json = false;  // also one JSON line per row  // timings per row and setup, interleaved, for a spread
   double fill_max_overlap = 0.3;  // max_overlap_ratio of the fill (paper sizes exceed 5% statically)
 };
 
@@ -363,16 +366,22 @@ int run_bench(const Options& o) {
               use_lammps ? ("LAMMPS " + o.lmp + " (serial, OMP_NUM_THREADS=1), files in " + work).c_str()
                          : "LAMMPS: not run (no lmp on PATH or --no-lammps)");
   std::vector<std::string> notes;
+  // Per row: clogmap and the two LAMMPS wall setups, each timed `repeats` times in turn, so that
+  // a slow spell of this shared machine hits all three alike.
   struct Line {
     Row row;
-    std::size_t n;
-    double dt;
-    Measured c, l;
+    std::size_t n = 0, n_end = 0;
+    double dt = 0;
+    std::int64_t steps = 0;
+    std::vector<double> c, l_int, l_seg;  // ns per particle-step (CPU time)
+    double l_pair_int = 0, l_pair_seg = 0;  // ns per particle-step in LAMMPS's Pair section (last repeat)
     std::string style;
   };
   std::vector<Line> out;
   std::string filled_preset;
   State state;
+  const std::int64_t warmup = o.warmup >= 0 ? o.warmup : (o.quick ? 2000 : 20000);
+  const int repeats = std::max(1, o.repeats);
   for (const Row& row : rows) {
     if (row.preset != filled_preset) {
       state = cached_state(o, row.preset);
@@ -381,31 +390,46 @@ int run_bench(const Options& o) {
     }
     const engine::RunConfig cfg = make_config(o, row.preset, row.phi, row.hertz_history);
     const engine::Hopper hopper = engine::make_hopper(cfg.hopper);
-    Flow flow = build(cfg, hopper, state);
-    const std::int64_t warmup = o.warmup >= 0 ? o.warmup : (o.quick ? 2000 : 20000);
-    advance(flow, warmup);
+    Line line;
+    line.row = row;
     std::int64_t steps = o.steps;
-    if (steps <= 0) {  // calibrate K on a short timed stretch (part of the warm-up)
-      const Measured probe = time_clogmap(flow, o.quick ? 500 : 2000);
-      const double target = o.quick ? 1.0 : o.seconds;
-      steps = round2(target * static_cast<double>(probe.steps) / std::max(probe.seconds, 1e-9));
-    }
-    const std::int64_t lammps_warmup = flow.sim->steps();  // same state at the start of the timed run
-    Line line{row, flow.sim->particles().size(), flow.sim->dt(), time_clogmap(flow, steps), {}, ""};
-    std::fprintf(stderr, "%s: clogmap %.3g particle-steps/s over %lld steps\n", row.name.c_str(), line.c.rate(),
-                 static_cast<long long>(steps));
-    if (use_lammps) {
+    std::int64_t lammps_warmup = warmup;
+    for (int k = 0; k < repeats; ++k) {
+      Flow flow = build(cfg, hopper, state);
+      advance(flow, warmup);
+      if (steps <= 0) {  // calibrate K on a short timed stretch (part of the warm-up)
+        const Measured probe = time_clogmap(flow, o.quick ? 500 : 2000);
+        const double target = o.quick ? 1.0 : o.seconds;
+        steps = round2(target * static_cast<double>(probe.steps) / std::max(probe.seconds, 1e-9));
+      }
+      if (k == 0) lammps_warmup = flow.sim->steps();  // same state at the start of the timed run
+      const Measured c = time_clogmap(flow, steps);
+      line.n = c.n_start;
+      line.n_end = c.n_end;
+      line.dt = flow.sim->dt();
+      line.c.push_back(1e9 / c.rate());
+      std::fprintf(stderr, "%s [%d/%d]: clogmap %.3g particle-steps/s over %lld steps\n", row.name.c_str(), k + 1,
+                   repeats, c.rate(), static_cast<long long>(steps));
+      if (!use_lammps) continue;
       // The state at the start of the warm-up, exported by the same code path as export-lammps.
       const Flow fresh = build(cfg, hopper, state);
-      config::LammpsExportOptions eo;
-      eo.provenance = "bench_throughput row " + row.name + ", seed " + std::to_string(o.seed);
-      const config::LammpsExport ex = config::export_lammps(cfg, hopper, fresh.sim->particles(), eo);
-      line.style = ex.pair_style;
-      const std::string dir = work + "/" + row.name;
-      fs::create_directories(dir);
-      line.l = time_lammps(o, dir, ex, lammps_warmup, steps);
-      std::fprintf(stderr, "%s: LAMMPS %.3g particle-steps/s\n", row.name.c_str(), line.l.rate());
+      for (const config::LammpsWalls walls : {config::LammpsWalls::intersect, config::LammpsWalls::per_segment}) {
+        const bool per_segment = walls == config::LammpsWalls::per_segment;
+        config::LammpsExportOptions eo;
+        eo.walls = walls;
+        eo.provenance = "bench_throughput row " + row.name + ", seed " + std::to_string(o.seed);
+        const config::LammpsExport ex = config::export_lammps(cfg, hopper, fresh.sim->particles(), eo);
+        line.style = ex.pair_style;
+        const std::string dir = work + "/" + row.name + (per_segment ? "_per_segment" : "_intersect");
+        fs::create_directories(dir);
+        const Measured l = time_lammps(o, dir, ex, lammps_warmup, steps);
+        (per_segment ? line.l_seg : line.l_int).push_back(1e9 / l.rate());
+        (per_segment ? line.l_pair_seg : line.l_pair_int) = 1e9 * l.pair_fraction / l.rate();
+        std::fprintf(stderr, "%s [%d/%d]: LAMMPS (%s walls) %.3g particle-steps/s\n", row.name.c_str(), k + 1,
+                     repeats, per_segment ? "per-segment" : "intersect", l.rate());
+      }
     }
+    line.steps = steps;
     out.push_back(line);
   }
   for (const auto& n : notes) std::printf("# %s\n", n.c_str());
@@ -413,24 +437,40 @@ int run_bench(const Options& o) {
     std::printf("# engine overlap flags (> 5%% of R_eff, not a blow-up; clogmap run would report 'unstable'): %s\n",
                 g_overlap_flags.c_str());
   std::printf("# warm-up steps after plug removal: %lld; N = disks at the start of the timed steps "
-              "(N_end at its end)\n",
-              static_cast<long long>(o.warmup >= 0 ? o.warmup : (o.quick ? 2000 : 20000)));
-  std::printf("# ps/s = particle-steps per CPU second (wall-clock ratio in ratio_wall); L_pair = ns per\n"
-              "# particle-step in LAMMPS's Pair section alone (the rest is mostly its region walls)\n");
-  std::printf("%-10s %6s %5s %5s %10s %8s %12s %7s", "row", "phi", "N", "N_end", "dt_s", "steps", "clogmap_ps/s",
-              "ns/ps");
+              "(N_end at its end); %d timings per row and setup\n",
+              static_cast<long long>(warmup), repeats);
+  std::printf("# ns/ps = ns per particle-step of CPU time, median [min-max] over the timings; LAMMPS walls:\n"
+              "# int = one fix on the intersect region, seg = one fix per segment the pile touches;\n"
+              "# L_pair = its Pair section alone; ratio = LAMMPS (the faster setup of each timing) / clogmap,\n"
+              "# median [min-max] over the timings\n");
+  const auto spread = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const double median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.1f [%.1f-%.1f]", median, v.front(), v.back());
+    return std::string(buf);
+  };
+  std::printf("%-10s %6s %5s %5s %10s %8s %20s", "row", "phi", "N", "N_end", "dt_s", "steps", "clogmap_ns/ps");
   if (use_lammps)
-    std::printf(" %12s %7s %7s %6s %7s %10s  %s", "lammps_ps/s", "ns/ps", "L_pair", "L_Nend", "ratio", "ratio_wall",
+    std::printf(" %20s %7s %20s %7s %20s  %s", "lammps_int_ns/ps", "L_pair", "lammps_seg_ns/ps", "L_pair", "ratio",
                 "lammps_pair_style");
   std::printf("\n");
   for (const Line& l : out) {
-    std::printf("%-10s %6g %5zu %5zu %10.4g %8lld %12.4g %7.1f", l.row.name.c_str(), l.row.phi, l.c.n_start,
-                l.c.n_end, l.dt, static_cast<long long>(l.c.steps), l.c.rate(), 1e9 / l.c.rate());
-    if (use_lammps)
-      std::printf(" %12.4g %7.1f %7.1f %6zu %7.2f %10.2f  %s", l.l.rate(), 1e9 / l.l.rate(),
-                  1e9 * l.l.pair_fraction / l.l.rate(), l.l.n_end, l.c.rate() / l.l.rate(),
-                  l.c.wall_rate() / l.l.wall_rate(), l.style.c_str());
+    std::printf("%-10s %6g %5zu %5zu %10.4g %8lld %20s", l.row.name.c_str(), l.row.phi, l.n, l.n_end, l.dt,
+                static_cast<long long>(l.steps), spread(l.c).c_str());
+    if (use_lammps) {
+      std::vector<double> ratio;
+      for (std::size_t k = 0; k < l.c.size(); ++k) ratio.push_back(std::min(l.l_int[k], l.l_seg[k]) / l.c[k]);
+      std::printf(" %20s %7.1f %20s %7.1f %20s  %s", spread(l.l_int).c_str(), l.l_pair_int, spread(l.l_seg).c_str(),
+                  l.l_pair_seg, spread(ratio).c_str(), l.style.c_str());
+    }
     std::printf("\n");
+    if (o.json)
+      bench::print_json_row("throughput", {{"row", l.row.name}, {"n", l.n}, {"steps", l.steps},
+                                           {"clogmap_ns_per_particle_step", l.c},
+                                           {"lammps_intersect_ns_per_particle_step", l.l_int},
+                                           {"lammps_per_segment_ns_per_particle_step", l.l_seg},
+                                           {"lammps_pair_style", l.style}});
   }
   return 0;
 }
@@ -463,10 +503,12 @@ int main(int argc, char** argv) {
       else if (a == "--cache") o.cache = value();
       else if (a == "--no-cache") o.cache.clear();
       else if (a == "--keep") o.keep = value();
+      else if (a == "--repeats") o.repeats = std::stoi(value());
+      else if (a == "--json") o.json = true;
       else if (a == "-h" || a == "--help") {
         std::printf("usage: bench_throughput [--quick] [--rows fast0,fast0.01,paper0,paper0.01[,fast0h]] "
                     "[--seconds S] [--steps K] [--warmup W] [--seed N] [--count N] [--no-lammps] [--lmp PATH] "
-                    "[--cache DIR | --no-cache] [--keep DIR]\n");
+                    "[--cache DIR | --no-cache] [--keep DIR] [--repeats R] [--json]\n");
         return 0;
       } else throw std::invalid_argument("unknown option " + a);
     }

@@ -18,6 +18,7 @@ struct ExportArgs {
   std::unique_ptr<RunConfigOptions> config;
   std::string out_dir;
   std::string pair_style = "auto";
+  std::string walls = "intersect";
   std::int64_t steps = 0;
 };
 
@@ -27,6 +28,7 @@ int export_command(const ExportArgs& args) {
   const engine::RunConfig run_config = config::to_run_config(resolved);
   config::LammpsExportOptions options;
   options.pair_style = config::parse_lammps_pair_style(args.pair_style);
+  options.walls = config::parse_lammps_walls(args.walls);
   if (args.steps < 0) throw config::InputError("--steps", "must be >= 0 (0: max_time_s / dt)");
   options.steps = args.steps;
   options.provenance = "config " + args.config->source() +
@@ -63,6 +65,9 @@ void add_export_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--out", args->out_dir, "Directory for data.clogmap and in.clogmap")->required();
   cmd->add_option("--pair-style", args->pair_style,
                   "auto (gran/hertz/history where exact, else granular) | gran/hertz/history | granular");
+  cmd->add_option("--walls", args->walls,
+                  "intersect (one wall fix on the intersection of the segments' solids: one contact at a corner, "
+                  "as clogmap) | per-segment (one fix per segment the pile can touch)");
   cmd->add_option("--steps", args->steps, "Default run length of the script [steps] (0: max_time_s / dt)");
   cmd->callback([args, &exit_status] {
     exit_status = guarded("export-lammps", [&] { return export_command(*args); });

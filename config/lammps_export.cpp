@@ -87,6 +87,12 @@ LammpsPairStyle parse_lammps_pair_style(const std::string& text) {
   throw InputError("--pair-style", "must be auto, gran/hertz/history or granular, not '" + text + "'");
 }
 
+LammpsWalls parse_lammps_walls(const std::string& text) {
+  if (text == "intersect") return LammpsWalls::intersect;
+  if (text == "per-segment") return LammpsWalls::per_segment;
+  throw InputError("--walls", "must be intersect or per-segment, not '" + text + "'");
+}
+
 double lammps_tsuji_alpha(double e) {
   // LAMMPS pair granular `damping tsuji` (pair_granular.cpp, 29Sep2021), verbatim.
   return 1.2728 - 4.2783 * e + 11.087 * e * e - 22.348 * e * e * e + 27.467 * std::pow(e, 4) -
@@ -222,8 +228,12 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
                    "LAMMPS starts every spring at zero");
   approx.push_back("Exits: clogmap removes disks below y = " + num(hopper.y_removal_m) +
                    " m every ~1 us; LAMMPS loses them at that box face at the next reneighbouring");
-  approx.push_back("Orifice corners: the converging walls extend 10 nm below the orifice so that LAMMPS's "
-                   "intersect region keeps one corner contact, as clogmap");
+  if (options.walls == LammpsWalls::intersect)
+    approx.push_back("Orifice corners: the converging walls extend 10 nm below the orifice so that LAMMPS's "
+                     "intersect region keeps one corner contact, as clogmap");
+  else
+    approx.push_back("Orifice corners: one wall fix per segment, so a disk at the orifice corner can feel the "
+                     "converging and the throat wall at once (clogmap: one contact there)");
   approx.push_back("Force summation order differs, so trajectories decorrelate after a while (granular flow is "
                    "chaotic): compare flow statistics, not particle paths");
 
@@ -275,10 +285,22 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
        "neigh_modify delay 0 every 1 check yes\n"
        "timestep " << num(ex.dt_s) << "\n\n"
        "# Hopper walls: one solid per segment, the open hopper is the region outside all of them.\n"
-    << solids.regions << "region hopper_walls intersect " << solids.names.size();
-  for (const auto& name : solids.names) s << ' ' << name;
-  s << "\nfix walls all wall/gran/region " << wall_law << " region hopper_walls\n\n"
-    << "fix gravity all gravity " << num(g) << " vector 0 -1 0\n"
+    << solids.regions;
+  if (options.walls == LammpsWalls::intersect) {
+    s << "region hopper_walls intersect " << solids.names.size();
+    for (const auto& name : solids.names) s << ' ' << name;
+    s << "\nfix walls all wall/gran/region " << wall_law << " region hopper_walls\n\n";
+  } else {
+    // One fix per solid the pile can reach: the reservoir's only when a disk is above the cone top.
+    double pile_top = hopper.y_exit_m;
+    for (std::size_t i = 0; i < n; ++i) pile_top = std::max(pile_top, p.y[i] + p.radius[i]);
+    s << "# One wall fix per segment the pile can touch (as a LAMMPS user would write it).\n";
+    for (const auto& name : solids.names)
+      if (name.find("reservoir") == std::string::npos || pile_top > hopper.y_cone_top_m)
+        s << "fix " << name << " all wall/gran/region " << wall_law << " region " << name << "\n";
+    s << "\n";
+  }
+  s << "fix gravity all gravity " << num(g) << " vector 0 -1 0\n"
        "fix integrate all nve/sphere\n"
        "fix twod all enforce2d\n\n"
        "# Disks leaving through the bottom face (y = " << num(hopper.y_removal_m) << " m) are lost, as clogmap removes them.\n"

@@ -26,8 +26,19 @@ enum class LammpsPairStyle {
 // Parses "auto" | "gran/hertz/history" | "granular"; throws InputError("--pair-style", ...).
 LammpsPairStyle parse_lammps_pair_style(const std::string& text);
 
+// How the walls become LAMMPS fixes. `intersect`: one fix wall/gran/region on the intersection
+// of every segment's solid (one contact at a corner, as clogmap). `per_segment`: one fix per
+// solid the pile can touch (cone and throat slabs; reservoir slabs when a disk reaches above the
+// cone top), as a LAMMPS user would write it: a disk at the orifice corner can feel both the
+// cone and the throat wall there.
+enum class LammpsWalls { intersect, per_segment };
+
+// Parses "intersect" | "per-segment"; throws InputError("--walls", ...).
+LammpsWalls parse_lammps_walls(const std::string& text);
+
 struct LammpsExportOptions {
   LammpsPairStyle pair_style = LammpsPairStyle::automatic;
+  LammpsWalls walls = LammpsWalls::intersect;
   std::string data_file_name = "data.clogmap";  // as read_data sees it, relative to the run dir
   std::int64_t steps = 0;    // default of the script's `nsteps` variable; 0: max_time_s / dt
   int thermo_every = 0;      // thermo output interval [steps]; 0: about 100 lines per run

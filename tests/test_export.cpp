@@ -151,6 +151,31 @@ TEST_CASE("export-lammps: lammps_hertz_history without cohesion exports pair gra
   CHECK(gamma > 0);
 }
 
+TEST_CASE("export-lammps: --walls per-segment gives one wall fix per segment the pile can touch") {
+  const clogmap::engine::RunConfig config = small_config(kSmall);
+  const clogmap::engine::Hopper hopper = clogmap::engine::make_hopper(config.hopper);
+  const auto fixes = [&](const clogmap::engine::Particles& p, clogmap::config::LammpsWalls walls) {
+    clogmap::config::LammpsExportOptions options;
+    options.walls = walls;
+    const std::string script = clogmap::config::export_lammps(config, hopper, p, options).input_script;
+    std::vector<std::string> names;
+    std::istringstream lines(script);
+    for (std::string line; std::getline(lines, line);)
+      if (line.rfind("fix ", 0) == 0 && line.find("wall/gran/region") != std::string::npos)
+        names.push_back(line.substr(4, line.find(' ', 4) - 4));
+    return names;
+  };
+  clogmap::engine::Simulation sim(clogmap::engine::hopper_simulation_setup(config, hopper));
+  sim.add_particle(0, hopper.y_orifice_m - 1e-3, 1e-4);  // in the throat: the reservoir walls are out of reach
+  CHECK(fixes(sim.particles(), clogmap::config::LammpsWalls::intersect) == std::vector<std::string>{"walls"});
+  CHECK(fixes(sim.particles(), clogmap::config::LammpsWalls::per_segment) ==
+        std::vector<std::string>{"wall_right_cone", "wall_right_throat", "wall_left_cone", "wall_left_throat"});
+  sim.add_particle(0, hopper.y_cone_top_m + 1e-3, 1e-4);  // and one above the cone top: all six
+  CHECK(fixes(sim.particles(), clogmap::config::LammpsWalls::per_segment).size() == 6);
+  CHECK_THROWS_WITH_AS(clogmap::config::parse_lammps_walls("union"),
+                       doctest::Contains("--walls: must be intersect or per-segment"), clogmap::config::InputError);
+}
+
 TEST_CASE("export-lammps: bad input exits 2 with one line naming the field, nothing written") {
   const std::string root = clogmap::test::scratch_dir("export_bad");
   struct Bad {
