@@ -30,6 +30,8 @@ except ImportError as error:  # the sweep goes on without pictures
 G_AXIS = "gravity_G"
 PHI_AXIS = "material.cohesion_N_per_m"
 G = 9.8  # m/s^2, the unit of gravity in specs
+with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "schemas", "run.schema.json")) as _schema:
+    RUN_SCHEMA = json.load(_schema)  # the run config's defaults
 
 plt.rcParams.update({"font.size": 9, "axes.titlesize": 9, "figure.titlesize": 10, "savefig.dpi": 110,
                      "svg.hashsalt": "clogmap", "svg.fonttype": "path"})
@@ -575,6 +577,80 @@ def boundary(sweep):
     return finish(fig, sweep, f"Boundary search: {axis} where P_clog = {sweep.spec['boundary'].get('probability', 0.5)}")
 
 
+def wilson(k, n, z=1.96):
+    """95 % Wilson score interval of k successes in n trials (as the sweep's clog_probability_lo/hi)."""
+    p = k / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return centre - half, centre + half
+
+
+def mean_radius_m(spec):
+    """<R> of the spec's sizes (uniform in diameter; the schema's defaults, the fast preset's,
+    where the spec leaves them to its preset)."""
+    base = spec.get("base", {})
+    d = base.get("particles", {}).get("diameter", {})
+    if base.get("preset", "fast") != "fast" and not d:
+        raise Missing("the sizes are the paper preset's: give base.particles.diameter for <R>")
+    defaults = RUN_SCHEMA["properties"]["particles"]["properties"]["diameter"]["properties"]
+    if d.get("distribution", defaults["distribution"]["default"]) != "uniform_diameter":
+        raise Missing("<R> is computed for uniform_diameter sizes only")
+    return 0.25 * (d.get("min_m", defaults["min_m"]["default"]) + d.get("max_m", defaults["max_m"]["default"]))
+
+
+def bond_collapse(sweep):
+    """A boundary search over cohesion at several gravities: P(clog) against the static granular
+    Bond number Bo = phi / (rho g <R>^2). If phi_c grows like g the gravities' curves coincide;
+    if like g^0.6 they spread by g^-0.4 in Bo. Lines: each gravity's fitted logistic (posterior
+    median critical value and width); dots: its runs binned by half-decades of Bo with 95 %
+    Wilson intervals."""
+    if sweep.spec["boundary"]["axis"] != PHI_AXIS or "boundary/gravity_G" not in sweep.data:
+        raise Missing("needs a search over material.cohesion_N_per_m with gravity_G as the outer axis")
+    sweep.need("boundary/critical", "boundary/width", "boundary/run_point", "boundary/run_value",
+               "boundary/run_status")
+    g = np.asarray(sweep.data["boundary/gravity_G"], float)
+    crit, width = (np.asarray(sweep.data[f"boundary/{k}"], float) for k in ("critical", "width"))
+    radius = mean_radius_m(sweep.spec)
+    rho = sweep.spec.get("base", {}).get("particles", {}).get(
+        "density_kg_m3", RUN_SCHEMA["properties"]["particles"]["properties"]["density_kg_m3"]["default"])
+    run_point = np.asarray(sweep.data["boundary/run_point"], int)
+    run_value = np.asarray(sweep.data["boundary/run_value"], float)
+    run_status = sweep.data["boundary/run_status"]
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    palette = plt.get_cmap("viridis")
+    for k in range(len(g)):
+        colour = palette(k / max(1, len(g) - 1))
+        per_phi = 1.0 / (rho * g[k] * G * radius ** 2)  # Bo per N/m of cohesion
+        counted = [(v * per_phi, st == "clogged") for v, st, p in zip(run_value, run_status, run_point)
+                   if p == k and st in ("clogged", "drained")]
+        if counted:
+            log_bo = np.log10([b for b, _ in counted])
+            clog = np.array([c for _, c in counted], float)
+            bins = np.floor(2 * log_bo)
+            for b in np.unique(bins):
+                inside = bins == b
+                n, kc = int(inside.sum()), int(clog[inside].sum())
+                lo, hi = wilson(kc, n)
+                ax.errorbar([10 ** ((b + 0.5) / 2) * (1 + 0.04 * (k - len(g) / 2))], [kc / n],
+                            yerr=[[kc / n - lo], [hi - kc / n]], fmt="o", ms=3 + 0.5 * min(n, 8), color=colour,
+                            alpha=0.8, capsize=2)
+        if np.isfinite(crit[k]) and np.isfinite(width[k]):
+            u = np.linspace(-4 * width[k] - 1, 4 * width[k] + 1, 200)
+            ax.plot(crit[k] * np.exp(u) * per_phi, 1 / (1 + np.exp(-u / width[k])), color=colour, lw=1.5,
+                    label=f"g = {g[k]:g} G: Bo_c = {crit[k] * per_phi:.3g}")
+        elif counted:
+            ax.plot([], [], "o", color=colour, label=f"g = {g[k]:g} G: no critical value in range")
+    ax.set_xscale("log")
+    ax.set_ylim(-0.05, 1.05)
+    ax.set_xlabel(f"static Bond number Bo = φ / (ρ g ⟨R⟩²),  ρ = {rho:g} kg/m³, ⟨R⟩ = {radius * 1e3:g} mm")
+    ax.set_ylabel("P(clog)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7, loc="upper left")
+    fig.text(0.01, 0.012, "lines: fitted logistic per gravity; dots: runs binned by half-decades of Bo, "
+             "95 % Wilson intervals", fontsize=7)
+    fig.tight_layout(rect=(0, 0.03, 1, 0.88))
+    return finish(fig, sweep, "Clog probability against the static Bond number: do the gravities collapse?")
+
 # name -> function; one more figure kind is one more entry.
 FIGURES = {
     "phase_map": phase_map,
@@ -584,7 +660,9 @@ FIGURES = {
     "discharge_curves": discharge_curves,
     "clog_probability": clog_probability,
     "boundary": boundary,
+    "bond_collapse": bond_collapse,
 }
+SEARCH_FIGURES = ("boundary", "bond_collapse")  # the kinds a boundary search draws (no grid points)
 FORMATS = ("png", "svg", "pdf")
 
 
@@ -617,9 +695,9 @@ def main(argv):
         try:
             if name not in FIGURES:
                 raise Missing(f"unknown figure kind (known: {', '.join(FIGURES)})")
-            if sweep.points == 0 and name != "boundary":
+            if sweep.points == 0 and name not in SEARCH_FIGURES:
                 raise Missing("results.h5 has no grid points (/points)")
-            if name == "boundary" and "boundary" not in sweep.spec:
+            if name in SEARCH_FIGURES and "boundary" not in sweep.spec:
                 raise Missing("not a boundary search")
             fig = FIGURES[name](sweep)
         except Missing as why:

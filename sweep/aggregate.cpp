@@ -46,6 +46,13 @@ const json& bond_of(const json& result, const char* when) {
 
 }  // namespace
 
+CostLedger ledger_of(const json& result) {
+  CostLedger run;
+  double* parts[3] = {&run.fill, &run.discharge, &run.tail};
+  for (std::size_t k = 0; k < kLedgerKeys.size(); ++k) *parts[k] = number_at(result, kLedgerKeys[k]).value_or(0.0);
+  return run;
+}
+
 void CostLedger::add(const CostLedger& other) {
   fill += other.fill;
   discharge += other.discharge;
@@ -151,9 +158,7 @@ Aggregate aggregate(const SweepSpec& spec, const TaskSet& tasks, const std::vect
     static const json kNoResult;
     const json& result = record.contains("result") ? record["result"] : kNoResult;
     if (result.is_object()) {
-      CostLedger run;
-      double* parts[3] = {&run.fill, &run.discharge, &run.tail};
-      for (std::size_t k = 0; k < kLedgerKeys.size(); ++k) *parts[k] = number_at(result, kLedgerKeys[k]).value_or(0.0);
+      const CostLedger run = ledger_of(result);
       point.particle_steps.add(run);
       out.particle_steps.add(run);
       if (const auto v = number_at(result, "max_overlap_ratio_seen"))

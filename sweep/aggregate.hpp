@@ -48,6 +48,8 @@ struct CostLedger {
 };
 inline constexpr std::array<const char*, 3> kLedgerKeys{
     {"fill_particle_steps", "discharge_particle_steps", "tail_particle_steps"}};
+// The ledger of one run's result object (keys it lacks count 0).
+CostLedger ledger_of(const json& result);
 
 struct PointSummary {
   std::size_t recorded = 0;  // repetitions in the journal

@@ -212,6 +212,11 @@ std::vector<fs::path> write_sweep_outputs(const SweepSpec& spec, const TaskSet& 
   if (spec.boundary) {
     const BoundaryPlan plan = plan_boundary(spec, tasks, all_records(dir));
     const std::vector<LawFit> law = fit_boundary_law(spec, tasks, plan);
+    if (particle_steps)
+      for (const PointSearch& point : plan.points)
+        for (const BoundaryRun& run : point.runs)
+          if (run.record.contains("result") && run.record["result"].is_object())
+            particle_steps->add(ledger_of(run.record["result"]));
     return write_boundary_outputs(dir, BoundaryData{spec, tasks, plan, law});
   }
   const std::vector<json> records = records_by_task(tasks, all_records(dir));
@@ -261,7 +266,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepO
     run_rounds(spec, tasks, options, journal, outcome);
     if (!outcome.complete || options.shard_count > 1) return outcome;
     const auto t0 = std::chrono::steady_clock::now();
-    outcome.outputs = write_sweep_outputs(spec, tasks, options.dir);
+    outcome.outputs = write_sweep_outputs(spec, tasks, options.dir, &outcome.particle_steps);
     outcome.output_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return outcome;
   }
