@@ -603,12 +603,17 @@ def bond_collapse(sweep):
     Bond number Bo = phi / (rho g <R>^2). If phi_c grows like g the gravities' curves coincide;
     if like g^0.6 they spread by g^-0.4 in Bo. Lines: each gravity's fitted logistic (posterior
     median critical value and width); dots: its runs binned by half-decades of Bo with 95 %
-    Wilson intervals."""
-    if sweep.spec["boundary"]["axis"] != PHI_AXIS or "boundary/gravity_G" not in sweep.data:
-        raise Missing("needs a search over material.cohesion_N_per_m with gravity_G as the outer axis")
+    Wilson intervals, at the bin's geometric mean; ticks: every run."""
+    if sweep.spec["boundary"]["axis"] != PHI_AXIS:
+        raise Missing("needs a search over material.cohesion_N_per_m")
     sweep.need("boundary/critical", "boundary/width", "boundary/run_point", "boundary/run_value",
                "boundary/run_status")
-    g = np.asarray(sweep.data["boundary/gravity_G"], float)
+    crit = np.asarray(sweep.data["boundary/critical"], float)
+    if "boundary/gravity_G" in sweep.data:
+        g = np.asarray(sweep.data["boundary/gravity_G"], float)
+    else:  # gravity is not an outer axis: the base's (or the default) at every point
+        g = np.full(len(crit), float(sweep.spec.get("base", {}).get("gravity_G",
+                                                                    RUN_SCHEMA["properties"]["gravity_G"]["default"])))
     crit, width = (np.asarray(sweep.data[f"boundary/{k}"], float) for k in ("critical", "width"))
     radius = mean_radius_m(sweep.spec)
     rho = sweep.spec.get("base", {}).get("particles", {}).get(
@@ -626,12 +631,15 @@ def bond_collapse(sweep):
         if counted:
             log_bo = np.log10([b for b, _ in counted])
             clog = np.array([c for _, c in counted], float)
+            # Every run as a tick just outside [0, 1]: clogged above, drained below.
+            ax.scatter(10 ** log_bo, np.where(clog > 0, 1.035, -0.035) + 0.008 * (k - len(g) / 2), marker="|",
+                       s=40, color=colour, alpha=0.7, linewidths=1)
             bins = np.floor(2 * log_bo)
             for b in np.unique(bins):
                 inside = bins == b
                 n, kc = int(inside.sum()), int(clog[inside].sum())
                 lo, hi = wilson(kc, n)
-                ax.errorbar([10 ** ((b + 0.5) / 2) * (1 + 0.04 * (k - len(g) / 2))], [kc / n],
+                ax.errorbar([10 ** log_bo[inside].mean() * (1 + 0.04 * (k - len(g) / 2))], [kc / n],
                             yerr=[[kc / n - lo], [hi - kc / n]], fmt="o", ms=3 + 0.5 * min(n, 8), color=colour,
                             alpha=0.8, capsize=2)
         if np.isfinite(crit[k]) and np.isfinite(width[k]):
@@ -641,15 +649,16 @@ def bond_collapse(sweep):
         elif counted:
             ax.plot([], [], "o", color=colour, label=f"g = {g[k]:g} G: no critical value in range")
     ax.set_xscale("log")
-    ax.set_ylim(-0.05, 1.05)
+    ax.set_ylim(-0.07, 1.07)
     ax.set_xlabel(f"static Bond number Bo = φ / (ρ g ⟨R⟩²),  ρ = {rho:g} kg/m³, ⟨R⟩ = {radius * 1e3:g} mm")
     ax.set_ylabel("P(clog)")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7, loc="upper left")
-    fig.text(0.01, 0.012, "lines: fitted logistic per gravity; dots: runs binned by half-decades of Bo, "
-             "95 % Wilson intervals", fontsize=7)
+    fig.text(0.01, 0.012, "lines: fitted logistic per gravity; dots: runs per half-decade of Bo (95 % Wilson); "
+             "ticks: each run (top: clogged)", fontsize=7)
     fig.tight_layout(rect=(0, 0.03, 1, 0.88))
-    return finish(fig, sweep, "Clog probability against the static Bond number: do the gravities collapse?")
+    title = "Clog probability against the static Bond number"
+    return finish(fig, sweep, title + (": do the gravities collapse?" if len(g) > 1 else f" at g = {g[0]:g} G"))
 
 # name -> function; one more figure kind is one more entry.
 FIGURES = {
