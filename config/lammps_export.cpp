@@ -4,11 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <numbers>
 #include <sstream>
 
 #include "config/run_config_json.hpp"
-#include "engine/beverloo.hpp"
 #include "engine/discharge.hpp"
 #include "engine/fill.hpp"
 #include "engine/material.hpp"

@@ -4,10 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <stdexcept>
 
-#include "engine/beverloo.hpp"
 #include "engine/discharge.hpp"
 #include "engine/fill.hpp"
 #include "engine/hopper.hpp"
