@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""Figures of a finished sweep, from its results.h5 alone (never the journal), so they can be
-remade from committed results.
+"""Figures of a finished sweep, from its results.h5 (never the journal), so they can be remade
+from committed results; a DIR/runs.log (science/run.sh, validate/run.sh) adds the command, wall
+time and machine to every title.
 
 usage: /usr/bin/python3 plot/clogmap_plot.py DIR [--out DIR/plots] [--format png|svg|pdf]
 
@@ -121,6 +122,21 @@ class Sweep:
         return (f"sweep '{self.name}'  ·  preset {', '.join(map(str, presets))}  ·  "
                 f"N = {', '.join(map(str, counts))} disks  ·  {runs}")
 
+    def provenance(self):
+        """What ran the sweep, for how long and where, from DIR/runs.log when the sweep was run
+        by science/run.sh or validate/run.sh (results.h5 itself holds no wall-clock data)."""
+        path = os.path.join(self.folder, "runs.log")
+        if not os.path.isfile(path):
+            return ""
+        calls = [line.rstrip("\n").split("\t") for line in open(path) if line.count("\t") >= 4]
+        if not calls:
+            return ""
+        wall = sum(float(c[2].split()[0]) for c in calls if c[2].split()[0].replace(".", "", 1).isdigit())
+        words = calls[-1][1].split()
+        command = " ".join(["clogmap"] + words[1:]) if words else ""
+        machine = calls[-1][3].split(", load")[0]
+        return f"{command}\n{wall:.0f} s wall over {len(calls)} call(s), {machine}"
+
     def numeric(self, axis):
         return np.asarray(self.grid[axis]).dtype.kind in "fiu"
 
@@ -147,7 +163,10 @@ class Sweep:
 
 
 def finish(fig, sweep, title):
-    fig.suptitle(f"{title}\n{sweep.caption()}", fontsize=9)
+    provenance = sweep.provenance()
+    fig.suptitle(f"{title}\n{sweep.caption()}" + (f"\n{provenance}" if provenance else ""), fontsize=9)
+    if provenance:  # two more title lines: lower the axes' top by their height
+        fig.subplots_adjust(top=fig.subplotpars.top - 0.3 / fig.get_figheight())
     return fig
 
 
