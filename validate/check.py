@@ -62,8 +62,8 @@ class Sweep:
 def finish(fig, ax, sweep, out):
     """Legend, the what-ran footnote, and the file."""
     ax.legend(fontsize=8)
-    fig.text(0.01, 0.01, sweep.label(), fontsize=6)
-    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    fig.text(0.01, 0.01, sweep.label().replace("; ", "\n", 1), fontsize=6)  # what ran, then where
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
     fig.savefig(out, dpi=110)
     plt.close(fig)
 
