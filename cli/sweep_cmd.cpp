@@ -252,7 +252,7 @@ int merge_main(const std::string& out, const std::vector<std::string>& inputs) {
   return 0;
 }
 
-int status_main(const std::string& dir) {
+int status_main(const std::string& dir, bool runs) {
   std::error_code ec;
   if (!fs::exists(sweep::spec_file_of(dir), ec))
     throw config::InputError(dir, std::string("not a sweep folder (no ") + sweep::kSpecFile + ")");
@@ -261,12 +261,17 @@ int status_main(const std::string& dir) {
   sweep::JournalScan journal = sweep::read_journal(fs::path(dir) / sweep::kJournalFile);
   const std::optional<std::size_t> shards = sweep::shard_count_in(dir);
   if (!shards) {
-    std::fputs(sweep::status_text(spec, tasks, journal).c_str(), stdout);
+    std::fputs((runs ? sweep::runs_text(spec, tasks, journal.records) : sweep::status_text(spec, tasks, journal)).c_str(),
+               stdout);
     return 0;
   }
   // A folder split into shards: the grid table over every journal in it, then the shards.
   const sweep::ClusterProgress progress = sweep::cluster_progress(spec, tasks, dir, *shards);
   journal.records = progress.found;
+  if (runs) {
+    std::fputs(sweep::runs_text(spec, tasks, journal.records).c_str(), stdout);
+    return 0;
+  }
   std::fputs(sweep::status_text(spec, tasks, journal).c_str(), stdout);
   std::fputs(cluster_status_text(spec, tasks, dir, *shards).c_str(), stdout);
   return 0;
@@ -304,11 +309,16 @@ void add_sweep_commands(CLI::App& app, int& exit_status) {
   sweep->callback([args, &exit_status] { exit_status = guarded("sweep", [&] { return sweep_main(*args); }); });
 
   auto dir = std::make_shared<std::string>();
+  auto runs = std::make_shared<bool>(false);
   CLI::App* status = app.add_subcommand(
       "status", "Done / pending / failed tasks per grid point of a sweep folder; per shard (and its SLURM jobs) "
                 "for a folder split by `clogmap slurm`");
   status->add_option("dir", *dir, "Sweep output folder")->required();
-  status->callback([dir, &exit_status] { exit_status = guarded("status", [&] { return status_main(*dir); }); });
+  status->add_flag("--runs", *runs,
+                   "One line per recorded run instead (axis values, status, disks out, wall time, particle-steps "
+                   "of fill / discharge / tail), from every journal in DIR");
+  status->callback(
+      [dir, runs, &exit_status] { exit_status = guarded("status", [&] { return status_main(*dir, *runs); }); });
 
   auto merge_out = std::make_shared<std::string>();
   auto merge_in = std::make_shared<std::vector<std::string>>();

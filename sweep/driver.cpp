@@ -429,4 +429,52 @@ std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const Journ
   return out;
 }
 
+namespace {
+
+// One row of runs_text: what a recorded run gave and what it cost, from its journal record.
+std::string run_row(const json& record) {
+  const json empty = json::object();
+  const json& r = record.contains("result") ? record["result"] : empty;
+  const auto number = [&](const char* key) {
+    return r.contains(key) && r[key].is_number() ? value_text(r[key]) : std::string("-");
+  };
+  std::string row = record.value("status", std::string("-"));
+  for (const char* key : {"discharged", "wall_time_s", "fill_particle_steps", "discharge_particle_steps",
+                          "tail_particle_steps"}) {
+    row += '\t';
+    row += number(key);
+  }
+  return row + "\n";
+}
+
+}  // namespace
+
+std::string runs_text(const SweepSpec& spec, const TaskSet& tasks, const std::vector<json>& records) {
+  std::string out;
+  for (const Axis& axis : spec.grid) out += axis.path + "\t";
+  if (spec.boundary) out += spec.boundary->axis + "\tround\t";
+  out += "repetition\tstatus\tdischarged\twall_time_s\tfill_particle_steps\tdischarge_particle_steps\t"
+         "tail_particle_steps\n";
+  const auto coordinates = [&](std::size_t point) {
+    std::string text;
+    for (std::size_t a = 0; a < spec.grid.size(); ++a)
+      text += value_text(spec.grid[a].values[tasks.points[point].axis_index[a]]) + "\t";
+    return text;
+  };
+  if (spec.boundary) {
+    const BoundaryPlan plan = plan_boundary(spec, tasks, records);
+    for (std::size_t p = 0; p < plan.points.size(); ++p)
+      for (const BoundaryRun& run : plan.points[p].runs)
+        if (!run.record.is_null())
+          out += coordinates(p) + value_text(json(run.value)) + "\t" + std::to_string(run.round + 1) + "\t" +
+                 std::to_string(run.task.repetition) + "\t" + run_row(run.record);
+    return out;
+  }
+  const std::vector<json> by_task = records_by_task(tasks, records);
+  for (const Task& t : tasks.tasks)
+    if (!by_task[t.index].is_null())
+      out += coordinates(t.point) + std::to_string(t.repetition) + "\t" + run_row(by_task[t.index]);
+  return out;
+}
+
 }  // namespace clogmap::sweep

@@ -98,6 +98,11 @@ Completion sweep_completion(const SweepSpec& spec, const TaskSet& tasks, const s
 // counts the tasks of the other shards apart ("other_shards"), not as pending.
 std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const JournalScan& journal);
 
+// One tab-separated line per recorded run (grid coordinates, the boundary axis value and round
+// for a boundary search, repetition, status, disks out, wall time and the cost ledger), in
+// point then run order: what an unfinished sweep has found so far, before its outputs exist.
+std::string runs_text(const SweepSpec& spec, const TaskSet& tasks, const std::vector<json>& records);
+
 inline constexpr const char* kJournalFile = "journal.log";
 inline constexpr const char* kSpecFile = "spec.json";
 

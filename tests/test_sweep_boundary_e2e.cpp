@@ -1,6 +1,8 @@
 // The boundary search through the binary on a test-sized spec, with the grid sweep's checks:
 // outputs identical for 1 and 2 threads, after SIGINT + resume and after kill -9 at several
 // points + resume, and for shards merged; results.h5 read back with h5py; `clogmap status`.
+#include <map>
+#include <sstream>
 #include <doctest/doctest.h>
 #include <signal.h>
 
@@ -54,6 +56,28 @@ TEST_CASE("boundary e2e: 1 and 2 threads give bit-identical boundary.csv and res
   const t::Result status = t::run({CLOGMAP_BINARY, "status", (tmp / "out").string()}, tmp.path());
   CHECK(status.status == 0);
   CHECK(status.out.find("total: 2/2 points done, 12 runs recorded, 0 pending") != std::string::npos);
+  // --runs: a line per recorded run, in point then run order, with its axis value and ledger.
+  const t::Result runs = t::run({CLOGMAP_BINARY, "status", (tmp / "out").string(), "--runs"}, tmp.path());
+  REQUIRE(runs.status == 0);
+  std::istringstream lines(runs.out);
+  std::string line;
+  std::getline(lines, line);
+  CHECK(line == "gravity_G\tmaterial.cohesion_N_per_m\tround\trepetition\tstatus\tdischarged\twall_time_s\t"
+                "fill_particle_steps\tdischarge_particle_steps\ttail_particle_steps");
+  std::map<std::string, int> per_gravity;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> f;
+    std::istringstream fields(line);
+    for (std::string v; std::getline(fields, v, '\t');) f.push_back(v);
+    REQUIRE(f.size() == 10);
+    ++per_gravity[f[0]];
+    const double value = std::stod(f[1]);
+    CHECK((value >= 1e-4 && value <= 1.0));
+    CHECK(std::stoi(f[2]) >= 1);
+    CHECK((f[4] == "clogged" || f[4] == "drained" || f[4] == "timeout"));
+    CHECK(std::stod(f[7]) > 0);  // every run fills
+  }
+  CHECK(per_gravity == std::map<std::string, int>{{"0.16", 6}, {"1", 6}});
 }
 
 TEST_CASE("boundary e2e: results.h5 holds every run's value and outcome and the fitted law, units everywhere") {

@@ -1,6 +1,7 @@
 // The sweep through the binary on a test-sized spec: outputs identical for 1 and 2 threads,
 // after SIGINT/SIGTERM + resume and after kill -9 at several points + resume; results.h5 read
 // back with h5py; a different spec refused; `clogmap status`.
+#include <algorithm>
 #include <doctest/doctest.h>
 #include <signal.h>
 
@@ -48,6 +49,10 @@ TEST_CASE("sweep e2e: 1 and 2 threads give bit-identical results.h5 and CSV and 
   const t::Result status = t::run({CLOGMAP_BINARY, "status", (tmp / "out").string()}, tmp.path());
   CHECK(status.status == 0);
   CHECK(status.out.find("total: 8/8 done, 0 pending") != std::string::npos);
+  const t::Result runs = t::run({CLOGMAP_BINARY, "status", (tmp / "out").string(), "--runs"}, tmp.path());
+  CHECK(runs.status == 0);
+  CHECK(std::count(runs.out.begin(), runs.out.end(), '\n') == 9);  // header + 8 runs
+  CHECK(runs.out.find("\trepetition\tstatus\tdischarged\twall_time_s\tfill_particle_steps\t") != std::string::npos);
 
   // A record whose id is no task of this sweep (as after a model-version bump) is ignored and
   // its task runs again.
