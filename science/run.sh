@@ -25,7 +25,7 @@ for name in "$@"; do
   mkdir -p "$out"
   cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
   printf '%s\t%s sweep %s --out %s %s\t%s s wall\t%s cores, %s, load %s\texit %s\n' "$(date -u +%FT%TZ)" \
-    "$bin" "$spec" "$out" "${threads[*]}" "$wall" "$(nproc)" "$cpu" "$(cut -d' ' -f1-3 /proc/loadavg)" \
+    "$bin" "$spec" "$out" "${threads[*]}" "$wall" "$(nproc --all)" "$cpu" "$(cut -d' ' -f1-3 /proc/loadavg)" \
     "$status" >> "$out/runs.log"
   [ $status -eq 0 ] || exit $status
 done

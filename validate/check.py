@@ -279,10 +279,41 @@ def check_avalanche(sweep, out):
     rows = [("avalanche sizes exponential", f"n = {n} clogged runs ({drained} drained), mean {mean:.1f} disks, "
              f"CV {cv:.2f} (exponential: 1), D* = {d_star:.3f}", "D* < 1.094 (5 %)",
              "pass" if d_star < 1.094 else "FAIL")]
+    # Diagnostics, not verdicts: a first avalanche from a freshly filled pile may arch during
+    # the start-up, before a steady flow exists. A two-population fit (maximum likelihood,
+    # a grid over the fraction and the two means) against one exponential says whether the
+    # sizes are such a mixture; the excess sizes above kTailFrom say whether the runs that got
+    # flowing follow the exponential law. kTailFrom was read off this suite's sizes (the gap
+    # between the start-up cluster and the tail), so the tail row is exploratory.
+    kTailFrom = 15
+    best = None
+    for f in np.linspace(0.05, 0.95, 91):
+        for m1 in np.geomspace(0.5, mean, 60):
+            for m2 in np.geomspace(mean, 10 * mean, 60):
+                ll = np.sum(np.log(f / m1 * np.exp(-sizes / m1) + (1 - f) / m2 * np.exp(-sizes / m2)))
+                if best is None or ll > best[0]:
+                    best = (ll, f, m1, m2)
+    ll_one = np.sum(-np.log(mean) - sizes / mean)
+    lr = 2 * (best[0] - ll_one)
+    rows.append(("avalanche sizes: two populations?", f"ML mixture: {best[1]:.0%} with mean {best[2]:.1f}, "
+                 f"{1 - best[1]:.0%} with mean {best[3]:.1f}; likelihood ratio vs one exponential {lr:.1f} "
+                 f"(2 parameters more)", "one exponential: ratio < 6 (~5 %)", "diagnostic"))
+    tail = sizes[sizes >= kTailFrom] - kTailFrom
+    if len(tail) >= 10:
+        t_mean = tail.mean()
+        t_cdf = 1 - np.exp(-np.sort(tail) / t_mean)
+        m = len(tail)
+        t_d = max(np.max(np.arange(1, m + 1) / m - t_cdf), np.max(t_cdf - np.arange(m) / m))
+        t_star = (t_d - 0.2 / m) * (math.sqrt(m) + 0.26 + 0.5 / math.sqrt(m))
+        rows.append((f"avalanche sizes >= {kTailFrom}: s - {kTailFrom} exponential", f"n = {m}, mean {t_mean:.1f}, "
+                     f"D* = {t_star:.3f}", "D* < 1.094 (5 %)",
+                     "exploratory: " + ("consistent" if t_star < 1.094 else "not exponential")))
     fig, ax = plt.subplots(figsize=(6, 4.5))
     ax.semilogy(sizes, 1 - emp_lo, "o", mfc="none", label="survival of measured sizes")
     xx = np.linspace(0, sizes.max(), 100)
     ax.semilogy(xx, np.exp(-xx / mean), "-", label=f"exponential, mean {mean:.1f}")
+    ax.semilogy(xx, best[1] * np.exp(-xx / best[2]) + (1 - best[1]) * np.exp(-xx / best[3]), "--",
+                label=f"two populations: {best[1]:.0%} mean {best[2]:.1f}, {1 - best[1]:.0%} mean {best[3]:.1f}")
     ax.set_xlabel("avalanche size s [disks out before the clog]")
     ax.set_ylabel("P(size >= s)")
     ax.set_title("Avalanche sizes of a small non-cohesive orifice", fontsize=10)
