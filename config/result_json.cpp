@@ -57,6 +57,10 @@ json result_to_json(const engine::RunResult& r, const json& resolved_config) {
   };
   for (const ResultScalar& scalar : kResultScalars) out[scalar.key] = scalar.value(r);
   if (r.status == engine::RunStatus::unstable) out["unstable_reason"] = r.unstable_reason;
+  if (resolved_config.is_object() && resolved_config.value("unclog_taps", 0) > 0) {
+    out["avalanche_sizes"] = r.avalanche_sizes;
+    out["failed_taps"] = r.failed_taps;
+  }
   return out;
 }
 

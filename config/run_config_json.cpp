@@ -198,6 +198,7 @@ json default_run_json() {
       {"force_dt", d.force_dt},
       {"max_overlap_ratio", d.max_overlap_ratio},
       {"max_time_s", number_or_auto(d.max_time_s)},
+      {"unclog_taps", d.unclog_taps},
       {"seed", d.seed},
   };
 }
@@ -363,6 +364,7 @@ engine::RunConfig to_run_config(const json& resolved) {
   c.force_dt = r.boolean("force_dt");
   c.max_overlap_ratio = r.in_range("max_overlap_ratio", 1e-6, 1.0);
   c.max_time_s = r.positive_or_auto("max_time_s");
+  c.unclog_taps = static_cast<int>(r.integer("unclog_taps", 0, 100000));
   c.seed = static_cast<std::uint64_t>(r.integer("seed", 0, std::numeric_limits<long long>::max()));
 
   if (c.dt_s > 0 && !c.force_dt) {

@@ -82,6 +82,10 @@ struct RunConfig {
   bool force_dt = false;    // accept a dt above the stable bound
   double max_overlap_ratio = 0.5;  // overlap / R_eff (wall: / R) that stops a run as unstable [1]
   double max_time_s = 0.0;  // simulated time after plug removal [s]; 0: 3 T_drain + the fall to the removal line
+  // After a clog, tap (kick the disks over the orifice upward) and go on, up to this many
+  // taps, recording every avalanche: the repeated-avalanche protocol of clogging experiments.
+  // 0: the run stops at its first clog (physics.md §4).
+  int unclog_taps = 0;
   std::uint64_t seed = 1;
 };
 

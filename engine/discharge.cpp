@@ -38,23 +38,29 @@ double tau_for(double t_drain_s, double mean_interval_s) { return std::max(0.1 *
 }  // namespace
 
 void StopCriteria::on_exit(double time_s) {
-  if (exits_ > 0) {
+  if (avalanche_exits_ > 0) {
     // The mean interval including the pause that ends now: a pause long against the flow so far.
-    const double mean_interval = (time_s - first_exit_) / static_cast<double>(exits_);
+    const double mean_interval = (time_s - first_exit_) / static_cast<double>(avalanche_exits_);
     if (time_s - last_exit_ > tau_for(t_drain_, mean_interval)) ++restarts_;
   } else {
     first_exit_ = time_s;
   }
-  last_exit_ = time_s;
+  last_exit_ = quiet_since_ = time_s;
   ++exits_;
+  ++avalanche_exits_;
+}
+
+void StopCriteria::start_avalanche(double time_s) {
+  avalanche_exits_ = 0;
+  quiet_since_ = time_s;
 }
 
 double StopCriteria::tau_s() const {
-  return tau_for(t_drain_, exits_ >= 2 ? (last_exit_ - first_exit_) / (exits_ - 1) : 0.0);
+  return tau_for(t_drain_, avalanche_exits_ >= 2 ? (last_exit_ - first_exit_) / (avalanche_exits_ - 1) : 0.0);
 }
 
 bool StopCriteria::clogged(double t, int remaining_above_exit, bool still) const {
-  return t - last_exit_ >= tau_s() && remaining_above_exit * 20 >= n_ && still;
+  return t - quiet_since_ >= tau_s() && remaining_above_exit * 20 >= n_ && still;
 }
 
 Discharge::Discharge(Simulation& sim, const Hopper& hopper, DischargeObserver& observer, const DischargeSetup& setup,
@@ -69,11 +75,26 @@ Discharge::Discharge(Simulation& sim, const Hopper& hopper, DischargeObserver& o
       // Observers every ~1 us of simulated time (>= 1 step); samples every 2 ms.
       check_every_(std::max(1, static_cast<int>(1e-6 / sim.dt()))),
       steps_at_start_(sim.particle_steps()),
-      steps_at_last_exit_(sim.particle_steps()) {
+      steps_at_last_exit_(sim.particle_steps()),
+      y_orifice_m_(hopper.y_orifice_m),
+      taps_left_(setup.unclog_taps) {
   sim_.set_wall_active(static_cast<std::size_t>(hopper.plug_index), false);
 }
 
 double Discharge::time_s() const { return sim_.time() - t0_; }
+
+// Breaks the arch the way a tap on the silo does: every disk within 2 D of the orifice centre
+// gets an upward speed sqrt(2 g <d>) (enough to rise one mean diameter) added, deterministically.
+void Discharge::tap() {
+  Particles& p = sim_.particles_mutable();
+  const double reach = 2.0 * setup_.orifice_m;
+  const double kick = std::sqrt(2.0 * sim_.gravity() * setup_.mean_diameter_m);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double dy = p.y[i] - y_orifice_m_;
+    if (p.x[i] * p.x[i] + dy * dy < reach * reach) p.vy[i] += kick;
+  }
+  tapped_ = true;
+}
 
 std::uint64_t Discharge::discharge_particle_steps() const { return steps_at_last_exit_ - steps_at_start_; }
 std::uint64_t Discharge::tail_particle_steps() const { return sim_.particle_steps() - steps_at_last_exit_; }
@@ -100,9 +121,20 @@ bool Discharge::advance(int steps) {
     if (bond_) observer_.sample_bond(sim_, *bond_);
   }
   if (criteria_.drained()) return stop(RunStatus::drained);
-  if (t - criteria_.last_exit_s() >= criteria_.tau_s() &&
-      criteria_.clogged(t, observer_.remaining_above_exit(sim_), observer_.mean_speed_above_exit(sim_) < still_speed_))
-    return stop(RunStatus::clogged);
+  if (t - criteria_.quiet_since_s() >= criteria_.tau_s() &&
+      criteria_.clogged(t, observer_.remaining_above_exit(sim_), observer_.mean_speed_above_exit(sim_) < still_speed_)) {
+    if (setup_.unclog_taps > 0) {
+      // The avalanche that just ended: from plug removal (may be 0) or from a tap that freed disks.
+      if (!tapped_ || criteria_.avalanche_exits() > 0)
+        avalanche_sizes_.push_back(criteria_.avalanche_exits());
+      else
+        ++failed_taps_;
+    }
+    if (taps_left_ == 0) return stop(RunStatus::clogged);
+    --taps_left_;
+    tap();
+    criteria_.start_avalanche(t);
+  }
   if (t >= setup_.max_time_s) return stop(RunStatus::timeout);
   return !stopped_;
 }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "engine/hopper.hpp"
 #include "engine/observe.hpp"
@@ -45,11 +46,18 @@ class StopCriteria {
   int restarts() const { return restarts_; }
   double last_exit_s() const { return last_exit_; }
 
+  // A tap at time_s starts a new avalanche: tau and restarts then look at its exits only, and
+  // the pause that makes a clog counts from the tap.
+  void start_avalanche(double time_s);
+  int avalanche_exits() const { return avalanche_exits_; }
+  // The last exit or tap, whichever is later: when the current pause began.
+  double quiet_since_s() const { return quiet_since_; }
+
  private:
   int n_, drained_count_;
   double t_drain_;
-  int exits_ = 0, restarts_ = 0;
-  double first_exit_ = 0, last_exit_ = 0;
+  int exits_ = 0, restarts_ = 0, avalanche_exits_ = 0;
+  double first_exit_ = 0, last_exit_ = 0, quiet_since_ = 0;
 };
 
 struct DischargeSetup {
@@ -57,6 +65,8 @@ struct DischargeSetup {
   double t_drain_s;        // Beverloo estimate
   double max_time_s;       // time cap after plug removal
   double mean_diameter_m;  // <d>, for the still-speed of the clog criterion
+  int unclog_taps = 0;     // taps left after clogs (RunConfig::unclog_taps)
+  double orifice_m = 0;    // D, the reach of a tap
 };
 
 class Discharge {
@@ -78,6 +88,10 @@ class Discharge {
   // and after it (the tail: the wait of the clog criterion, or a timeout's flowless end).
   std::uint64_t discharge_particle_steps() const;
   std::uint64_t tail_particle_steps() const;
+  // With taps: the size of every avalanche that ended in a clog, in order (the first counts
+  // from plug removal and may be 0), and the taps after which no disk left before the next clog.
+  const std::vector<int>& avalanche_sizes() const { return avalanche_sizes_; }
+  int failed_taps() const { return failed_taps_; }
 
  private:
   Simulation& sim_;
@@ -91,6 +105,13 @@ class Discharge {
   std::uint64_t steps_at_start_, steps_at_last_exit_;
   bool stopped_ = false;
   RunStatus status_ = RunStatus::timeout;
+  double y_orifice_m_;
+  int taps_left_;
+  bool tapped_ = false;
+  std::vector<int> avalanche_sizes_;
+  int failed_taps_ = 0;
+
+  void tap();
 };
 
 }  // namespace clogmap::engine

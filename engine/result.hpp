@@ -84,6 +84,10 @@ struct RunResult {
   std::optional<double> clog_time_s;         // last exit before the final clog
   std::optional<int> avalanche_size;         // discharged before the final clog
   int restarts = 0;                          // flow resumed after a pause > tau
+  // With unclog_taps > 0: every avalanche that ended in a clog (the first from plug removal,
+  // the others from a tap), and the taps that freed no disk. avalanche_size is then the first.
+  std::vector<int> avalanche_sizes;
+  int failed_taps = 0;
   SpeedStats speed;
   ThroatProfile throat_profile;
   BondHistogram bond_at_plug_removal;

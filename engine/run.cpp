@@ -103,7 +103,10 @@ RunResult run(const RunConfig& config, const RunHooks& hooks) {
   result.fill_settled = fill.settled;
   result.packing_fraction = fill.packing_fraction;
 
-  const DrainEstimate drain = estimate_drain(sim.particles(), hopper, config.hopper.orifice_m, g, config.max_time_s);
+  DrainEstimate drain = estimate_drain(sim.particles(), hopper, config.hopper.orifice_m, g, config.max_time_s);
+  // Each tap adds a clog's wait (tau >= 0.1 T_drain) and a restart to the run: the automatic
+  // cap leaves half a T_drain for each.
+  if (config.max_time_s <= 0) drain.max_time_s += 0.5 * config.unclog_taps * drain.t_drain_s;
   result.t_drain_estimate_s = drain.t_drain_s;
   result.max_time_s = drain.max_time_s;
 
@@ -117,7 +120,10 @@ RunResult run(const RunConfig& config, const RunHooks& hooks) {
     phase = "discharge";
     phase_limit = result.max_time_s;
     next_progress = 0;
-    Discharge discharge(sim, hopper, observer, {n, drain.t_drain_s, drain.max_time_s, drain.mean_diameter_m}, &result.bond_during_flow);
+    Discharge discharge(sim, hopper, observer,
+                        {n, drain.t_drain_s, drain.max_time_s, drain.mean_diameter_m, config.unclog_taps,
+                         config.hopper.orifice_m},
+                        &result.bond_during_flow);
     const double snapshot_every = hooks.capture_snapshots ? hooks.snapshot_interval_s : 0.0;
     double next_snapshot = snapshot_every;
     while (discharge.advance()) {
@@ -133,6 +139,12 @@ RunResult run(const RunConfig& config, const RunHooks& hooks) {
     if (result.status == RunStatus::clogged) {
       result.clog_time_s = discharge.criteria().last_exit_s();
       result.avalanche_size = discharge.criteria().exits();
+    }
+    if (config.unclog_taps > 0) {
+      result.avalanche_sizes = discharge.avalanche_sizes();
+      result.failed_taps = discharge.failed_taps();
+      result.avalanche_size.reset();
+      if (!result.avalanche_sizes.empty()) result.avalanche_size = result.avalanche_sizes.front();
     }
     result.sim_time_s = discharge.time_s();
     result.discharge_particle_steps = discharge.discharge_particle_steps();

@@ -60,6 +60,9 @@ json resolve_point(const SweepSpec& spec, const std::vector<std::size_t>& index,
 std::uint64_t task_id(const json& resolved_config, int repetition) {
   json identity = resolved_config;
   identity.erase("seed");  // the seed is derived from the id, never part of it
+  // Keys added under model 5 whose default leaves every result as it was: at that default they
+  // are not part of the identity, so the journals written before them keep their ids.
+  if (identity.value("unclog_taps", 0) == 0) identity.erase("unclog_taps");
   return fnv1a64(config::canonical_dump(identity) + "\nrepetition=" + std::to_string(repetition) +
                  "\nmodel=" + engine::kModelVersion);
 }

@@ -92,3 +92,58 @@ TEST_CASE("the cost ledger splits particle-steps into fill, discharge and tail")
   CHECK(r.max_overlap_ratio_seen > 0);
   CHECK(r.max_overlap_ratio_seen < 0.5);  // below the default limit: the run was not stopped
 }
+
+TEST_CASE("after a tap, tau and the clog pause count from the new avalanche only") {
+  StopCriteria c(1000, 1.0);  // 0.1 T_drain = 0.1 s
+  double t = 0;
+  for (int k = 0; k < 10; ++k) c.on_exit(t += 0.05);  // slow flow: tau = 20 x 0.05 = 1 s
+  CHECK(c.tau_s() == doctest::Approx(1.0));
+  const double tap = t + 1.0;  // a clog called after tau, then a tap
+  c.start_avalanche(tap);
+  CHECK(c.avalanche_exits() == 0);
+  CHECK(c.tau_s() == doctest::Approx(0.1));  // no interval in the new avalanche yet
+  CHECK(c.quiet_since_s() == tap);
+  CHECK_FALSE(c.clogged(tap + 0.099, 900, true));  // the pause counts from the tap, not the last exit
+  CHECK(c.clogged(tap + 0.1, 900, true));
+  // The first exit after the tap ends a pause longer than tau, but it is a new avalanche, not
+  // intermittent flow resuming.
+  c.on_exit(tap + 0.05);
+  CHECK(c.restarts() == 0);
+  CHECK(c.exits() == 11);
+  CHECK(c.avalanche_exits() == 1);
+}
+
+TEST_CASE("unclog_taps: each tap breaks the arch and the avalanches between clogs are recorded") {
+  // A small non-cohesive orifice (D = 3.5 <d>) under a one-diameter throat clogs early.
+  const config::json user = {{"particles", {{"count", 120}}},
+                             {"hopper", {{"orifice_m", 0.7e-3}, {"throat_length_m", 0.2e-3}}},
+                             {"seed", 1}};
+  const engine::RunResult once = engine::run(config::to_run_config(config::resolve_run_json(user)));
+  REQUIRE(engine::to_string(once.status) == std::string("clogged"));
+  REQUIRE(once.avalanche_size.has_value());
+  CHECK(once.avalanche_sizes.empty());  // without taps: the first clog ends the run
+
+  config::json tapping = user;
+  tapping["unclog_taps"] = 8;
+  const engine::RunConfig cfg = config::to_run_config(config::resolve_run_json(tapping));
+  CHECK(cfg.unclog_taps == 8);
+  const engine::RunResult r = engine::run(cfg);
+  // Up to the first clog the two runs are the same simulation.
+  REQUIRE(r.avalanche_sizes.size() >= 2);
+  CHECK(r.avalanche_sizes.front() == *once.avalanche_size);
+  CHECK(r.avalanche_size == once.avalanche_size);
+  // A tap freed disks: the avalanches after it are real flow, and every exit is in one of them
+  // or in the last, unfinished one.
+  int sum = 0;
+  for (const int s : r.avalanche_sizes) sum += s;
+  CHECK(sum <= r.discharged);
+  CHECK(sum > *once.avalanche_size);
+  CHECK(static_cast<int>(r.avalanche_sizes.size()) + r.failed_taps <= 9);
+  CHECK(r.sim_time_s > once.sim_time_s);
+  const config::json out = config::result_to_json(r, config::resolve_run_json(tapping));
+  CHECK(out.at("avalanche_sizes").size() == r.avalanche_sizes.size());
+  CHECK(out.at("failed_taps") == r.failed_taps);
+  CHECK_FALSE(config::result_to_json(once, config::resolve_run_json(user)).contains("avalanche_sizes"));
+  // Deterministic: the same config and seed give the same avalanches.
+  CHECK(engine::run(cfg).avalanche_sizes == r.avalanche_sizes);
+}

@@ -146,6 +146,9 @@ TEST_CASE("canonical text: ids of journals written before it existed are unchang
     for (const sw::Task& t : set.tasks) {
       json identity = set.points[t.point].resolved;
       identity.erase("seed");
+      // Added under model 5 and neutral at its default: not part of the old identity.
+      REQUIRE(identity.at("unclog_taps") == 0);
+      identity.erase("unclog_taps");
       const std::uint64_t old_id = sw::fnv1a64(identity.dump() + "\nrepetition=" + std::to_string(t.repetition) +
                                                "\nmodel=" + clogmap::engine::kModelVersion);
       CHECK(t.id == old_id);
