@@ -49,7 +49,7 @@ class Sweep:
         """What ran: spec, preset, N, repetitions, model, and from runs.log the wall time and machine."""
         base = self.spec.get("base", {})
         n = base.get("particles", {}).get("count", 1500)
-        text = (f"clogmap sweep validate/specs/{self.spec['name']}.json: preset {base.get('preset', 'fast')}, "
+        text = (f"clogmap sweep validate/specs/{os.path.basename(self.folder)}.json: preset {base.get('preset', 'fast')}, "
                 f"N = {n}, {self.spec.get('repetitions', 16)} repetitions, model {self.model_version}")
         log = os.path.join(self.folder, "runs.log")
         if os.path.exists(log):
@@ -260,25 +260,72 @@ def wilson(k, n, z=1.959963984540054):
     return centre - half, centre + half
 
 
+def exponential_d_star(sizes):
+    """Stephens' (1974) modified Kolmogorov statistic for an exponential whose mean is estimated
+    from the data: D* = (D - 0.2/n)(sqrt(n) + 0.26 + 0.5/sqrt(n)); 5 % critical value 1.094."""
+    x = np.sort(np.asarray(sizes, float))
+    n = len(x)
+    cdf = 1 - np.exp(-x / x.mean())
+    d = max(np.max(np.arange(1, n + 1) / n - cdf), np.max(cdf - np.arange(n) / n))
+    return (d - 0.2 / n) * (math.sqrt(n) + 0.26 + 0.5 / math.sqrt(n))
+
+
+def survival(ax, sizes, style, label):
+    x = np.sort(np.asarray(sizes, float))
+    ax.semilogy(x, 1 - np.arange(len(x)) / len(x), style, mfc="none", label=label)
+
+
+def journal_results(folder):
+    """The result of every run recorded in folder/journal.log."""
+    results = []
+    for line in open(os.path.join(folder, "journal.log")):
+        record = json.loads(line.partition(" ")[2])
+        if "result" in record:
+            results.append(record["result"])
+    return results
+
+
 def check_avalanche(sweep, out):
+    """Avalanches between successive clogs, each clog broken by a tap (unclog_taps): a run's
+    first avalanche starts from the settled pile and is left out (see check_avalanche_first)."""
+    runs = [r.get("avalanche_sizes") or [] for r in journal_results(sweep.folder)]
+    first = [r[0] for r in runs if r]
+    sizes = np.array([s for r in runs for s in r[1:]], float)
+    taps = sum(r.get("failed_taps", 0) for r in journal_results(sweep.folder))
+    n = len(sizes)
+    if n < 10:
+        return [("avalanche sizes exponential", f"{n} avalanches", "D* < 1.094 (5 %)", "no data")]
+    mean, cv, d_star = sizes.mean(), sizes.std(ddof=1) / sizes.mean(), exponential_d_star(sizes)
+    rows = [("avalanche sizes between clogs exponential",
+             f"n = {n} avalanches after the first of {len(runs)} runs ({taps} failed taps), mean {mean:.1f} disks, "
+             f"CV {cv:.2f} (exponential: 1), D* = {d_star:.3f}", "D* < 1.094 (5 %)",
+             "pass" if d_star < 1.094 else "FAIL")]
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    survival(ax, sizes, "o", f"between clogs ({n})")
+    survival(ax, first, "^", f"first after plug removal ({len(first)}, not in the test)")
+    xx = np.linspace(0, sizes.max(), 100)
+    ax.semilogy(xx, np.exp(-xx / mean), "-", label=f"exponential, mean {mean:.1f}")
+    ax.set_xlabel("avalanche size s [disks out between two clogs]")
+    ax.set_ylabel("P(size >= s)")
+    ax.set_title("Avalanches of a small non-cohesive orifice, arch broken by taps", fontsize=10)
+    finish(fig, ax, sweep, out)
+    return rows
+
+
+def check_avalanche_first(sweep, out):
+    """The first avalanche after plug removal, one per run: the same exponential test, and
+    diagnostics of why it may fail."""
     sizes = sweep.tasks["avalanche_size"][sweep.status == "clogged"]
     sizes = np.sort(sizes[np.isfinite(sizes)])
     n = len(sizes)
     drained = int((sweep.status == "drained").sum())
     if n < 10:
-        return [("avalanche sizes exponential", f"{n} clogged runs", "Lilliefors-Stephens D* < 1.094", "no data")]
-    # Exponential with its mean estimated from the data: Stephens' (1974) modified KS statistic,
-    # D* = (D - 0.2/n)(sqrt(n) + 0.26 + 0.5/sqrt(n)); 5 % critical value 1.094.
-    mean = sizes.mean()
-    cdf = 1 - np.exp(-sizes / mean)
-    emp_hi = np.arange(1, n + 1) / n
-    emp_lo = np.arange(0, n) / n
-    d = max(np.max(emp_hi - cdf), np.max(cdf - emp_lo))
-    d_star = (d - 0.2 / n) * (math.sqrt(n) + 0.26 + 0.5 / math.sqrt(n))
-    cv = sizes.std(ddof=1) / mean
-    rows = [("avalanche sizes exponential", f"n = {n} clogged runs ({drained} drained), mean {mean:.1f} disks, "
-             f"CV {cv:.2f} (exponential: 1), D* = {d_star:.3f}", "D* < 1.094 (5 %)",
-             "pass" if d_star < 1.094 else "FAIL")]
+        return [("first avalanche exponential", f"{n} clogged runs", "D* < 1.094 (5 %)", "no data")]
+    mean, cv, d_star = sizes.mean(), sizes.std(ddof=1) / sizes.mean(), exponential_d_star(sizes)
+    # Not the law's protocol (that is check_avalanche's), so a contrast rather than a verdict.
+    rows = [("first avalanche after plug removal exponential?", f"n = {n} clogged runs ({drained} drained), "
+             f"mean {mean:.1f} disks, CV {cv:.2f} (exponential: 1), D* = {d_star:.3f}", "D* < 1.094 (5 %)",
+             "contrast: " + ("exponential" if d_star < 1.094 else "not exponential"))]
     # Diagnostics, not verdicts: a first avalanche from a freshly filled pile may arch during
     # the start-up, before a steady flow exists. A two-population fit (maximum likelihood,
     # a grid over the fraction and the two means) against one exponential says whether the
@@ -295,28 +342,24 @@ def check_avalanche(sweep, out):
                     best = (ll, f, m1, m2)
     ll_one = np.sum(-np.log(mean) - sizes / mean)
     lr = 2 * (best[0] - ll_one)
-    rows.append(("avalanche sizes: two populations?", f"ML mixture: {best[1]:.0%} with mean {best[2]:.1f}, "
+    rows.append(("first avalanche: two populations?", f"ML mixture: {best[1]:.0%} with mean {best[2]:.1f}, "
                  f"{1 - best[1]:.0%} with mean {best[3]:.1f}; likelihood ratio vs one exponential {lr:.1f} "
                  f"(2 parameters more)", "one exponential: ratio < 6 (~5 %)", "diagnostic"))
     tail = sizes[sizes >= kTailFrom] - kTailFrom
     if len(tail) >= 10:
-        t_mean = tail.mean()
-        t_cdf = 1 - np.exp(-np.sort(tail) / t_mean)
-        m = len(tail)
-        t_d = max(np.max(np.arange(1, m + 1) / m - t_cdf), np.max(t_cdf - np.arange(m) / m))
-        t_star = (t_d - 0.2 / m) * (math.sqrt(m) + 0.26 + 0.5 / math.sqrt(m))
-        rows.append((f"avalanche sizes >= {kTailFrom}: s - {kTailFrom} exponential", f"n = {m}, mean {t_mean:.1f}, "
-                     f"D* = {t_star:.3f}", "D* < 1.094 (5 %)",
-                     "exploratory: " + ("consistent" if t_star < 1.094 else "not exponential")))
+        rows.append((f"first avalanche >= {kTailFrom}: s - {kTailFrom} exponential",
+                     f"n = {len(tail)}, mean {tail.mean():.1f}, D* = {exponential_d_star(tail):.3f}",
+                     "D* < 1.094 (5 %)",
+                     "exploratory: " + ("consistent" if exponential_d_star(tail) < 1.094 else "not exponential")))
     fig, ax = plt.subplots(figsize=(6, 4.5))
-    ax.semilogy(sizes, 1 - emp_lo, "o", mfc="none", label="survival of measured sizes")
+    survival(ax, sizes, "o", "survival of measured sizes")
     xx = np.linspace(0, sizes.max(), 100)
     ax.semilogy(xx, np.exp(-xx / mean), "-", label=f"exponential, mean {mean:.1f}")
     ax.semilogy(xx, best[1] * np.exp(-xx / best[2]) + (1 - best[1]) * np.exp(-xx / best[3]), "--",
                 label=f"two populations: {best[1]:.0%} mean {best[2]:.1f}, {1 - best[1]:.0%} mean {best[3]:.1f}")
-    ax.set_xlabel("avalanche size s [disks out before the clog]")
+    ax.set_xlabel("avalanche size s [disks out before the first clog]")
     ax.set_ylabel("P(size >= s)")
-    ax.set_title("Avalanche sizes of a small non-cohesive orifice", fontsize=10)
+    ax.set_title("First avalanche after plug removal, small non-cohesive orifice", fontsize=10)
     finish(fig, ax, sweep, out)
     return rows
 
@@ -330,13 +373,15 @@ def load(root, name):
 
 def main(root):
     rows = []
-    sweeps = {name: load(root, name) for name in ["beverloo_gravity", "beverloo_orifice", "clog_noncohesive", "avalanche"]}
+    sweeps = {name: load(root, name)
+              for name in ["beverloo_gravity", "beverloo_orifice", "clog_noncohesive", "avalanche", "avalanche_first"]}
     checks = [
         ("beverloo_gravity", lambda s: check_beverloo_gravity(s, os.path.join(root, "beverloo_gravity.png"))),
         ("beverloo_orifice", lambda s: check_beverloo_orifice(s, os.path.join(root, "beverloo_orifice.png"),
                                                               sweeps["beverloo_gravity"])),
         ("clog_noncohesive", lambda s: check_clog_noncohesive(s, os.path.join(root, "clog_noncohesive.png"))),
         ("avalanche", lambda s: check_avalanche(s, os.path.join(root, "avalanche.png"))),
+        ("avalanche_first", lambda s: check_avalanche_first(s, os.path.join(root, "avalanche_first.png"))),
     ]
     for name, check in checks:
         if sweeps[name] is None:
