@@ -6,7 +6,7 @@ from the recorded runs of other sweeps with the same hopper and material (bounda
 over cohesion at the same gravities, such as results/phi_c_of_g): each grid point takes the
 mean cost ledger (fill / discharge / tail particle-steps) and wall time of the recorded runs at
 its gravity whose cohesion is nearest to its own in log10 (all runs within --window decades of
-the nearest), times the repetitions. Runs come from `clogmap status DIR --runs`.
+the nearest; none further than --max-distance), times the repetitions. Runs come from `clogmap status DIR --runs`.
 
     bench/grid_ledger.py --binary build/clogmap --grid examples/fig10.json --grid examples/fig11.json \
         results/phi_c_of_g results/fig10_restitution
@@ -42,7 +42,7 @@ def recorded_runs(binary, folder):
     return runs
 
 
-def project(grid_spec, runs, window):
+def project(grid_spec, runs, window, max_distance):
     spec = json.load(open(grid_spec))
     reps = spec.get("repetitions", 1)
     per_g = defaultdict(lambda: {"fill": 0.0, "discharge": 0.0, "tail": 0.0, "cpu_s": 0.0, "points": 0, "basis": 0})
@@ -53,6 +53,9 @@ def project(grid_spec, runs, window):
                 raise SystemExit(f"grid_ledger: no recorded run at gravity_G={g} for {grid_spec}")
             distance = [abs(math.log10(p) - math.log10(phi)) for p, _ in at_g]
             nearest = min(distance)
+            if nearest > max_distance:
+                raise SystemExit(f"grid_ledger: no recorded run within {max_distance} decades of "
+                                 f"cohesion {phi} N/m at gravity_G={g} for {grid_spec} (nearest {nearest:.2f})")
             basis = [row for (p, row), d in zip(at_g, distance) if d <= nearest + window]
             entry = per_g[g]
             for key, name in zip(LEDGER, ("fill", "discharge", "tail")):
@@ -68,13 +71,15 @@ def main():
     ap.add_argument("--binary", default="build/clogmap")
     ap.add_argument("--grid", action="append", required=True, help="grid sweep spec (repeatable)")
     ap.add_argument("--window", type=float, default=0.25, help="decades beyond the nearest run's distance [1]")
+    ap.add_argument("--max-distance", type=float, default=0.6,
+                    help="refuse a grid point whose nearest recorded run is further than this [decades of cohesion]")
     ap.add_argument("folders", nargs="+", help="sweep folders whose recorded runs are the basis")
     a = ap.parse_args()
     runs = [r for folder in a.folders for r in recorded_runs(a.binary, folder)]
     total = defaultdict(float)
     print("grid\tgravity_G\tpoints x reps\tbasis runs\tfill\tdischarge\ttail\tparticle-steps\tCPU h (runs' own wall)")
     for grid in a.grid:
-        per_g, reps = project(grid, runs, a.window)
+        per_g, reps = project(grid, runs, a.window, a.max_distance)
         for g, e in sorted(per_g.items(), reverse=True):
             steps = e["fill"] + e["discharge"] + e["tail"]
             print(f"{grid}\t{g}\t{e['points']} x {reps}\t{e['basis']}\t{e['fill'] / steps:.0%}\t"
