@@ -71,7 +71,7 @@ def main():
     ap.add_argument("--binary", default="build/clogmap")
     ap.add_argument("--grid", action="append", required=True, help="grid sweep spec (repeatable)")
     ap.add_argument("--window", type=float, default=0.25, help="decades beyond the nearest run's distance [1]")
-    ap.add_argument("--max-distance", type=float, default=0.6,
+    ap.add_argument("--max-distance", type=float, default=0.75,
                     help="refuse a grid point whose nearest recorded run is further than this [decades of cohesion]")
     ap.add_argument("folders", nargs="+", help="sweep folders whose recorded runs are the basis")
     a = ap.parse_args()
