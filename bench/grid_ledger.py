@@ -42,17 +42,23 @@ def recorded_runs(binary, folder):
     return runs
 
 
-def project(grid_spec, runs, window, max_distance):
+def project(grid_spec, runs, window, max_distance, skip_missing):
     spec = json.load(open(grid_spec))
     reps = spec.get("repetitions", 1)
     per_g = defaultdict(lambda: {"fill": 0.0, "discharge": 0.0, "tail": 0.0, "cpu_s": 0.0, "points": 0, "basis": 0})
     for g in spec["grid"]["gravity_G"]:
         at_g = [(phi, row) for (rg, phi, row) in runs if math.isclose(rg, g, rel_tol=1e-9)]
         for phi in spec["grid"]["material.cohesion_N_per_m"]:
+            if not at_g and skip_missing:
+                per_g[g]["missing"] = per_g[g].get("missing", 0) + 1
+                continue
             if not at_g:
                 raise SystemExit(f"grid_ledger: no recorded run at gravity_G={g} for {grid_spec}")
             distance = [abs(math.log10(p) - math.log10(phi)) for p, _ in at_g]
             nearest = min(distance)
+            if nearest > max_distance and skip_missing:
+                per_g[g]["missing"] = per_g[g].get("missing", 0) + 1
+                continue
             if nearest > max_distance:
                 raise SystemExit(f"grid_ledger: no recorded run within {max_distance} decades of "
                                  f"cohesion {phi} N/m at gravity_G={g} for {grid_spec} (nearest {nearest:.2f})")
@@ -73,15 +79,22 @@ def main():
     ap.add_argument("--window", type=float, default=0.25, help="decades beyond the nearest run's distance [1]")
     ap.add_argument("--max-distance", type=float, default=0.75,
                     help="refuse a grid point whose nearest recorded run is further than this [decades of cohesion]")
+    ap.add_argument("--skip-missing", action="store_true",
+                    help="leave out (and count) grid points with no run nearby instead of stopping")
     ap.add_argument("folders", nargs="+", help="sweep folders whose recorded runs are the basis")
     a = ap.parse_args()
     runs = [r for folder in a.folders for r in recorded_runs(a.binary, folder)]
     total = defaultdict(float)
     print("grid\tgravity_G\tpoints x reps\tbasis runs\tfill\tdischarge\ttail\tparticle-steps\tCPU h (runs' own wall)")
     for grid in a.grid:
-        per_g, reps = project(grid, runs, a.window, a.max_distance)
+        per_g, reps = project(grid, runs, a.window, a.max_distance, a.skip_missing)
         for g, e in sorted(per_g.items(), reverse=True):
             steps = e["fill"] + e["discharge"] + e["tail"]
+            if steps == 0:
+                print(f"{grid}\t{g}\t{e.get('missing', 0)} point(s) without a run nearby: not projected")
+                continue
+            if e.get("missing"):
+                print(f"{grid}\t{g}\t{e['missing']} point(s) without a run nearby: left out below")
             print(f"{grid}\t{g}\t{e['points']} x {reps}\t{e['basis']}\t{e['fill'] / steps:.0%}\t"
                   f"{e['discharge'] / steps:.0%}\t{e['tail'] / steps:.0%}\t{steps:.3g}\t{e['cpu_s'] / 3600:.2f}")
             for k in ("fill", "discharge", "tail", "cpu_s"):
