@@ -59,8 +59,11 @@ class Sweep:
         return text
 
 
-def finish(fig, ax, sweep, out):
-    """Legend, the what-ran footnote, and the file."""
+def finish(fig, ax, sweep, out, xlabel, ylabel, title):
+    """Axis labels, title, legend, the what-ran footnote, and the file."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
     ax.legend(fontsize=8)
     fig.text(0.01, 0.01, sweep.label().replace("; ", "\n", 1), fontsize=6)  # what ran, then where
     fig.tight_layout(rect=(0, 0.05, 1, 1))
@@ -102,10 +105,8 @@ def check_beverloo_gravity(sweep, out):
     gg = np.logspace(math.log10(min(g)), math.log10(max(g)), 50)
     ax.loglog(gg, 10 ** a * gg ** s, "-", label=f"fit: s = {s:.3f} +/- {se:.3f}")
     ax.loglog(gg, 10 ** a * gg ** 0.5 * (np.mean(w / g ** 0.5) / 10 ** a), ":", label="s = 1/2")
-    ax.set_xlabel("g [G = 9.8 m/s²]")
-    ax.set_ylabel("discharge rate W [disks/s]")
-    ax.set_title("Beverloo: rate against gravity (φ = 0)", fontsize=10)
-    finish(fig, ax, sweep, out)
+    finish(fig, ax, sweep, out,
+           "g [G = 9.8 m/s²]", "discharge rate W [disks/s]", "Beverloo: rate against gravity (φ = 0)")
 
     if sweep.exit_times is not None:
         rows.append(check_collapse(sweep, out.replace(".png", "_collapse.png")))
@@ -141,10 +142,8 @@ def check_collapse(sweep, out):
     fig, ax = plt.subplots(figsize=(6, 4.5))
     for gv, ts in curves.items():
         ax.plot(grid * 1e3, mean_curve(ts), label=f"g = {gv:g} G")
-    ax.set_xlabel("t sqrt(g/G) [ms]")
-    ax.set_ylabel("N_out / N")
-    ax.set_title(f"Discharge curves in t sqrt(g) (φ = 0): largest gap to 1 G {worst:.3f}", fontsize=10)
-    finish(fig, ax, sweep, out)
+    finish(fig, ax, sweep, out,
+           "t sqrt(g/G) [ms]", "N_out / N", f"Discharge curves in t sqrt(g) (φ = 0): largest gap to 1 G {worst:.3f}")
     detail = ", ".join(f"{gv:g} G: {gap:.3f}" for gv, gap in sorted(gaps.items(), reverse=True))
     return ("discharge curves collapse in t sqrt(g)", f"largest |dN/N| to 1 G: {detail}", "<= 0.05",
             "pass" if worst <= 0.05 else "FAIL")
@@ -185,10 +184,8 @@ def check_beverloo_orifice(sweep, out, height_sweep=None):
     ax.plot(xx * 1e3, am + bm * xx, "-", label=f"fit of the means: k = D0/<d> = {k:.2f}, R² = {r2m:.4f}")
     ax.set_xlim(left=0)
     ax.set_ylim(bottom=0)
-    ax.set_xlabel("orifice D [mm]")
-    ax.set_ylabel("W^(2/3) [(disks/s)^(2/3)]")
-    ax.set_title("Beverloo in 2D: W^(2/3) against D (φ = 0, 1 G)", fontsize=10)
-    finish(fig, ax, sweep, out)
+    finish(fig, ax, sweep, out,
+           "orifice D [mm]", "W^(2/3) [(disks/s)^(2/3)]", "Beverloo in 2D: W^(2/3) against D (φ = 0, 1 G)")
     return rows
 
 
@@ -244,10 +241,8 @@ def check_clog_noncohesive(sweep, out):
                  f"{'pass' if p_d < 0.05 else 'FAIL'} (p = {p_d:.4f})"))
     ax.set_xscale("log")
     ax.set_ylim(-0.02, 1.02)
-    ax.set_xlabel("g [G = 9.8 m/s²]")
-    ax.set_ylabel("clog probability (95 % Wilson interval)")
-    ax.set_title("Non-cohesive clogging: depends on D/<d>, not on g", fontsize=10)
-    finish(fig, ax, sweep, out)
+    finish(fig, ax, sweep, out,
+           "g [G = 9.8 m/s²]", "clog probability (95 % Wilson interval)", "Non-cohesive clogging: depends on D/<d>, not on g")
     return rows
 
 
@@ -305,10 +300,9 @@ def check_avalanche(sweep, out):
     survival(ax, first, "^", f"first after plug removal ({len(first)}, not in the test)")
     xx = np.linspace(0, sizes.max(), 100)
     ax.semilogy(xx, np.exp(-xx / mean), "-", label=f"exponential, mean {mean:.1f}")
-    ax.set_xlabel("avalanche size s [disks out between two clogs]")
-    ax.set_ylabel("P(size >= s)")
-    ax.set_title("Avalanches of a small non-cohesive orifice, arch broken by taps", fontsize=10)
-    finish(fig, ax, sweep, out)
+    finish(fig, ax, sweep, out,
+           "avalanche size s [disks out between two clogs]", "P(size >= s)",
+           "Avalanches of a small non-cohesive orifice, arch broken by taps")
     return rows
 
 
@@ -357,10 +351,9 @@ def check_avalanche_first(sweep, out):
     ax.semilogy(xx, np.exp(-xx / mean), "-", label=f"exponential, mean {mean:.1f}")
     ax.semilogy(xx, best[1] * np.exp(-xx / best[2]) + (1 - best[1]) * np.exp(-xx / best[3]), "--",
                 label=f"two populations: {best[1]:.0%} mean {best[2]:.1f}, {1 - best[1]:.0%} mean {best[3]:.1f}")
-    ax.set_xlabel("avalanche size s [disks out before the first clog]")
-    ax.set_ylabel("P(size >= s)")
-    ax.set_title("First avalanche after plug removal, small non-cohesive orifice", fontsize=10)
-    finish(fig, ax, sweep, out)
+    finish(fig, ax, sweep, out,
+           "avalanche size s [disks out before the first clog]", "P(size >= s)",
+           "First avalanche after plug removal, small non-cohesive orifice")
     return rows
 
 
