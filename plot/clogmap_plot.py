@@ -16,6 +16,7 @@ import json
 import math
 import os
 import sys
+import textwrap
 
 try:
     import h5py
@@ -29,6 +30,7 @@ except ImportError as error:  # the sweep goes on without pictures
     sys.exit(3)
 
 G_AXIS = "gravity_G"
+ORIFICE_AXIS = "hopper.orifice_m"
 PHI_AXIS = "material.cohesion_N_per_m"
 G = 9.8  # m/s^2, the unit of gravity in specs
 with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "schemas", "run.schema.json")) as _schema:
@@ -164,9 +166,15 @@ class Sweep:
 
 def finish(fig, sweep, title):
     provenance = sweep.provenance()
-    fig.suptitle(f"{title}\n{sweep.caption()}" + (f"\n{provenance}" if provenance else ""), fontsize=9)
-    if provenance:  # two more title lines: lower the axes' top by their height
-        fig.subplots_adjust(top=fig.subplotpars.top - 0.3 / fig.get_figheight())
+    lines = [title, sweep.caption()] + ([provenance] if provenance else [])
+    # About 15 characters of 9-point text per inch: lines longer than the figure are wrapped,
+    # and every wrapped line lowers the axes' top as the provenance lines do.
+    width = max(20, int(15 * fig.get_figwidth()))
+    wrapped = [w for line in lines for w in textwrap.wrap(line, width)]
+    fig.suptitle("\n".join(wrapped), fontsize=9)
+    extra = len(wrapped) - 2
+    if extra > 0:
+        fig.subplots_adjust(top=fig.subplotpars.top - 0.15 * extra / fig.get_figheight())
     return fig
 
 
@@ -308,6 +316,12 @@ def throat_profiles(sweep):
     paper's grouping), curves coloured by g."""
     sweep.need("points/throat_profile/v_mean_m_per_s", "points/throat_profile/x_m")
     x_mm = sweep.data["points/throat_profile/x_m"] * 1e3
+    if ORIFICE_AXIS in sweep.axes and "points/throat_profile/x_over_D" in sweep.data:
+        # The bins are tenths of each point's own orifice: x differs from point to point.
+        orifice = sweep.grid[ORIFICE_AXIS]
+        x_of = lambda p: sweep.data["points/throat_profile/x_over_D"] * orifice[sweep.index[ORIFICE_AXIS][p]] * 1e3
+    else:
+        x_of = lambda p: x_mm
     vm, vs = sweep.data["points/throat_profile/v_mean_m_per_s"], sweep.data["points/throat_profile/v_std_m_per_s"]
     if np.all(np.isnan(vm)):
         raise Missing("no run crossed the throat")
@@ -315,7 +329,7 @@ def throat_profiles(sweep):
     panels = sweep.slices([colour_axis] if colour_axis else [])
     cols = min(3, len(panels))
     rows = math.ceil(len(panels) / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(3.3 * cols + 0.6, 2.8 * rows + 0.9), squeeze=False,
+    fig, axes = plt.subplots(rows, cols, figsize=(max(3.3 * cols + 0.6, 5.5), 2.8 * rows + 0.9), squeeze=False,
                              sharex=True, sharey=True)
     values = sweep.grid[colour_axis] if colour_axis else [None]
     palette = colour_scale(colour_axis, values)
@@ -326,9 +340,9 @@ def throat_profiles(sweep):
                 continue
             v = values[sweep.index[colour_axis][p]] if colour_axis else None
             c = palette(v)
-            ax.plot(x_mm, vm[p], "-o", ms=2.5, color=c, label=short(colour_axis, v) if colour_axis else None,
+            ax.plot(x_of(p), vm[p], "-o", ms=2.5, color=c, label=short(colour_axis, v) if colour_axis else None,
                     gid=f"throat_curve_{p}")
-            ax.fill_between(x_mm, vm[p] - np.nan_to_num(vs[p]), vm[p] + np.nan_to_num(vs[p]), color=c, alpha=0.2,
+            ax.fill_between(x_of(p), vm[p] - np.nan_to_num(vs[p]), vm[p] + np.nan_to_num(vs[p]), color=c, alpha=0.2,
                             lw=0)
         ax.set_title(label or "all points")
         ax.grid(alpha=0.3)

@@ -411,6 +411,11 @@ std::string file_image(const SweepData& d) {
         runs.push_back(b.n);
       }
     w.doubles(profile, "x_m", x, "m");
+    // The same bins as tenths of the orifice, whatever the point's D (engine/observe.cpp):
+    // x_m is the first run's, so only this one places the bins of a grid over the orifice.
+    std::vector<double> x_over_d;
+    for (std::size_t b = 0; b < kBins; ++b) x_over_d.push_back(-0.5 + (static_cast<double>(b) + 0.5) / kBins);
+    w.doubles(profile, "x_over_D", x_over_d, "1");
     w.doubles(profile, "v_mean_m_per_s", vm, "m/s", kBins);
     w.doubles(profile, "v_std_m_per_s", vs, "m/s", kBins);
     w.uints(profile, "runs", runs, "1", kBins);

@@ -78,6 +78,10 @@ TEST_CASE("sweep e2e: results.h5 reads back with h5py with units on every datase
       "assert f['tasks/status'].shape == (8,) and set(s.decode() if isinstance(s, bytes) else s for s in "
       "f['tasks/status'][:]) <= {'drained','clogged','timeout','unstable','failed'}\n"
       "assert f['points/throat_profile/v_mean_m_per_s'].shape == (4, 10)\n"
+      // Bin centres as fractions of D (the same for every point) and in metres (the first run's D).
+      "xd, xm = f['points/throat_profile/x_over_D'][:], f['points/throat_profile/x_m'][:]\n"
+      "assert xd.shape == (10,) and abs(xd[0] + 0.45) < 1e-12 and abs(xd[9] - 0.45) < 1e-12\n"
+      "assert max(abs(xm / xd - (xm / xd)[0])) < 1e-9 * abs((xm / xd)[0])\n"
       "assert f['points/bond_number/during_flow/counts'].shape[0] == 4\n"
       "assert f['grid/gravity_G'].attrs['units'] == 'G (9.8 m/s^2)'\n"
       "assert 'slope' in f['boundary']\n"
