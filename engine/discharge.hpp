@@ -1,6 +1,7 @@
 // The discharge after plug removal (physics.md §4), one loop for run() and the benchmarks:
 // step in check intervals, log and remove the disks past the removal line, sample, and stop on
-// drained / clogged / timeout / unstable, counting restarts of intermittent flow. The stop
+// drained / clogged / timeout / unstable, counting restarts of intermittent flow (and, with
+// unclog_taps, tapping each clog open and recording the avalanches between clogs). The stop
 // criteria are apart (StopCriteria) so that they can be tested on synthetic exit sequences.
 #pragma once
 
@@ -65,7 +66,7 @@ struct DischargeSetup {
   double t_drain_s;        // Beverloo estimate
   double max_time_s;       // time cap after plug removal
   double mean_diameter_m;  // <d>, for the still-speed of the clog criterion
-  int unclog_taps = 0;     // taps left after clogs (RunConfig::unclog_taps)
+  int unclog_taps = 0;     // taps allowed after clogs (RunConfig::unclog_taps)
   double orifice_m = 0;    // D, the reach of a tap
 };
 
