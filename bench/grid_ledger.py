@@ -49,13 +49,8 @@ def project(grid_spec, runs, window, max_distance, skip_missing):
     for g in spec["grid"]["gravity_G"]:
         at_g = [(phi, row) for (rg, phi, row) in runs if math.isclose(rg, g, rel_tol=1e-9)]
         for phi in spec["grid"]["material.cohesion_N_per_m"]:
-            if not at_g and skip_missing:
-                per_g[g]["missing"] = per_g[g].get("missing", 0) + 1
-                continue
-            if not at_g:
-                raise SystemExit(f"grid_ledger: no recorded run at gravity_G={g} for {grid_spec}")
             distance = [abs(math.log10(p) - math.log10(phi)) for p, _ in at_g]
-            nearest = min(distance)
+            nearest = min(distance, default=math.inf)
             if nearest > max_distance and skip_missing:
                 per_g[g]["missing"] = per_g[g].get("missing", 0) + 1
                 continue

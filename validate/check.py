@@ -283,10 +283,11 @@ def journal_results(folder):
 def check_avalanche(sweep, out):
     """Avalanches between successive clogs, each clog broken by a tap (unclog_taps): a run's
     first avalanche starts from the settled pile and is left out (see check_avalanche_first)."""
-    runs = [r.get("avalanche_sizes") or [] for r in journal_results(sweep.folder)]
+    results = journal_results(sweep.folder)
+    runs = [r.get("avalanche_sizes") or [] for r in results]
     first = [r[0] for r in runs if r]
     sizes = np.array([s for r in runs for s in r[1:]], float)
-    taps = sum(r.get("failed_taps", 0) for r in journal_results(sweep.folder))
+    taps = sum(r.get("failed_taps", 0) for r in results)
     n = len(sizes)
     if n < 10:
         return [("avalanche sizes exponential", f"{n} avalanches", "D* < 1.094 (5 %)", "no data")]
