@@ -14,18 +14,32 @@ specs=${SPECS:-science/specs}
 threads=()
 if [ "${1:-}" = "--threads" ]; then threads=(--threads "$2"); shift 2; fi
 [ $# -gt 0 ] || { echo "usage: science/run.sh [--threads N] NAME...  (NAME: a spec in $specs/)" >&2; exit 2; }
+# One line per call: "started" when it begins, then "exit N" (or the signal that stopped it) when
+# it ends, so that a call killed with its session still leaves when it ran and for how long.
+log_line() {  # log_line OUT_DIR STATUS_TEXT WALL_TEXT
+  local cpu
+  cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
+  mkdir -p "$1"
+  printf '%s\t%s sweep %s --out %s %s\t%s\t%s cores, %s, load %s\t%s\n' "$(date -u +%FT%TZ)" \
+    "$bin" "$spec" "$1" "${threads[*]}" "$3" "$(nproc --all)" "$cpu" "$(cut -d' ' -f1-3 /proc/loadavg)" \
+    "$2" >> "$1/runs.log"
+}
 for name in "$@"; do
   spec=$specs/$name.json
   [ -f "$spec" ] || { echo "science/run.sh: no spec $spec" >&2; exit 2; }
   out=$out_root/$name
+  # A bad spec (or a folder holding another spec) stops here, before anything is written.
+  "$bin" sweep "$spec" --out "$out" --validate > /dev/null
   start=$(date +%s)
+  log_line "$out" started "0 s wall"
+  # The sweep runs in the background so that a signal reaches this script at once (bash defers
+  # traps while a foreground child runs); the journal keeps every finished run either way.
+  "$bin" sweep "$spec" --out "$out" "${threads[@]}" &
+  sweep_pid=$!
+  trap 'kill -TERM $sweep_pid 2>/dev/null; log_line "$out" "stopped by signal" "$(( $(date +%s) - start )) s wall"; exit 130' INT TERM HUP
   status=0
-  "$bin" sweep "$spec" --out "$out" "${threads[@]}" || status=$?
-  wall=$(( $(date +%s) - start ))
-  mkdir -p "$out"
-  cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
-  printf '%s\t%s sweep %s --out %s %s\t%s s wall\t%s cores, %s, load %s\texit %s\n' "$(date -u +%FT%TZ)" \
-    "$bin" "$spec" "$out" "${threads[*]}" "$wall" "$(nproc --all)" "$cpu" "$(cut -d' ' -f1-3 /proc/loadavg)" \
-    "$status" >> "$out/runs.log"
+  wait $sweep_pid || status=$?
+  trap - INT TERM HUP
+  log_line "$out" "exit $status" "$(( $(date +%s) - start )) s wall"
   [ $status -eq 0 ] || exit $status
 done
