@@ -125,19 +125,12 @@ class Sweep:
                 f"N = {', '.join(map(str, counts))} disks  ·  {runs}")
 
     def provenance(self):
-        """What ran the sweep, for how long and where, from DIR/runs.log when the sweep was run
-        by science/run.sh or validate/run.sh (results.h5 itself holds no wall-clock data)."""
-        path = os.path.join(self.folder, "runs.log")
-        if not os.path.isfile(path):
+        """What ran the sweep, for how long and where (read_runs_log), in two lines."""
+        log = read_runs_log(self.folder)
+        if log is None:
             return ""
-        calls = [line.rstrip("\n").split("\t") for line in open(path) if line.count("\t") >= 4]
-        if not calls:
-            return ""
-        wall = sum(float(c[2].split()[0]) for c in calls if c[2].split()[0].replace(".", "", 1).isdigit())
-        words = calls[-1][1].split()
-        command = " ".join(["clogmap"] + words[1:]) if words else ""
-        machine = calls[-1][3].split(", load")[0]
-        return f"{command}\n{wall:.0f} s wall over {len(calls)} call(s), {machine}"
+        lost = f" (and {log['killed']} killed call(s) of unlogged length)" if log["killed"] else ""
+        return f"{log['command']}\n{log['wall_s']:.0f} s wall over {log['calls']} logged call(s){lost}, {log['machine']}"
 
     def numeric(self, axis):
         return np.asarray(self.grid[axis]).dtype.kind in "fiu"
@@ -164,6 +157,29 @@ class Sweep:
         return list(tasks)
 
 
+def read_runs_log(folder):
+    """DIR/runs.log as science/run.sh and validate/run.sh write it (results.h5 itself holds no
+    wall-clock data): {command, wall_s, calls, killed, machine}, or None without one. A call logs
+    "started" when it begins and its exit status when it ends; a call killed outright leaves only
+    the first, and no wall time."""
+    path = os.path.join(folder, "runs.log")
+    if not os.path.isfile(path):
+        return None
+    lines = [line.rstrip("\n").split("\t") for line in open(path) if line.count("\t") >= 4]
+    calls = [c for c in lines if c[4] != "started"]
+    if not calls:
+        return None
+    killed, open_call = 0, False
+    for c in lines:
+        killed += 1 if open_call and c[4] == "started" else 0
+        open_call = c[4] == "started"
+    words = calls[-1][1].split()
+    return {"command": " ".join(["clogmap"] + words[1:]) if words else "",
+            "wall_s": sum(float(c[2].split()[0]) for c in calls if c[2].split()[0].replace(".", "", 1).isdigit()),
+            "calls": len(calls), "killed": killed + (1 if open_call else 0),
+            "machine": calls[-1][3].split(", load")[0]}
+
+
 def finish(fig, sweep, title):
     provenance = sweep.provenance()
     lines = [title, sweep.caption()] + ([provenance] if provenance else [])
@@ -176,6 +192,15 @@ def finish(fig, sweep, title):
     if extra > 0:
         fig.subplots_adjust(top=fig.subplotpars.top - 0.15 * extra / fig.get_figheight())
     return fig
+
+
+def footnote(fig, text, top):
+    """A 7-point note along the bottom edge, wrapped to the figure's width (about 18 characters
+    per inch), then the axes laid out between it and `top` (the title's share is above)."""
+    lines = textwrap.wrap(text, max(30, int(18 * fig.get_figwidth())))
+    fig.text(0.01, 0.012, "\n".join(lines), fontsize=7, va="bottom")
+    height = 0.012 + len(lines) * 7 * 1.3 / 72 / fig.get_figheight()
+    fig.tight_layout(rect=(0, height + 0.01, 1, top))
 
 
 def log_positions(values):
@@ -266,9 +291,8 @@ def phase_map(sweep):
         ax.set_ylabel("gravity g [G = 9.8 m/s²] (log scale)")
         ax.set_title((label + "\n" if label else "") + caption)
         fig.colorbar(mesh, ax=ax, label="clog probability P_clog", fraction=0.05, pad=0.03)
-    fig.text(0.01, 0.012, "cell: P_clog (clogged / counted runs); ×: P_clog = 0.5 crossing, bar: where its "
-             "95 % Wilson interval contains 0.5", fontsize=7)
-    fig.tight_layout(rect=(0, 0.02, 1, 0.9))
+    footnote(fig, "cell: P_clog (clogged / counted runs); ×: P_clog = 0.5 crossing, bar: where its "
+             "95 % Wilson interval contains 0.5", top=0.9)
     return finish(fig, sweep, "Phase map: clog probability")
 
 
@@ -430,7 +454,7 @@ def bond_numbers(sweep):
     colour_axis = PHI_AXIS if PHI_AXIS in sweep.axes else None
     columns = sweep.slices([colour_axis] if colour_axis else [])
     phases = [("at_plug_removal", "at plug removal"), ("during_flow", "during flow")]
-    fig, axes = plt.subplots(2, len(columns), figsize=(3.6 * len(columns) + 0.6, 5.6), squeeze=False,
+    fig, axes = plt.subplots(2, len(columns), figsize=(max(6.0, 3.6 * len(columns) + 0.6), 6.0), squeeze=False,
                              sharex=True)
     palette = colour_scale(colour_axis, sweep.grid[colour_axis] if colour_axis else [None])
     drawn = 0
@@ -468,9 +492,7 @@ def bond_numbers(sweep):
     note = "dashed: mean Bo of each curve"
     if zero_only:
         note += f"; Bo = 0 for {', '.join(sorted(set(zero_only)))} (no cohesion), not drawn"
-    fig.text(0.01, 0.012, note + "; disks touching a neighbour between the exit and 2 D above the orifice",
-             fontsize=7)
-    fig.tight_layout(rect=(0, 0.03, 1, 0.9))
+    footnote(fig, note + "; disks touching a neighbour between the exit and 2 D above the orifice", top=0.9)
     return finish(fig, sweep, "Granular Bond numbers Bo = Σ 3φR_eff / (2ρR³g)")
 
 
@@ -550,9 +572,7 @@ def clog_probability(sweep):
     ax.grid(alpha=0.3)
     if any(label for label, _ in curves):
         ax.legend(fontsize=8, loc="upper left")
-    fig.text(0.01, 0.012, "bars: 95 % Wilson score interval; P_clog = clogged / (drained + clogged + timeout)",
-             fontsize=7)
-    fig.tight_layout(rect=(0, 0.03, 1, 0.88))
+    footnote(fig, "bars: 95 % Wilson score interval; P_clog = clogged / (drained + clogged + timeout)", top=0.88)
     return finish(fig, sweep, "Clog probability")
 
 
@@ -604,9 +624,8 @@ def boundary(sweep):
     ax.set_ylabel(axis_label(axis))
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7, loc="lower right")
-    fig.text(0.01, 0.012, "triangles: interval end beyond the searched range (not extrapolated); "
-             "labels: why the search stopped", fontsize=7)
-    fig.tight_layout(rect=(0, 0.03, 1, 0.88))
+    footnote(fig, "triangles: interval end beyond the searched range (not extrapolated); "
+             "labels: why the search stopped", top=0.88)
     return finish(fig, sweep, f"Boundary search: {axis} where P_clog = {sweep.spec['boundary'].get('probability', 0.5)}")
 
 
@@ -687,9 +706,8 @@ def bond_collapse(sweep):
     ax.set_ylabel("P(clog)")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7, loc="upper left")
-    fig.text(0.01, 0.012, "lines: fitted logistic per gravity; dots: runs per half-decade of Bo (95 % Wilson); "
-             "ticks: each run (top: clogged)", fontsize=7)
-    fig.tight_layout(rect=(0, 0.03, 1, 0.88))
+    footnote(fig, "lines: fitted logistic per gravity; dots: runs per half-decade of Bo (95 % Wilson); "
+             "ticks: each run (top: clogged)", top=0.88)
     title = "Clog probability against the static Bond number"
     return finish(fig, sweep, title + (": do the gravities collapse?" if len(g) > 1 else f" at g = {g[0]:g} G"))
 

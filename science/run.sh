@@ -34,7 +34,7 @@ for name in "$@"; do
   log_line "$out" started "0 s wall"
   # The sweep runs in the background so that a signal reaches this script at once (bash defers
   # traps while a foreground child runs); the journal keeps every finished run either way.
-  "$bin" sweep "$spec" --out "$out" "${threads[@]}" &
+  "$bin" sweep "$spec" --out "$out" "${threads[@]}" --no-plots &
   sweep_pid=$!
   trap 'kill -TERM $sweep_pid 2>/dev/null; log_line "$out" "stopped by signal" "$(( $(date +%s) - start )) s wall"; exit 130' INT TERM HUP
   status=0
@@ -42,4 +42,6 @@ for name in "$@"; do
   trap - INT TERM HUP
   log_line "$out" "exit $status" "$(( $(date +%s) - start )) s wall"
   [ $status -eq 0 ] || exit $status
+  # Drawn after the log line, so that every figure's title carries this call's wall time.
+  "$bin" plot "$out"
 done

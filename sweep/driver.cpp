@@ -370,6 +370,29 @@ Completion sweep_completion(const SweepSpec& spec, const TaskSet& tasks, const f
   return c;
 }
 
+namespace {
+
+// What the recorded runs cost, summed from their own wall_time_s: a folder's journal outlives the
+// calls that wrote it (a session killed mid-sweep logs no wall time of its own), so this is the
+// figure a report can always quote.
+std::string run_time_line(const std::vector<const json*>& records) {
+  double seconds = 0;
+  std::size_t timed = 0;
+  for (const json* record : records) {
+    if (!record->contains("result")) continue;
+    const json& r = (*record)["result"];
+    if (!r.is_object() || !r.contains("wall_time_s") || !r["wall_time_s"].is_number()) continue;
+    seconds += r["wall_time_s"].get<double>();
+    ++timed;
+  }
+  char text[160];
+  std::snprintf(text, sizeof text, "run time: %.0f s (%.2f core-hours) summed over %zu recorded run(s)\n", seconds,
+                seconds / 3600.0, timed);
+  return text;
+}
+
+}  // namespace
+
 std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const JournalScan& journal) {
   const std::optional<ShardId> shard = journal_shard(journal);
   const std::vector<std::size_t> shard_of = task_shards(tasks, shard ? shard->count : 1);
@@ -378,8 +401,12 @@ std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const Journ
     std::vector<bool> in_this_shard;
     if (shard)
       for (const Task& t : tasks.tasks) in_this_shard.push_back(shard_of[t.index] == mine);
-    return boundary_status_text(spec, tasks, plan_boundary(spec, tasks, journal.records), journal.discarded,
-                                in_this_shard);
+    const BoundaryPlan plan = plan_boundary(spec, tasks, journal.records);
+    std::vector<const json*> recorded;
+    for (const PointSearch& point : plan.points)
+      for (const BoundaryRun& run : point.runs)
+        if (!run.record.is_null()) recorded.push_back(&run.record);
+    return boundary_status_text(spec, tasks, plan, journal.discarded, in_this_shard) + run_time_line(recorded);
   }
   std::size_t foreign = 0;
   const std::vector<json> records = records_by_task(tasks, journal.records, &foreign);
@@ -426,7 +453,10 @@ std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const Journ
   if (journal.discarded > 0)
     out += " (" + std::to_string(journal.discarded) + " damaged journal line(s) will be discarded on resume)";
   out += "\n";
-  return out;
+  std::vector<const json*> recorded;
+  for (const json& r : records)
+    if (!r.is_null()) recorded.push_back(&r);
+  return out + run_time_line(recorded);
 }
 
 namespace {

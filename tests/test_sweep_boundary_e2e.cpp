@@ -56,6 +56,7 @@ TEST_CASE("boundary e2e: 1 and 2 threads give bit-identical boundary.csv and res
   const t::Result status = t::run({CLOGMAP_BINARY, "status", (tmp / "out").string()}, tmp.path());
   CHECK(status.status == 0);
   CHECK(status.out.find("total: 2/2 points done, 12 runs recorded, 0 pending") != std::string::npos);
+  CHECK(status.out.find("summed over 12 recorded run(s)\n") != std::string::npos);
   // --runs: a line per recorded run, in point then run order, with its axis value and ledger.
   const t::Result runs = t::run({CLOGMAP_BINARY, "status", (tmp / "out").string(), "--runs"}, tmp.path());
   REQUIRE(runs.status == 0);

@@ -76,7 +76,8 @@ TEST_CASE("status of a shard's folder: the other shards' tasks are theirs, not p
   // One of shard 2's tasks is recorded.
   for (const sw::Task& t : tasks.tasks)
     if (shard_of[t.index] == 1) {
-      journal.records.push_back({{"id", sw::hex64(t.id)}, {"status", "drained"}, {"result", json::object()}});
+      journal.records.push_back(
+          {{"id", sw::hex64(t.id)}, {"status", "drained"}, {"result", {{"wall_time_s", 5400.0}}}});
       break;
     }
   const std::string text = sw::status_text(spec, tasks, journal);
@@ -84,6 +85,8 @@ TEST_CASE("status of a shard's folder: the other shards' tasks are theirs, not p
   CHECK(text.find("this folder runs shard 2 of 2") != std::string::npos);
   CHECK(text.find("other_shards") != std::string::npos);
   CHECK(text.find("total: 1/4 done, 1 pending, 0 failed, 2 of other shards (not run here)") != std::string::npos);
+  // The recorded runs' own wall times, summed: what the folder cost whatever ran it.
+  CHECK(text.find("run time: 5400 s (1.50 core-hours) summed over 1 recorded run(s)\n") != std::string::npos);
 
   // Without the shard in the header every unrecorded task is pending.
   journal.header.erase("shard");

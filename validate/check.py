@@ -22,6 +22,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "plot"))
+from clogmap_plot import read_runs_log  # noqa: E402  (one reader of runs.log for every figure)
+
 G = 9.8  # m/s^2, the unit of gravity_G
 
 
@@ -51,11 +54,9 @@ class Sweep:
         n = base.get("particles", {}).get("count", 1500)
         text = (f"clogmap sweep validate/specs/{os.path.basename(self.folder)}.json: preset {base.get('preset', 'fast')}, "
                 f"N = {n}, {self.spec.get('repetitions', 16)} repetitions, model {self.model_version}")
-        log = os.path.join(self.folder, "runs.log")
-        if os.path.exists(log):
-            calls = [line.rstrip("\n").split("\t") for line in open(log) if line.strip()]
-            wall = sum(float(c[2].split()[0]) for c in calls)
-            text += f"; {wall / 60:.1f} min wall in {len(calls)} call(s) on {calls[-1][3]}"
+        log = read_runs_log(self.folder)
+        if log is not None:
+            text += f"; {log['wall_s'] / 60:.1f} min wall in {log['calls']} call(s) on {log['machine']}"
         return text
 
 
