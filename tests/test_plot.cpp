@@ -81,6 +81,33 @@ TEST_CASE("plot: a finished sweep draws every figure kind into DIR/plots, valid 
   }
 }
 
+TEST_CASE("plot: a figure's provenance sums the logged calls of runs.log and counts the killed ones") {
+  t::TempDir dir;
+  // As science/run.sh writes it: a call that ended, one killed with only its "started" line, then
+  // one more that ended. Older logs have no "started" lines at all.
+  const std::string machine = "2 cores, AMD EPYC, load 1.0 1.0 1.0";
+  t::write_text(dir / "runs.log",
+                "t0\tbuild/clogmap sweep a.json --out x\t0 s wall\t" + machine + "\tstarted\n"
+                "t1\tbuild/clogmap sweep a.json --out x\t100 s wall\t" + machine + "\texit 0\n"
+                "t2\tbuild/clogmap sweep a.json --out x\t0 s wall\t" + machine + "\tstarted\n"
+                "t3\tbuild/clogmap sweep a.json --out x --threads 2\t0 s wall\t" + machine + "\tstarted\n"
+                "t4\tbuild/clogmap sweep a.json --out x --threads 2\t50 s wall\t" + machine + "\texit 0\n");
+  fs::create_directories(dir / "old");
+  t::write_text(dir / "old" / "runs.log", "t1\tbuild/clogmap sweep b.json --out y\t30 s wall\t" + machine +
+                                              "\texit 0\nt2\tbuild/clogmap sweep b.json --out y\t12 s wall\t" +
+                                              machine + "\texit 1\n");
+  const std::string code = "import sys; sys.path.insert(0, sys.argv[1]); from clogmap_plot import read_runs_log; "
+                           "print(read_runs_log(sys.argv[2])); print(read_runs_log(sys.argv[3]))";
+  const t::Result r = t::run({"/usr/bin/python3", "-c", code, kSource + "/plot", dir.path().string(),
+                              (dir / "old").string()},
+                             dir.path());
+  REQUIRE_MESSAGE(r.status == 0, r.err);
+  CHECK(r.out == "{'command': 'clogmap sweep a.json --out x --threads 2', 'wall_s': 150.0, 'calls': 2, "
+                 "'killed': 1, 'machine': '2 cores, AMD EPYC'}\n"
+                 "{'command': 'clogmap sweep b.json --out y', 'wall_s': 42.0, 'calls': 2, 'killed': 0, "
+                 "'machine': '2 cores, AMD EPYC'}\n");
+}
+
 TEST_CASE("plot: bad input gets one line and exit 2") {
   t::TempDir dir;
   check_refused({CLOGMAP_BINARY, "plot", (dir / "missing").string()}, dir.path(), "not a folder");
