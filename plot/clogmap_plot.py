@@ -130,7 +130,9 @@ class Sweep:
         if log is None:
             return ""
         lost = f" (and {log['killed']} killed call(s) of unlogged length)" if log["killed"] else ""
-        return f"{log['command']}\n{log['wall_s']:.0f} s wall over {log['calls']} logged call(s){lost}, {log['machine']}"
+        runs = f"; runs: {log['run_time']}" if log["run_time"] else ""
+        return (f"{log['command']}\n{log['wall_s']:.0f} s wall over {log['calls']} logged call(s){lost}{runs}, "
+                f"{log['machine']}")
 
     def numeric(self, axis):
         return np.asarray(self.grid[axis]).dtype.kind in "fiu"
@@ -159,9 +161,10 @@ class Sweep:
 
 def read_runs_log(folder):
     """DIR/runs.log as science/run.sh and validate/run.sh write it (results.h5 itself holds no
-    wall-clock data): {command, wall_s, calls, killed, machine}, or None without one. A call logs
-    "started" when it begins and its exit status when it ends; a call killed outright leaves only
-    the first, and no wall time."""
+    wall-clock data): {command, run_time, wall_s, calls, killed, machine}, or None without one. A
+    call logs "started" when it begins and its exit status when it ends; a call killed outright
+    leaves only the first, and no wall time. run_time: what the recorded runs cost, summed from
+    the journal when the last call ended (`clogmap status`), or None in logs older than that."""
     path = os.path.join(folder, "runs.log")
     if not os.path.isfile(path):
         return None
@@ -174,7 +177,9 @@ def read_runs_log(folder):
         killed += 1 if open_call and c[4] == "started" else 0
         open_call = c[4] == "started"
     words = calls[-1][1].split()
-    return {"command": " ".join(["clogmap"] + words[1:]) if words else "",
+    # The last ending line's sixth field, when it has one: the recorded runs' summed wall time.
+    run_time = calls[-1][5] if len(calls[-1]) > 5 and calls[-1][5] else None
+    return {"command": " ".join(["clogmap"] + words[1:]) if words else "", "run_time": run_time,
             "wall_s": sum(float(c[2].split()[0]) for c in calls if c[2].split()[0].replace(".", "", 1).isdigit()),
             "calls": len(calls), "killed": killed + (1 if open_call else 0),
             "machine": calls[-1][3].split(", load")[0]}

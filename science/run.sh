@@ -15,14 +15,17 @@ threads=()
 if [ "${1:-}" = "--threads" ]; then threads=(--threads "$2"); shift 2; fi
 [ $# -gt 0 ] || { echo "usage: science/run.sh [--threads N] NAME...  (NAME: a spec in $specs/)" >&2; exit 2; }
 # One line per call: "started" when it begins, then "exit N" (or the signal that stopped it) when
-# it ends, so that a call killed with its session still leaves when it ran and for how long.
+# it ends, so that a call killed with its session still leaves when it ran. An ending line adds
+# what every run recorded so far cost, summed from the journal (`clogmap status`): calls killed
+# outright log no wall time, their finished runs are still counted there.
 log_line() {  # log_line OUT_DIR STATUS_TEXT WALL_TEXT
-  local cpu
+  local cpu run_time=""
   cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
   mkdir -p "$1"
-  printf '%s\t%s sweep %s --out %s %s\t%s\t%s cores, %s, load %s\t%s\n' "$(date -u +%FT%TZ)" \
+  [ "$2" = started ] || run_time=$'\t'$("$bin" status "$1" 2>/dev/null | sed -n 's/^run time: //p')
+  printf '%s\t%s sweep %s --out %s %s\t%s\t%s cores, %s, load %s\t%s%s\n' "$(date -u +%FT%TZ)" \
     "$bin" "$spec" "$1" "${threads[*]}" "$3" "$(nproc --all)" "$cpu" "$(cut -d' ' -f1-3 /proc/loadavg)" \
-    "$2" >> "$1/runs.log"
+    "$2" "$run_time" >> "$1/runs.log"
 }
 for name in "$@"; do
   spec=$specs/$name.json

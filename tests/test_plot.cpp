@@ -91,7 +91,8 @@ TEST_CASE("plot: a figure's provenance sums the logged calls of runs.log and cou
                 "t1\tbuild/clogmap sweep a.json --out x\t100 s wall\t" + machine + "\texit 0\n"
                 "t2\tbuild/clogmap sweep a.json --out x\t0 s wall\t" + machine + "\tstarted\n"
                 "t3\tbuild/clogmap sweep a.json --out x --threads 2\t0 s wall\t" + machine + "\tstarted\n"
-                "t4\tbuild/clogmap sweep a.json --out x --threads 2\t50 s wall\t" + machine + "\texit 0\n");
+                "t4\tbuild/clogmap sweep a.json --out x --threads 2\t50 s wall\t" + machine +
+                "\texit 0\t900 s (0.25 core-hours) summed over 3 recorded run(s)\n");
   fs::create_directories(dir / "old");
   t::write_text(dir / "old" / "runs.log", "t1\tbuild/clogmap sweep b.json --out y\t30 s wall\t" + machine +
                                               "\texit 0\nt2\tbuild/clogmap sweep b.json --out y\t12 s wall\t" +
@@ -102,10 +103,11 @@ TEST_CASE("plot: a figure's provenance sums the logged calls of runs.log and cou
                               (dir / "old").string()},
                              dir.path());
   REQUIRE_MESSAGE(r.status == 0, r.err);
-  CHECK(r.out == "{'command': 'clogmap sweep a.json --out x --threads 2', 'wall_s': 150.0, 'calls': 2, "
-                 "'killed': 1, 'machine': '2 cores, AMD EPYC'}\n"
-                 "{'command': 'clogmap sweep b.json --out y', 'wall_s': 42.0, 'calls': 2, 'killed': 0, "
-                 "'machine': '2 cores, AMD EPYC'}\n");
+  CHECK(r.out == "{'command': 'clogmap sweep a.json --out x --threads 2', "
+                 "'run_time': '900 s (0.25 core-hours) summed over 3 recorded run(s)', 'wall_s': 150.0, "
+                 "'calls': 2, 'killed': 1, 'machine': '2 cores, AMD EPYC'}\n"
+                 "{'command': 'clogmap sweep b.json --out y', 'run_time': None, 'wall_s': 42.0, 'calls': 2, "
+                 "'killed': 0, 'machine': '2 cores, AMD EPYC'}\n");
 }
 
 TEST_CASE("plot: bad input gets one line and exit 2") {

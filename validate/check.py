@@ -57,6 +57,7 @@ class Sweep:
         log = read_runs_log(self.folder)
         if log is not None:
             text += f"; {log['wall_s'] / 60:.1f} min wall in {log['calls']} call(s) on {log['machine']}"
+            text += f" (runs: {log['run_time']})" if log["run_time"] else ""
         return text
 
 
