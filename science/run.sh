@@ -15,7 +15,7 @@ threads=()
 if [ "${1:-}" = "--threads" ]; then threads=(--threads "$2"); shift 2; fi
 [ $# -gt 0 ] || { echo "usage: science/run.sh [--threads N] NAME...  (NAME: a spec in $specs/)" >&2; exit 2; }
 # One line per call: "started" when it begins, then "exit N" (or the signal that stopped it) when
-# it ends, so that a call killed with its session still leaves when it ran. An ending line adds
+# it ends, so that a call killed with its shell still leaves when it ran. An ending line adds
 # what every run recorded so far cost, summed from the journal (`clogmap status`): calls killed
 # outright log no wall time, their finished runs are still counted there.
 log_line() {  # log_line OUT_DIR STATUS_TEXT WALL_TEXT

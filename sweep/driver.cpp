@@ -373,7 +373,7 @@ Completion sweep_completion(const SweepSpec& spec, const TaskSet& tasks, const f
 namespace {
 
 // What the recorded runs cost, summed from their own wall_time_s: a folder's journal outlives the
-// calls that wrote it (a session killed mid-sweep logs no wall time of its own), so this is the
+// calls that wrote it (a call killed mid-sweep logs no wall time of its own), so this is the
 // figure a report can always quote.
 std::string run_time_line(const std::vector<const json*>& records) {
   double seconds = 0;
