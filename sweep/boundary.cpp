@@ -1,6 +1,7 @@
 #include "sweep/boundary.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <unordered_map>
 #include <unordered_set>
@@ -245,6 +246,10 @@ std::string boundary_status_text(const SweepSpec& spec, const TaskSet& outer, co
   for (const Axis& axis : spec.grid) out += axis.path + "\t";
   out += "runs\tpending\trounds\tclogged\tdrained\tother\tstate\tcritical\tcritical_lo\tcritical_hi\n";
   std::size_t runs = 0, pending = 0, done = 0, elsewhere = 0;
+  // What the unfinished searches may still cost: every run their budgets allow, at each point's
+  // mean run time so far (a search may stop sooner; a point with no run yet cannot be costed).
+  std::size_t runs_left = 0, searching = 0, uncosted = 0;
+  double seconds_left = 0;
   const auto text = [](const std::optional<double>& v) { return v ? value_text(json(*v)) : std::string("-"); };
   for (std::size_t p = 0; p < plan.points.size(); ++p) {
     const PointSearch& s = plan.points[p];
@@ -266,6 +271,24 @@ std::string boundary_status_text(const SweepSpec& spec, const TaskSet& outer, co
     runs += s.recorded();
     pending += waiting;
     done += s.done() ? 1 : 0;
+    if (s.done()) continue;
+    ++searching;
+    const std::size_t budget = static_cast<std::size_t>(b.settings.max_runs);
+    const std::size_t left = budget > s.recorded() ? budget - s.recorded() : 0;
+    runs_left += left;
+    double wall = 0;
+    std::size_t timed = 0;
+    for (const BoundaryRun& run : s.runs) {
+      if (run.record.is_null()) continue;
+      const json* w = run.record.contains("result") ? &run.record["result"] : nullptr;
+      if (w == nullptr || !w->is_object() || !w->contains("wall_time_s") || !(*w)["wall_time_s"].is_number()) continue;
+      wall += (*w)["wall_time_s"].get<double>();
+      ++timed;
+    }
+    if (timed == 0)
+      ++uncosted;
+    else
+      seconds_left += static_cast<double>(left) * wall / static_cast<double>(timed);
   }
   out += "total: " + std::to_string(done) + "/" + std::to_string(plan.points.size() - elsewhere) + " points done, " +
          std::to_string(runs) + " runs recorded, " + std::to_string(pending) + " pending in the current rounds";
@@ -275,6 +298,18 @@ std::string boundary_status_text(const SweepSpec& spec, const TaskSet& outer, co
   if (discarded > 0)
     out += " (" + std::to_string(discarded) + " damaged journal line(s) will be discarded on resume)";
   out += "\n";
+  if (searching == 0) {
+    out += "budget left: none, every point's search has stopped\n";
+  } else {
+    char cost[200];
+    std::snprintf(cost, sizeof cost,
+                  "budget left: at most %zu run(s) at %zu searching point(s), about %.0f s (%.2f core-hours)",
+                  runs_left, searching, seconds_left, seconds_left / 3600.0);
+    out += cost;
+    out += " at each point's mean run time so far";
+    if (uncosted > 0) out += " (" + std::to_string(uncosted) + " point(s) with no run yet not counted)";
+    out += "\n";
+  }
   return out;
 }
 

@@ -1,6 +1,7 @@
 // The boundary search through the binary on a test-sized spec, with the grid sweep's checks:
 // outputs identical for 1 and 2 threads, after SIGINT + resume and after kill -9 at several
 // points + resume, and for shards merged; results.h5 read back with h5py; `clogmap status`.
+#include <cmath>
 #include <map>
 #include <sstream>
 #include <doctest/doctest.h>
@@ -57,6 +58,7 @@ TEST_CASE("boundary e2e: 1 and 2 threads give bit-identical boundary.csv and res
   CHECK(status.status == 0);
   CHECK(status.out.find("total: 2/2 points done, 12 runs recorded, 0 pending") != std::string::npos);
   CHECK(status.out.find("summed over 12 recorded run(s)\n") != std::string::npos);
+  CHECK(status.out.find("budget left: none, every point's search has stopped\n") != std::string::npos);
   // --runs: a line per recorded run, in point then run order, with its axis value and ledger.
   const t::Result runs = t::run({CLOGMAP_BINARY, "status", (tmp / "out").string(), "--runs"}, tmp.path());
   REQUIRE(runs.status == 0);
@@ -124,6 +126,42 @@ TEST_CASE("boundary e2e: SIGINT stops the search with 130 and resuming equals un
                                          (out / "spec.json").string()) != std::string::npos);
   CHECK(clogmap::sweep::read_journal(out / "journal.log").clean);
   CHECK_FALSE(fs::exists(out / "boundary.csv"));
+  // The interrupted search's budget left: every run not yet recorded (the tiny spec stops only
+  // at its budget), costed at each point's mean run time, as --runs lists them.
+  const t::Result status = t::run({CLOGMAP_BINARY, "status", out.string()}, tmp.path());
+  const t::Result runs = t::run({CLOGMAP_BINARY, "status", out.string(), "--runs"}, tmp.path());
+  REQUIRE((status.status == 0 && runs.status == 0));
+  std::map<std::string, std::pair<int, double>> per_gravity;  // runs, summed wall time
+  std::istringstream lines(runs.out);
+  std::string line;
+  std::getline(lines, line);
+  int recorded = 0;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> f;
+    std::istringstream fields(line);
+    for (std::string v; std::getline(fields, v, '\t');) f.push_back(v);
+    REQUIRE(f.size() == 10);
+    ++per_gravity[f[0]].first;
+    per_gravity[f[0]].second += std::stod(f[6]);
+    ++recorded;
+  }
+  double expected_s = 0;
+  int searching = 0;
+  for (const auto& [gravity, point] : per_gravity) {
+    if (point.first == static_cast<int>(kRunsPerPoint)) continue;
+    ++searching;
+    expected_s += (static_cast<double>(kRunsPerPoint) - point.first) * point.second / point.first;
+  }
+  const std::size_t budget_at = status.out.find("budget left: at most ");
+  REQUIRE(budget_at != std::string::npos);
+  std::istringstream budget(status.out.substr(budget_at + std::string("budget left: at most ").size()));
+  int runs_left = 0, points = 0;
+  double seconds = -1;
+  std::string word;
+  budget >> runs_left >> word >> word >> points >> word >> word >> word >> seconds;
+  CHECK(runs_left == static_cast<int>(2 * kRunsPerPoint) - recorded);
+  if (per_gravity.size() == 2) CHECK(points == searching);  // a point with no run yet is searching but not costed
+  CHECK(std::abs(seconds - expected_s) <= 0.5 + 0.01 * expected_s);  // printed to the second
   const t::Result resumed = t::run({CLOGMAP_BINARY, "sweep", "--resume", "--out", out.string(), "--quiet"}, tmp.path());
   REQUIRE_MESSAGE(resumed.status == 0, resumed.err);
   check_same_as_reference(out);
