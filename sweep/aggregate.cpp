@@ -53,6 +53,11 @@ CostLedger ledger_of(const json& result) {
   return run;
 }
 
+std::optional<double> wall_time_of(const json& record) {
+  if (!record.is_object() || !record.contains("result")) return std::nullopt;
+  return number_at(record["result"], "wall_time_s");
+}
+
 void CostLedger::add(const CostLedger& other) {
   fill += other.fill;
   discharge += other.discharge;

@@ -50,6 +50,8 @@ inline constexpr std::array<const char*, 3> kLedgerKeys{
     {"fill_particle_steps", "discharge_particle_steps", "tail_particle_steps"}};
 // The ledger of one run's result object (keys it lacks count 0).
 CostLedger ledger_of(const json& result);
+// A journal record's own run wall time [s] (result.wall_time_s), absent when it has none.
+std::optional<double> wall_time_of(const json& record);
 
 struct PointSummary {
   std::size_t recorded = 0;  // repetitions in the journal

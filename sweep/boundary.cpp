@@ -278,13 +278,11 @@ std::string boundary_status_text(const SweepSpec& spec, const TaskSet& outer, co
     runs_left += left;
     double wall = 0;
     std::size_t timed = 0;
-    for (const BoundaryRun& run : s.runs) {
-      if (run.record.is_null()) continue;
-      const json* w = run.record.contains("result") ? &run.record["result"] : nullptr;
-      if (w == nullptr || !w->is_object() || !w->contains("wall_time_s") || !(*w)["wall_time_s"].is_number()) continue;
-      wall += (*w)["wall_time_s"].get<double>();
-      ++timed;
-    }
+    for (const BoundaryRun& run : s.runs)
+      if (const auto w = wall_time_of(run.record)) {
+        wall += *w;
+        ++timed;
+      }
     if (timed == 0)
       ++uncosted;
     else

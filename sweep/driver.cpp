@@ -378,13 +378,11 @@ namespace {
 std::string run_time_line(const std::vector<const json*>& records) {
   double seconds = 0;
   std::size_t timed = 0;
-  for (const json* record : records) {
-    if (!record->contains("result")) continue;
-    const json& r = (*record)["result"];
-    if (!r.is_object() || !r.contains("wall_time_s") || !r["wall_time_s"].is_number()) continue;
-    seconds += r["wall_time_s"].get<double>();
-    ++timed;
-  }
+  for (const json* record : records)
+    if (const auto w = wall_time_of(*record)) {
+      seconds += *w;
+      ++timed;
+    }
   char text[160];
   std::snprintf(text, sizeof text, "run time: %.0f s (%.2f core-hours) summed over %zu recorded run(s)\n", seconds,
                 seconds / 3600.0, timed);
