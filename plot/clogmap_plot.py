@@ -342,7 +342,9 @@ def fit_line(ax, sweep, s, crossings, yedges):
 
 def throat_profiles(sweep):
     """v(x) across the throat, mean over runs with the std shaded: one panel per cohesion (the
-    paper's grouping), curves coloured by g."""
+    paper's grouping), curves coloured by g, each labelled with how many of its point's runs
+    crossed mid-throat. Each bin is the mean of every crossing it holds over those runs, so a run
+    that clogged after a few crossings weighs only those few."""
     sweep.need("points/throat_profile/v_mean_m_per_s", "points/throat_profile/x_m")
     x_mm = sweep.data["points/throat_profile/x_m"] * 1e3
     if ORIFICE_AXIS in sweep.axes and "points/throat_profile/x_over_D" in sweep.data:
@@ -352,6 +354,14 @@ def throat_profiles(sweep):
     else:
         x_of = lambda p: x_mm
     vm, vs = sweep.data["points/throat_profile/v_mean_m_per_s"], sweep.data["points/throat_profile/v_std_m_per_s"]
+    runs_in = sweep.data.get("points/throat_profile/runs")
+    recorded = sweep.data.get("points/repetitions")
+
+    def runs_text(p):
+        if runs_in is None or recorded is None:
+            return ""
+        return f" ({int(np.max(runs_in[p]))} of {int(recorded[p])} runs)"
+
     if np.all(np.isnan(vm)):
         raise Missing("no run crossed the throat")
     colour_axis = G_AXIS if G_AXIS in sweep.axes else (sweep.axes[0] if sweep.axes else None)
@@ -369,8 +379,8 @@ def throat_profiles(sweep):
                 continue
             v = values[sweep.index[colour_axis][p]] if colour_axis else None
             c = palette(v)
-            ax.plot(x_of(p), vm[p], "-o", ms=2.5, color=c, label=short(colour_axis, v) if colour_axis else None,
-                    gid=f"throat_curve_{p}")
+            curve = (short(colour_axis, v) if colour_axis else "all") + runs_text(p)
+            ax.plot(x_of(p), vm[p], "-o", ms=2.5, color=c, label=curve, gid=f"throat_curve_{p}")
             ax.fill_between(x_of(p), vm[p] - np.nan_to_num(vs[p]), vm[p] + np.nan_to_num(vs[p]), color=c, alpha=0.2,
                             lw=0)
         ax.set_title(label or "all points")
@@ -387,7 +397,8 @@ def throat_profiles(sweep):
     for row in axes:
         row[0].set_ylabel("downward speed −v_y [m/s]")
     fig.tight_layout(rect=(0, 0, 1, 0.9))
-    return finish(fig, sweep, "Throat velocity profiles at mid-throat: mean over runs, ±1 std shaded")
+    return finish(fig, sweep, "Throat velocity profiles at mid-throat: mean over every crossing of the "
+                              "runs, ±1 std over runs shaded")
 
 
 def colour_scale(axis, values):

@@ -4,8 +4,10 @@
     science/profiles.py results/fig6
 
 One row per grid point: its axis values, how many runs drained and clogged (with the range of
-disks out before the clogs), the peak of the mean profile over the drained runs, and the
-flatness v(|x| = 0.4 D) / v(0) of that mean profile with its range over the drained runs.
+disks out before the clogs), and the shape of the point's mean profile as results.h5 holds it
+and throat_profiles.png draws it (each bin the mean of every crossing it holds over the point's
+runs): the number of runs with crossings, the peak, and the flatness v(|x| = 0.4 D) / v(0) with
+its range over the runs whose own profile defines one.
 Flatness is the engine's own definition (engine/observe.cpp): the mean of the bins centred at
 +-0.35 D and +-0.45 D over the mean of the two central bins. Reads results.h5 only (h5py).
 """
@@ -30,20 +32,22 @@ def main(folder):
         status = [s.decode() for s in tasks["status"][:]]
         point_of_task, out = tasks["point"][:], tasks["discharged"][:]
         run_profiles = tasks["throat_v_m_per_s"][:]
-        print("| " + " | ".join(axes) + " | drained / clogged | disks out (clogged) | peak [m/s] "
-              "| flatness [range over drained runs] |")
-        print("|" + " --- |" * (len(axes) + 4))
+        runs_in = points["throat_profile/runs"][:]
+        print("| " + " | ".join(axes) + " | drained / clogged | disks out (clogged) "
+              "| runs crossing | peak [m/s] | flatness [range over runs] |")
+        print("|" + " --- |" * (len(axes) + 5))
         for p in range(len(mean_profile)):
             mine = np.flatnonzero(point_of_task == p)
             drained = [t for t in mine if status[t] == "drained"]
             clogged = [t for t in mine if status[t] == "clogged"]
             out_text = (f"{int(min(out[clogged]))}-{int(max(out[clogged]))}" if clogged else "-")
-            if drained and not np.isnan(mean_profile[p]).any():
-                per_run = [flatness(run_profiles[t]) for t in drained]
-                shape = (f"{np.max(mean_profile[p]):.3f} | {flatness(mean_profile[p]):.3f} "
-                         f"[{np.nanmin(per_run):.3f}, {np.nanmax(per_run):.3f}]")
+            per_run = [flatness(run_profiles[t]) for t in mine
+                       if not np.isnan(run_profiles[t][EDGE_BINS + CENTRE_BINS]).any()]
+            if per_run and not np.isnan(mean_profile[p]).any():
+                shape = (f"{int(np.max(runs_in[p]))} | {np.max(mean_profile[p]):.3f} | "
+                         f"{flatness(mean_profile[p]):.3f} [{min(per_run):.3f}, {max(per_run):.3f}]")
             else:
-                shape = "- | -"
+                shape = "0 | - | -"
             values = " | ".join(f"{points[a][p]:g}" for a in axes)
             print(f"| {values} | {len(drained)} / {len(clogged)} | {out_text} | {shape} |")
 

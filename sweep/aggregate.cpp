@@ -74,6 +74,28 @@ Interval wilson_interval(std::size_t k, std::size_t n, double z) {
   return {k == 0 ? 0.0 : std::max(0.0, centre - half), k == n ? 1.0 : std::min(1.0, centre + half)};
 }
 
+Stat summarize_weighted(const std::vector<double>& values, const std::vector<double>& weights) {
+  Stat s;
+  double v1 = 0.0, v2 = 0.0, weighted = 0.0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (weights[i] <= 0.0) continue;
+    ++s.n;
+    v1 += weights[i];
+    v2 += weights[i] * weights[i];
+    weighted += weights[i] * values[i];
+  }
+  if (s.n == 0) return s;
+  const double mean = weighted / v1;
+  s.mean = mean;
+  if (s.n >= 2) {
+    double squares = 0.0;
+    for (std::size_t i = 0; i < values.size(); ++i)
+      if (weights[i] > 0.0) squares += weights[i] * (values[i] - mean) * (values[i] - mean);
+    s.std = std::sqrt(squares / (v1 - v2 / v1));
+  }
+  return s;
+}
+
 Stat summarize(const std::vector<double>& values) {
   Stat s;
   s.n = values.size();
@@ -141,7 +163,10 @@ Aggregate aggregate(const SweepSpec& spec, const TaskSet& tasks, const std::vect
   Aggregate out;
   out.points.resize(tasks.points.size());
   std::vector<std::array<std::vector<double>, kObservables.size()>> values(tasks.points.size());
-  std::vector<std::array<std::vector<double>, engine::ThroatProfile::kBins>> profile(tasks.points.size());
+  struct BinSamples {
+    std::vector<double> v_m_per_s, crossings;
+  };
+  std::vector<std::array<BinSamples, engine::ThroatProfile::kBins>> profile(tasks.points.size());
   bool have_x = false;
 
   for (const Task& task : tasks.tasks) {  // task order: the same sums whatever the history
@@ -175,8 +200,11 @@ Aggregate aggregate(const SweepSpec& spec, const TaskSet& tasks, const std::vect
     if (result.contains("throat_profile")) {
       const json& tp = result["throat_profile"];
       for (std::size_t b = 0; b < engine::ThroatProfile::kBins; ++b) {
-        if (tp.contains("v_m_per_s") && b < tp["v_m_per_s"].size() && tp["v_m_per_s"][b].is_number())
-          profile[task.point][b].push_back(tp["v_m_per_s"][b].get<double>());
+        if (tp.contains("v_m_per_s") && b < tp["v_m_per_s"].size() && tp["v_m_per_s"][b].is_number() &&
+            tp.contains("count") && b < tp["count"].size()) {
+          profile[task.point][b].v_m_per_s.push_back(tp["v_m_per_s"][b].get<double>());
+          profile[task.point][b].crossings.push_back(tp["count"][b].get<double>());
+        }
         if (!have_x && tp.contains("x_m") && b < tp["x_m"].size() && tp["x_m"][b].is_number())
           out.throat_x_m[b] = tp["x_m"][b].get<double>();
       }
@@ -196,7 +224,8 @@ Aggregate aggregate(const SweepSpec& spec, const TaskSet& tasks, const std::vect
       point.clog_probability_hi = ci.hi;
     }
     for (std::size_t o = 0; o < kObservables.size(); ++o) point.observables[o] = summarize(values[p][o]);
-    for (std::size_t b = 0; b < engine::ThroatProfile::kBins; ++b) point.throat_v[b] = summarize(profile[p][b]);
+    for (std::size_t b = 0; b < engine::ThroatProfile::kBins; ++b)
+      point.throat_v[b] = summarize_weighted(profile[p][b].v_m_per_s, profile[p][b].crossings);
   }
 
   for (std::size_t a = 0; a < spec.grid.size(); ++a) {

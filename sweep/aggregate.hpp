@@ -29,6 +29,10 @@ struct Stat {
   std::optional<double> std;  // sample standard deviation (n - 1), needs n >= 2
 };
 Stat summarize(const std::vector<double>& values);
+// Mean of values weighted by weights (> 0; a zero weight is no value), and their spread about it
+// with reliability weights, sum w (v - m)^2 / (V1 - V2 / V1): for equal weights the plain mean and
+// sample standard deviation. n counts the values of positive weight.
+Stat summarize_weighted(const std::vector<double>& values, const std::vector<double>& weights);
 
 // Per-run scalars averaged over repetitions (key and unit from the result-key registry).
 inline constexpr auto kObservables = config::scalars_of_use<config::SweepUse::per_point>();
@@ -59,7 +63,10 @@ struct PointSummary {
   // clogged / (drained + clogged + timeout): unstable and failed runs say nothing about clogging.
   std::optional<double> clog_probability, clog_probability_lo, clog_probability_hi;
   std::array<Stat, kObservables.size()> observables;        // over drained, clogged and timeout runs
-  std::array<Stat, engine::ThroatProfile::kBins> throat_v;  // per-bin mean -v_y [m/s]
+  // Per-bin mean -v_y [m/s] over the point's runs weighted by each run's crossings in the bin
+  // (the mean of every crossing the bin holds), so that a run that clogged after a few crossings
+  // counts for those few and no more.
+  std::array<Stat, engine::ThroatProfile::kBins> throat_v;
   PooledHistogram bond_at_plug_removal, bond_during_flow;
   CostLedger particle_steps;                    // over every run with a result, unstable included
   std::optional<double> max_overlap_ratio_seen;  // largest of its runs

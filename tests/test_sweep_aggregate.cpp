@@ -38,6 +38,18 @@ TEST_CASE("sweep aggregate: mean and sample standard deviation") {
   CHECK_FALSE(sw::summarize({}).mean.has_value());
 }
 
+TEST_CASE("sweep aggregate: a weighted mean and spread reduce to the plain ones for equal weights") {
+  const sw::Stat plain = sw::summarize({1.0, 2.0, 3.0, 4.0});
+  const sw::Stat equal = sw::summarize_weighted({1.0, 2.0, 3.0, 4.0}, {5.0, 5.0, 5.0, 5.0});
+  CHECK(equal.n == 4);
+  CHECK(*equal.mean == Approx(*plain.mean));
+  CHECK(*equal.std == Approx(*plain.std));
+  const sw::Stat one = sw::summarize_weighted({2.0, 8.0}, {1.0, 0.0});  // a zero weight is no run
+  CHECK(one.n == 1);
+  CHECK(*one.mean == 2.0);
+  CHECK_FALSE(one.std.has_value());
+}
+
 TEST_CASE("sweep aggregate: boundary fit recovers a known line and its slope error") {
   // Crossings placed at log10 phi_c = -2.2, -1.5, -1.0 for log10 g = -2, -1, 0: least squares
   // gives s = 0.6, a = -0.96667, SE(s) = sqrt(SSR / (n - 2) / Sxx) = 0.057735.
@@ -111,7 +123,10 @@ TEST_CASE("sweep aggregate: counts and probability and means and profiles and po
                    {"flow_rate_per_s", status == "drained" ? json(100.0 + t.repetition) : json(nullptr)},
                    {"throat_profile",
                     {{"x_m", {-4.5, -3.5, -2.5, -1.5, -0.5, 0.5, 1.5, 2.5, 3.5, 4.5}},
-                     {"v_m_per_s", {nullptr, 1.0 * t.repetition, 1, 1, 1, 1, 1, 1, 1, 1}}}},
+                     {"v_m_per_s", t.repetition == 2 ? json{nullptr, 9, 9, 9, 9, 9, 9, 9, 9, 9}
+                                                     : json{1, 1.0 * t.repetition, 1, 1, 1, 1, 1, 1, 1, 1}},
+                     {"count", t.repetition == 2 ? json{0, 1, 1, 1, 1, 1, 1, 1, 1, 1}
+                                                 : json{3, 3, 3, 3, 3, 3, 3, 3, 3, 3}}}},
                    {"bond_number", {{"at_plug_removal", bond}, {"during_flow", bond}}}};
     records[t.index] = {{"status", status}, {"result", status == "failed" ? json(nullptr) : result}};
   }
@@ -126,8 +141,15 @@ TEST_CASE("sweep aggregate: counts and probability and means and profiles and po
   CHECK(*p0.observables[1].mean == Approx(101.0));
   CHECK(*p0.observables[1].std == Approx(1.0));
   CHECK(p0.observables[3].n == 0);  // clog_time_s: no value in any run
-  CHECK_FALSE(p0.throat_v[0].mean.has_value());
-  CHECK(*p0.throat_v[1].mean == Approx(1.0));
+  // Each bin pools its crossings: repetition 2 (1 crossing a bin, none in bin 0) weighs 1/3 of
+  // repetitions 0 and 1 (3 each); rep 3 is unstable. Bin 2 holds 1, 1, 9 with weights 3, 3, 1.
+  CHECK(p0.throat_v[0].n == 2);
+  CHECK(*p0.throat_v[0].mean == Approx(1.0));
+  CHECK(*p0.throat_v[0].std == Approx(0.0));
+  CHECK(*p0.throat_v[1].mean == Approx(12.0 / 7.0));  // (3 * 0 + 3 * 1 + 1 * 9) / 7
+  CHECK(p0.throat_v[2].n == 3);
+  CHECK(*p0.throat_v[2].mean == Approx(15.0 / 7.0));
+  CHECK(*p0.throat_v[2].std == Approx(std::sqrt(12.8)));  // sum w (v - m)^2 / (V1 - V2 / V1)
   CHECK(p0.bond_during_flow.counts[20] == 6);  // pooled over the 3 usable runs
   CHECK(p0.bond_during_flow.zero == 3);
   CHECK(p0.bond_during_flow.samples == 9);
