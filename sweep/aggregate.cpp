@@ -97,19 +97,7 @@ Stat summarize_weighted(const std::vector<double>& values, const std::vector<dou
 }
 
 Stat summarize(const std::vector<double>& values) {
-  Stat s;
-  s.n = values.size();
-  if (values.empty()) return s;
-  double sum = 0.0;
-  for (double v : values) sum += v;
-  const double mean = sum / static_cast<double>(values.size());
-  s.mean = mean;
-  if (values.size() >= 2) {
-    double squares = 0.0;
-    for (double v : values) squares += (v - mean) * (v - mean);
-    s.std = std::sqrt(squares / static_cast<double>(values.size() - 1));
-  }
-  return s;
+  return summarize_weighted(values, std::vector<double>(values.size(), 1.0));
 }
 
 BoundaryFit fit_boundary(const std::vector<double>& g_values, const std::vector<double>& phi_values,
