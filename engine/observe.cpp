@@ -150,11 +150,10 @@ void DischargeObserver::finish(RunResult& result) const {
   const double d = hopper_.orifice_m;
   for (int b = 0; b < ThroatProfile::kBins; ++b) tp.x_m[b] = -0.5 * d + (b + 0.5) * d / ThroatProfile::kBins;
   if (n >= 2) {
-    const double t_first = exits_.front().time_s, duration = exits_.back().time_s - t_first;
-    const double lo = t_first + 0.25 * duration, hi = t_first + 0.75 * duration;
+    const ThroatProfile::Window window = ThroatProfile::window(exits_.front().time_s, exits_.back().time_s);
     std::array<double, ThroatProfile::kBins> sum{};
     for (const Crossing& c : crossings_) {
-      if (c.time_s < lo || c.time_s > hi) continue;
+      if (c.time_s < window.from_s || c.time_s > window.to_s) continue;
       const int b = std::clamp(static_cast<int>((c.x_m / d + 0.5) * ThroatProfile::kBins), 0, ThroatProfile::kBins - 1);
       sum[b] += c.speed_m_per_s;
       ++tp.count[b];

@@ -41,6 +41,16 @@ struct ThroatProfile {
   std::array<std::uint64_t, kBins> count{};
   std::optional<double> peak_m_per_s;         // largest bin mean
   std::optional<double> flatness;             // v(|x| = 0.4 D) / v(0)
+
+  // Crossings count when they fall in the middle 50 % of the flow duration, from the first
+  // exit to the last (inclusive at both ends).
+  struct Window {
+    double from_s, to_s;
+  };
+  static Window window(double first_exit_s, double last_exit_s) {
+    const double duration = last_exit_s - first_exit_s;
+    return {first_exit_s + 0.25 * duration, first_exit_s + 0.75 * duration};
+  }
 };
 
 struct SpeedStats {

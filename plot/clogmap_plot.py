@@ -343,8 +343,10 @@ def fit_line(ax, sweep, s, crossings, yedges):
 def throat_profiles(sweep):
     """v(x) across the throat, mean over runs with the std shaded: one panel per cohesion (the
     paper's grouping), curves coloured by g, each labelled with how many of its point's runs
-    crossed mid-throat. Each bin is the mean of every crossing it holds over those runs, so a run
-    that clogged after a few crossings weighs only those few."""
+    flowed through the throat (the sweep leaves out a run whose window crossings are under half
+    its exits: the throat's column falling out below an arch). Each bin is the mean of every
+    crossing it holds over those runs, so a run that clogged after a few crossings weighs only
+    those few."""
     sweep.need("points/throat_profile/v_mean_m_per_s", "points/throat_profile/x_m")
     x_mm = sweep.data["points/throat_profile/x_m"] * 1e3
     if ORIFICE_AXIS in sweep.axes and "points/throat_profile/x_over_D" in sweep.data:
@@ -363,7 +365,7 @@ def throat_profiles(sweep):
         return f" ({int(np.max(runs_in[p]))} of {int(recorded[p])} runs)"
 
     if np.all(np.isnan(vm)):
-        raise Missing("no run crossed the throat")
+        raise Missing("no run flowed through the throat")
     colour_axis = G_AXIS if G_AXIS in sweep.axes else (sweep.axes[0] if sweep.axes else None)
     panels = sweep.slices([colour_axis] if colour_axis else [])
     cols = min(3, len(panels))
@@ -388,7 +390,7 @@ def throat_profiles(sweep):
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=7, loc="best", framealpha=0.8)
         else:
-            ax.text(0.5, 0.5, "no disk crossed mid-throat\n(clogged before flowing)", ha="center", va="center",
+            ax.text(0.5, 0.5, "no run flowed through the throat\n(clogged before flowing)", ha="center", va="center",
                     transform=ax.transAxes, color="#555")
     for k in range(len(panels), rows * cols):
         axes[k // cols][k % cols].set_visible(False)
@@ -398,7 +400,7 @@ def throat_profiles(sweep):
         row[0].set_ylabel("downward speed −v_y [m/s]")
     fig.tight_layout(rect=(0, 0, 1, 0.9))
     return finish(fig, sweep, "Throat velocity profiles at mid-throat: mean over every crossing of the "
-                              "runs, ±1 std over runs shaded")
+                              "runs that flowed, ±1 std over runs shaded")
 
 
 def colour_scale(axis, values):

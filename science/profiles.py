@@ -6,8 +6,10 @@
 One row per grid point: its axis values, how many runs drained and clogged (with the range of
 disks out before the clogs), and the shape of the point's mean profile as results.h5 holds it
 and throat_profiles.png draws it (each bin the mean of every crossing it holds over the point's
-runs): the number of runs with crossings, the peak, and the flatness v(|x| = 0.4 D) / v(0) with
-its range over the runs whose own profile defines one.
+runs that flowed through the throat): the number of those runs, the peak, and the flatness
+v(|x| = 0.4 D) / v(0) with its range over those runs whose own profile defines one. A run that
+clogged at once but let the throat's column fall out has a few stray crossings; the sweep leaves
+its profile out (`/tasks/throat_profile_is_flow` = 0) and so does this table.
 Flatness is the engine's own definition (engine/observe.cpp): the mean of the bins centred at
 +-0.35 D and +-0.45 D over the mean of the two central bins. Reads results.h5 only (h5py).
 """
@@ -33,8 +35,9 @@ def main(folder):
         point_of_task, out = tasks["point"][:], tasks["discharged"][:]
         run_profiles = tasks["throat_v_m_per_s"][:]
         runs_in = points["throat_profile/runs"][:]
+        is_flow = tasks["throat_profile_is_flow"][:]
         print("| " + " | ".join(axes) + " | drained / clogged | disks out (clogged) "
-              "| runs crossing | peak [m/s] | flatness [range over runs] |")
+              "| runs flowing | peak [m/s] | flatness [range over runs] |")
         print("|" + " --- |" * (len(axes) + 5))
         for p in range(len(mean_profile)):
             mine = np.flatnonzero(point_of_task == p)
@@ -42,7 +45,7 @@ def main(folder):
             clogged = [t for t in mine if status[t] == "clogged"]
             out_text = (f"{int(min(out[clogged]))}-{int(max(out[clogged]))}" if clogged else "-")
             per_run = [flatness(run_profiles[t]) for t in mine
-                       if not np.isnan(run_profiles[t][EDGE_BINS + CENTRE_BINS]).any()]
+                       if is_flow[t] and not np.isnan(run_profiles[t][EDGE_BINS + CENTRE_BINS]).any()]
             if per_run and not np.isnan(mean_profile[p]).any():
                 shape = (f"{int(np.max(runs_in[p]))} | {np.max(mean_profile[p]):.3f} | "
                          f"{flatness(mean_profile[p]):.3f} [{min(per_run):.3f}, {max(per_run):.3f}]")

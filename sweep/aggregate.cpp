@@ -53,6 +53,19 @@ CostLedger ledger_of(const json& result) {
   return run;
 }
 
+bool throat_profile_is_flow(const json& result) {
+  if (!result.is_object() || !result.contains("throat_profile") || !result.contains("exit_times_s")) return false;
+  const json& times = result["exit_times_s"];
+  const json& counts = result["throat_profile"].value("count", json::array());
+  if (!times.is_array() || times.size() < 2 || !counts.is_array()) return false;
+  const auto window = engine::ThroatProfile::window(times.front().get<double>(), times.back().get<double>());
+  double exits = 0, crossings = 0;
+  for (const json& t : times)
+    if (t.get<double>() >= window.from_s && t.get<double>() <= window.to_s) ++exits;
+  for (const json& c : counts) crossings += static_cast<double>(count_of(c));
+  return exits > 0 && crossings >= kMinCrossingsPerExit * exits;
+}
+
 std::optional<double> wall_time_of(const json& record) {
   if (!record.is_object() || !record.contains("result")) return std::nullopt;
   return number_at(record["result"], "wall_time_s");
@@ -187,16 +200,22 @@ Aggregate aggregate(const SweepSpec& spec, const TaskSet& tasks, const std::vect
       if (const auto v = number_at(result, kObservables[o].key)) values[task.point][o].push_back(*v);
     if (result.contains("throat_profile")) {
       const json& tp = result["throat_profile"];
+      const bool flow = throat_profile_is_flow(result);
+      bool crossed = false;
       for (std::size_t b = 0; b < engine::ThroatProfile::kBins; ++b) {
         if (tp.contains("v_m_per_s") && b < tp["v_m_per_s"].size() && tp["v_m_per_s"][b].is_number() &&
             tp.contains("count") && b < tp["count"].size()) {
-          profile[task.point][b].v_m_per_s.push_back(tp["v_m_per_s"][b].get<double>());
-          profile[task.point][b].crossings.push_back(tp["count"][b].get<double>());
+          crossed = true;
+          if (flow) {
+            profile[task.point][b].v_m_per_s.push_back(tp["v_m_per_s"][b].get<double>());
+            profile[task.point][b].crossings.push_back(tp["count"][b].get<double>());
+          }
         }
         if (!have_x && tp.contains("x_m") && b < tp["x_m"].size() && tp["x_m"][b].is_number())
           out.throat_x_m[b] = tp["x_m"][b].get<double>();
       }
       have_x = have_x || tp.contains("x_m");
+      if (crossed && !flow) ++point.throat_column_runs;
     }
     pool(point.bond_at_plug_removal, bond_of(result, "at_plug_removal"));
     pool(point.bond_during_flow, bond_of(result, "during_flow"));

@@ -34,6 +34,15 @@ Stat summarize(const std::vector<double>& values);
 // sample standard deviation. n counts the values of positive weight.
 Stat summarize_weighted(const std::vector<double>& values, const std::vector<double>& weights);
 
+// Whether a run's throat profile (result.throat_profile) describes flow through the throat: the
+// crossings its window holds are at least kMinCrossingsPerExit of the exits in that window. When
+// an arch forms above the throat at once, the column of disks below it still falls out; those
+// disks crossed mid-throat before the exit-time window opened, so the window holds a few stray
+// crossings, 0-22 % of its exits in 1500-disk hoppers, where flow through the throat gives
+// 80-104 %. A profile that fails counts for nothing in its point's mean profile.
+inline constexpr double kMinCrossingsPerExit = 0.5;
+bool throat_profile_is_flow(const json& result);
+
 // Per-run scalars averaged over repetitions (key and unit from the result-key registry).
 inline constexpr auto kObservables = config::scalars_of_use<config::SweepUse::per_point>();
 // Per-run scalars that are columns of results.h5 /tasks: the observables, then the rest.
@@ -63,10 +72,11 @@ struct PointSummary {
   // clogged / (drained + clogged + timeout): unstable and failed runs say nothing about clogging.
   std::optional<double> clog_probability, clog_probability_lo, clog_probability_hi;
   std::array<Stat, kObservables.size()> observables;        // over drained, clogged and timeout runs
-  // Per-bin mean -v_y [m/s] over the point's runs weighted by each run's crossings in the bin
-  // (the mean of every crossing the bin holds), so that a run that clogged after a few crossings
-  // counts for those few and no more.
+  // Per-bin mean -v_y [m/s] over the point's runs whose profile is flow (throat_profile_is_flow),
+  // weighted by each run's crossings in the bin (the mean of every crossing the bin holds), so
+  // that a run that clogged after a few crossings counts for those few and no more.
   std::array<Stat, engine::ThroatProfile::kBins> throat_v;
+  std::size_t throat_column_runs = 0;  // runs with crossings whose profile is not flow
   PooledHistogram bond_at_plug_removal, bond_during_flow;
   CostLedger particle_steps;                    // over every run with a result, unstable included
   std::optional<double> max_overlap_ratio_seen;  // largest of its runs

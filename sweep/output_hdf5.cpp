@@ -216,6 +216,7 @@ void task_table(Writer& w, hid_t tasks, const std::vector<TaskRow>& rows) {
   std::vector<std::string> id, status, error;
   std::vector<std::vector<double>> observables(kObservables.size()), others(kTaskOnlyColumns.size());
   std::vector<double> throat;
+  std::vector<std::uint64_t> throat_flow;
   for (const TaskRow& row : rows) {
     const Task& t = *row.task;
     const json& r = *row.record;
@@ -238,6 +239,7 @@ void task_table(Writer& w, hid_t tasks, const std::vector<TaskRow>& rows) {
       }
       throat.push_back(v);
     }
+    throat_flow.push_back(throat_profile_is_flow(result) ? 1 : 0);
   }
   w.strings(tasks, "id", id);
   w.uints(tasks, "point", point, "1");
@@ -250,6 +252,7 @@ void task_table(Writer& w, hid_t tasks, const std::vector<TaskRow>& rows) {
   for (std::size_t o = 0; o < kTaskOnlyColumns.size(); ++o)
     w.doubles(tasks, kTaskOnlyColumns[o].key, others[o], kTaskOnlyColumns[o].units);
   w.doubles(tasks, "throat_v_m_per_s", throat, "m/s", kBins);
+  w.uints(tasks, "throat_profile_is_flow", throat_flow, "1");
 }
 
 const json& result_of(const json& record) {
@@ -403,13 +406,15 @@ std::string file_image(const SweepData& d) {
 
     const hid_t profile = w.group(points, "throat_profile");
     std::vector<double> x(d.aggregate.throat_x_m.begin(), d.aggregate.throat_x_m.end()), vm, vs;
-    std::vector<std::uint64_t> runs;
-    for (const PointSummary& s : d.aggregate.points)
+    std::vector<std::uint64_t> runs, column_runs;
+    for (const PointSummary& s : d.aggregate.points) {
+      column_runs.push_back(s.throat_column_runs);
       for (const Stat& b : s.throat_v) {
         vm.push_back(or_missing(b.mean));
         vs.push_back(or_missing(b.std));
         runs.push_back(b.n);
       }
+    }
     w.doubles(profile, "x_m", x, "m");
     // The same bins as tenths of the orifice, whatever the point's D (engine/observe.cpp):
     // x_m is the first run's, so only this one places the bins of a grid over the orifice.
@@ -419,6 +424,7 @@ std::string file_image(const SweepData& d) {
     w.doubles(profile, "v_mean_m_per_s", vm, "m/s", kBins);
     w.doubles(profile, "v_std_m_per_s", vs, "m/s", kBins);
     w.uints(profile, "runs", runs, "1", kBins);
+    w.uints(profile, "column_runs", column_runs, "1");
 
     const hid_t bond = w.group(points, "bond_number");
     std::vector<double> edges;

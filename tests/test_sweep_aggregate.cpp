@@ -121,6 +121,7 @@ TEST_CASE("sweep aggregate: counts and probability and means and profiles and po
     json result = {{"status", status},
                    {"discharged_fraction", 0.1 * t.repetition},
                    {"flow_rate_per_s", status == "drained" ? json(100.0 + t.repetition) : json(nullptr)},
+                   {"exit_times_s", {0.0, 1.0, 2.0, 3.0, 4.0}},  // the profile window holds 3 exits
                    {"throat_profile",
                     {{"x_m", {-4.5, -3.5, -2.5, -1.5, -0.5, 0.5, 1.5, 2.5, 3.5, 4.5}},
                      {"v_m_per_s", t.repetition == 2 ? json{nullptr, 9, 9, 9, 9, 9, 9, 9, 9, 9}
@@ -165,6 +166,41 @@ TEST_CASE("sweep aggregate: counts and probability and means and profiles and po
   // Both boundary axes exist: one slice; g = 1 rises 0 -> 1/3 (no crossing), g = 0.1 rises 2/4 at 0.01.
   REQUIRE(agg.slices.size() == 1);
   CHECK(agg.slices[0].points.size() == 4);
+}
+
+TEST_CASE("sweep aggregate: a profile counts only when its window holds half as many crossings as exits") {
+  // Exits at 0..7 s: the window [1.75, 5.25] s holds the 4 exits at 2, 3, 4 and 5 s.
+  auto run = [](std::initializer_list<int> counts, double v) {
+    json tp = {{"x_m", json::array()}, {"v_m_per_s", json::array()}, {"count", json::array()}};
+    for (const int c : counts) {
+      tp["count"].push_back(c);
+      tp["v_m_per_s"].push_back(c > 0 ? json(v) : json(nullptr));
+    }
+    return json{{"status", "clogged"}, {"exit_times_s", {0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0}}, {"throat_profile", tp}};
+  };
+  CHECK(sw::throat_profile_is_flow(run({0, 0, 0, 0, 1, 1, 0, 0, 0, 0}, 1.0)));   // 2 of 4: flow
+  CHECK_FALSE(sw::throat_profile_is_flow(run({0, 0, 0, 0, 1, 0, 0, 0, 0, 0}, 1.0)));  // 1 of 4: column
+  json no_exits = run({0, 0, 0, 0, 1, 1, 0, 0, 0, 0}, 1.0);
+  no_exits.erase("exit_times_s");
+  CHECK_FALSE(sw::throat_profile_is_flow(no_exits));
+
+  const sw::SweepSpec spec = sw::parse_spec(json::parse(R"({"name": "a", "base": {"particles": {"count": 100}},
+      "grid": {"gravity_G": [1.0]}, "repetitions": 3})"));
+  const sw::TaskSet tasks = sw::expand_tasks(spec);
+  std::vector<json> records(tasks.tasks.size());
+  // Repetitions 0 and 1 flowed (3 crossings a bin, 2.0 and 4.0 m/s); repetition 2 is a column
+  // whose lone crossing in bin 4 is fast (100 m/s): it must not move the profile.
+  const json results[3] = {run({3, 3, 3, 3, 3, 3, 3, 3, 3, 3}, 2.0), run({3, 3, 3, 3, 3, 3, 3, 3, 3, 3}, 4.0),
+                           run({0, 0, 0, 0, 1, 0, 0, 0, 0, 0}, 100.0)};
+  for (const sw::Task& t : tasks.tasks)
+    records[t.index] = {{"status", "clogged"}, {"result", results[t.repetition]}};
+  const sw::Aggregate agg = sw::aggregate(spec, tasks, records);
+  const sw::PointSummary& p = agg.points[0];
+  CHECK(p.clogged == 3);
+  CHECK(p.throat_column_runs == 1);
+  CHECK(p.throat_v[4].n == 2);
+  CHECK(*p.throat_v[4].mean == Approx(3.0));
+  CHECK(*p.throat_v[4].std == Approx(std::sqrt(2.0)));
 }
 
 TEST_CASE("result keys: one registry for the result JSON, the averages and the per-task columns") {

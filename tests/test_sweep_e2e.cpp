@@ -82,6 +82,13 @@ TEST_CASE("sweep e2e: results.h5 reads back with h5py with units on every datase
       "xd, xm = f['points/throat_profile/x_over_D'][:], f['points/throat_profile/x_m'][:]\n"
       "assert xd.shape == (10,) and abs(xd[0] + 0.45) < 1e-12 and abs(xd[9] - 0.45) < 1e-12\n"
       "assert max(abs(xm / xd - (xm / xd)[0])) < 1e-9 * abs((xm / xd)[0])\n"
+      // Only runs whose profile is flow enter a point's profile; the others are counted.
+      "flow, task_point = f['tasks/throat_profile_is_flow'][:], f['tasks/point'][:]\n"
+      "assert flow.shape == (8,) and set(flow) <= {0, 1}\n"
+      "runs, columns = f['points/throat_profile/runs'][:], f['points/throat_profile/column_runs'][:]\n"
+      "assert columns.shape == (4,)\n"
+      "assert all(runs[p].max() <= flow[task_point == p].sum() for p in range(4))\n"
+      "assert all(columns[p] + flow[task_point == p].sum() <= 2 for p in range(4))\n"
       "assert f['points/bond_number/during_flow/counts'].shape[0] == 4\n"
       "assert f['grid/gravity_G'].attrs['units'] == 'G (9.8 m/s^2)'\n"
       "assert 'slope' in f['boundary']\n"
