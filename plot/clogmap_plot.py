@@ -374,6 +374,12 @@ def throat_profiles(sweep):
                              sharex=True, sharey=True)
     values = sweep.grid[colour_axis] if colour_axis else [None]
     palette = colour_scale(colour_axis, values)
+    # Headroom above the fastest curve for the legends: profiles peak on the axis and the
+    # panels share y, so a legend inside the curves' range would hide the top curve.
+    top, bottom = np.nanmax(vm + np.nan_to_num(vs)), np.nanmin(vm - np.nan_to_num(vs))
+    curves_most = max(sum(not np.all(np.isnan(vm[p])) for p in points) for _, points in panels)
+    span = (top - bottom) or max(abs(top), 1e-3)  # one flat curve: still a visible range
+    axes[0][0].set_ylim(bottom - 0.05 * span, top + (0.1 + 0.09 * curves_most) * span)
     for k, (label, points) in enumerate(panels):
         ax = axes[k // cols][k % cols]
         for p in points:
@@ -388,7 +394,7 @@ def throat_profiles(sweep):
         ax.set_title(label or "all points")
         ax.grid(alpha=0.3)
         if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=7, loc="best", framealpha=0.8)
+            ax.legend(fontsize=7, loc="upper center", framealpha=0.8)
         else:
             ax.text(0.5, 0.5, "no run flowed through the throat\n(clogged before flowing)", ha="center", va="center",
                     transform=ax.transAxes, color="#555")
