@@ -26,13 +26,19 @@ namespace fs = std::filesystem;
 // Signal handlers may only touch lock-free atomics; the farm polls this one.
 std::atomic<bool> g_cancel{false};
 volatile sig_atomic_t g_signal = 0;
+volatile sig_atomic_t g_checkpoints = 0;  // whether runs in flight checkpoint when stopped
 static_assert(std::atomic<bool>::is_always_lock_free);
 
 extern "C" void on_signal(int sig) {
   g_signal = sig;
   g_cancel.store(true);
-  static const char kMessage[] = "\nclogmap sweep: stopping; runs in flight are abandoned (signal again to kill now)\n";
-  [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+  static const char kAbandoned[] = "\nclogmap sweep: stopping; runs in flight are abandoned (signal again to kill now)\n";
+  static const char kCheckpointed[] =
+      "\nclogmap sweep: stopping; runs in flight save a checkpoint to go on from next time (signal again to kill "
+      "now: they lose the time since their last one)\n";
+  const bool saved = g_checkpoints != 0;
+  [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, saved ? kCheckpointed : kAbandoned,
+                                             saved ? sizeof kCheckpointed - 1 : sizeof kAbandoned - 1);
 }
 
 // Installs SIGINT/SIGTERM handlers for its lifetime.
@@ -98,6 +104,7 @@ struct SweepArgs {
   std::string out;
   std::string shard;  // "K/N"
   std::optional<int> threads;
+  double checkpoint_every_min = 10.0;
   bool resume = false, restart = false, validate = false, quiet = false, no_plots = false;
 };
 
@@ -106,6 +113,8 @@ int sweep_main(SweepArgs args) {
   if (args.threads && *args.threads < 1)
     throw config::InputError("--threads", "must be >= 1 (leave it out for OMP_NUM_THREADS, SLURM_CPUS_PER_TASK or "
                                           "all cores), got " + std::to_string(*args.threads));
+  if (!(args.checkpoint_every_min >= 0) || args.checkpoint_every_min > 1e6)
+    throw config::InputError("--checkpoint-every-min", "must be >= 0 (minutes of wall time; 0: no checkpoints)");
   std::error_code ec;
   if (!args.spec_path.empty() && fs::exists(fs::path(args.spec_path) / sweep::kSpecFile, ec))
     throw config::InputError("spec", args.spec_path + " is a sweep folder; continue it with: clogmap sweep " +
@@ -168,6 +177,7 @@ int sweep_main(SweepArgs args) {
   options.resume = args.resume;
   options.show_progress = !args.quiet;
   options.cancel = &g_cancel;
+  options.checkpoint_interval_s = 60.0 * args.checkpoint_every_min;
   // The folder's own spec.json resumes it from any working directory.
   std::string resume_command = shell_quote(binary_path()) + " sweep " +
                                shell_quote((fs::absolute(options.dir).lexically_normal() / sweep::kSpecFile).string());
@@ -182,6 +192,7 @@ int sweep_main(SweepArgs args) {
   {
     g_cancel = false;
     g_signal = 0;
+    g_checkpoints = options.checkpoint_interval_s > 0 ? 1 : 0;
     const SignalGuard guard;
     std::fprintf(stderr, "clogmap sweep: '%s', %s%s into %s on %d thread(s)\n", spec.name.c_str(), shape.c_str(),
                  shard_count > 1 ? (", shard " + args.shard).c_str() : "", options.dir.c_str(), options.threads);
@@ -252,6 +263,26 @@ int merge_main(const std::string& out, const std::vector<std::string>& inputs) {
   return 0;
 }
 
+// The runs a stopped sweep left checkpointed, and how far each got: what resuming continues.
+std::string checkpoints_text(const fs::path& dir) {
+  const std::vector<sweep::json> headers = sweep::checkpoint_headers(dir);
+  if (headers.empty()) return "";
+  std::string text = "checkpointed runs in flight: " + std::to_string(headers.size()) + " (in " +
+                     (dir / sweep::kCheckpointFolder).string() + "; resuming goes on from them)\n";
+  for (const sweep::json& h : headers) {
+    const std::string phase = h.value("phase", std::string("?"));
+    char limit[64] = "";
+    if (phase == "discharge") std::snprintf(limit, sizeof limit, " of %.4g s", h.value("phase_time_limit_s", 0.0));
+    char line[256];
+    std::snprintf(line, sizeof line, "  task %d (point %d, repetition %d): %s at %.4g s%s, %d disks in, %d out, %.3g particle-steps\n",
+                  h.value("index", -1), h.value("point", -1), h.value("repetition", -1), phase.c_str(),
+                  h.value("phase_time_s", 0.0), limit, h.value("present", 0), h.value("discharged", 0),
+                  h.value("particle_steps", 0.0));
+    text += line;
+  }
+  return text;
+}
+
 int status_main(const std::string& dir, bool runs) {
   std::error_code ec;
   if (!fs::exists(sweep::spec_file_of(dir), ec))
@@ -263,6 +294,7 @@ int status_main(const std::string& dir, bool runs) {
   if (!shards) {
     std::fputs((runs ? sweep::runs_text(spec, tasks, journal.records) : sweep::status_text(spec, tasks, journal)).c_str(),
                stdout);
+    if (!runs) std::fputs(checkpoints_text(dir).c_str(), stdout);
     return 0;
   }
   // A folder split into shards: the grid table over every journal in it, then the shards.
@@ -276,6 +308,7 @@ int status_main(const std::string& dir, bool runs) {
   std::fputs(cluster_status_text(spec, tasks, dir, *shards).c_str(), stdout);
   return 0;
 }
+
 
 }  // namespace
 
@@ -296,11 +329,17 @@ void add_sweep_commands(CLI::App& app, int& exit_status) {
   sweep->add_flag("--restart", args->restart, "Discard the results in the output folder, even of another spec")
       ->excludes(resume);
   CLI::Option* quiet = sweep->add_flag("--quiet", args->quiet, "No progress line");
+  CLI::Option* checkpoint_every = sweep->add_option(
+      "--checkpoint-every-min", args->checkpoint_every_min,
+      "Minutes of wall time between checkpoints of each run in flight (DIR/checkpoints/); a stopped sweep "
+      "(SIGINT, SIGTERM) also checkpoints them, and a resumed one goes on from there, with the same bits. "
+      "0: no checkpoints (default 10)");
   sweep
       ->add_flag("--validate", args->validate,
                  "Only check the spec (and the --out folder, when given) and print the task count")
       ->excludes(threads)
-      ->excludes(quiet);
+      ->excludes(quiet)
+      ->excludes(checkpoint_every);
   sweep->add_flag("--no-plots", args->no_plots, "Do not draw the figures into DIR/plots/ at the end (clogmap plot)");
   sweep->add_option(
       "--shard", args->shard,

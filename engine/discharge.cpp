@@ -81,6 +81,42 @@ Discharge::Discharge(Simulation& sim, const Hopper& hopper, DischargeObserver& o
   sim_.set_wall_active(static_cast<std::size_t>(hopper.plug_index), false);
 }
 
+Discharge::Discharge(Simulation& sim, const Hopper& hopper, DischargeObserver& observer, const DischargeSetup& setup,
+                     BondHistogram* bond_during_flow, StateReader& state)
+    : sim_(sim),
+      observer_(observer),
+      setup_(setup),
+      bond_(bond_during_flow),
+      criteria_(setup.n_particles, setup.t_drain_s),
+      t0_(0),
+      still_speed_(0.01 * std::sqrt(sim.gravity() * setup.mean_diameter_m)),
+      check_every_(std::max(1, static_cast<int>(1e-6 / sim.dt()))),
+      steps_at_start_(0),
+      steps_at_last_exit_(0),
+      y_orifice_m_(hopper.y_orifice_m),
+      taps_left_(setup.unclog_taps) {
+  state_fields(*this, [&](auto& value) { state.get(value); });
+}
+
+template <typename Self, typename F>
+void Discharge::state_fields(Self& s, F&& field) {
+  field(s.criteria_);
+  field(s.t0_);
+  field(s.next_sample_);
+  field(s.steps_at_start_);
+  field(s.steps_at_last_exit_);
+  field(s.stopped_);
+  field(s.status_);
+  field(s.taps_left_);
+  field(s.tapped_);
+  field(s.avalanche_sizes_);
+  field(s.failed_taps_);
+}
+
+void Discharge::save_state(StateWriter& out) const {
+  state_fields(*this, [&](const auto& value) { out.put(value); });
+}
+
 double Discharge::time_s() const { return sim_.time() - t0_; }
 
 // Breaks the arch the way a tap on the silo does: every disk within 2 D of the orifice centre

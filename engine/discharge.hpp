@@ -75,6 +75,9 @@ class Discharge {
   // Removes the plug; `bond_during_flow` (may be null) collects the Bond numbers sampled in flow.
   Discharge(Simulation& sim, const Hopper& hopper, DischargeObserver& observer, const DischargeSetup& setup,
             BondHistogram* bond_during_flow);
+  // Goes on from save_state's bytes (the plug is already out in the simulation's state).
+  Discharge(Simulation& sim, const Hopper& hopper, DischargeObserver& observer, const DischargeSetup& setup,
+            BondHistogram* bond_during_flow, StateReader& state);
 
   // One check interval (about 1 us of simulated time, at least one step) or `steps` if given:
   // steps, exits, samples, criteria. Returns false once the run has stopped.
@@ -93,6 +96,8 @@ class Discharge {
   // from plug removal and may be 0), and the taps after which no disk left before the next clog.
   const std::vector<int>& avalanche_sizes() const { return avalanche_sizes_; }
   int failed_taps() const { return failed_taps_; }
+
+  void save_state(StateWriter& out) const;
 
  private:
   Simulation& sim_;
@@ -113,6 +118,8 @@ class Discharge {
   int failed_taps_ = 0;
 
   void tap();
+  template <typename Self, typename F>
+  static void state_fields(Self& self, F&& field);
 };
 
 }  // namespace clogmap::engine

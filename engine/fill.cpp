@@ -88,73 +88,107 @@ double packing_fraction(const Particles& p, const Hopper& hopper) {
 
 }  // namespace
 
+HopperFill::HopperFill(Simulation& sim, const RunConfig& config, const Hopper& hopper, Rng& rng)
+    : sim_(sim),
+      hopper_(hopper),
+      config_(config),
+      rng_(rng),
+      n_total_(config.particles.count),
+      batch_(std::max(1, static_cast<int>(std::lround(config.fill.batch_fraction * n_total_)))),
+      g_(config.gravity_G * kStandardGravity),
+      fall_time_(std::sqrt(2.0 * (hopper.y_top_m - hopper.y_exit_m) / g_)),
+      landed_speed_(0.5 * std::sqrt(g_ * mean_diameter_m(config.particles.diameter))),
+      t_start_(sim.time()) {
+  const int batches = (n_total_ + batch_ - 1) / batch_;
+  time_cap_ = config.fill.max_time_s > 0 ? config.fill.max_time_s : (batches + 40) * fall_time_;
+  radii_.reserve(static_cast<std::size_t>(batch_));
+}
+
+double HopperFill::time_s() const { return sim_.time() - t_start_; }
+
+bool HopperFill::advance() {
+  constexpr int kCheckEvery = 50;
+  const double t = time_s();
+  if (inserted_ < n_total_) {
+    const Particles& p = sim_.particles();
+    // The next batch goes in once the last one has left its band or landed on the pile.
+    bool band_clear = true;
+    double batch_speed = 0;
+    for (std::size_t i = last_batch_begin_; i < p.size(); ++i) {
+      band_clear = band_clear && p.y[i] + p.radius[i] < last_band_bottom_m_;
+      batch_speed += std::hypot(p.vx[i], p.vy[i]);
+    }
+    const std::size_t batch_size = p.size() - last_batch_begin_;
+    const bool landed = batch_size > 0 && t - last_insert_time_ >= min_flight_ &&
+                        batch_speed / static_cast<double>(batch_size) < landed_speed_;
+    if (band_clear || landed || t - last_insert_time_ > fall_time_) {
+      radii_.clear();
+      for (int k = 0; k < std::min(batch_, n_total_ - inserted_); ++k) {
+        radii_.push_back(0.5 * sample_diameter(config_.particles.diameter, rng_));
+        diameter_sum_ += 2.0 * radii_.back();
+      }
+      last_batch_begin_ = p.size();
+      const Band band = insert_batch(sim_, hopper_, radii_, rng_);
+      last_band_bottom_m_ = band.bottom_m;
+      last_insert_time_ = t;
+      const double r_max = *std::max_element(radii_.begin(), radii_.end());
+      min_flight_ = std::sqrt(2.0 * (band.top_m - band.bottom_m + 2.0 * r_max) / g_);
+      inserted_ += static_cast<int>(radii_.size());
+    }
+  }
+  sim_.step(kCheckEvery);
+  steps_ += kCheckEvery;
+  if (sim_.unstable()) return false;
+  if (inserted_ == n_total_ && time_s() - last_insert_time_ >= min_flight_) {
+    const double mean_d = diameter_sum_ / n_total_;
+    if (mean_speed(sim_.particles()) < config_.fill.settle_speed_factor * std::sqrt(g_ * mean_d)) {
+      settled_ = true;
+      return false;
+    }
+  }
+  return time_s() <= time_cap_;
+}
+
+FillOutcome HopperFill::outcome() const {
+  return {.time_s = time_s(),
+          .steps = steps_,
+          .settled = settled_,
+          .packing_fraction = packing_fraction(sim_.particles(), hopper_)};
+}
+
+void HopperFill::save_state(StateWriter& out) const {
+  out.put(t_start_);
+  out.put(inserted_);
+  out.put(last_batch_begin_);
+  out.put(last_band_bottom_m_);
+  out.put(last_insert_time_);
+  out.put(min_flight_);
+  out.put(diameter_sum_);
+  out.put(steps_);
+  out.put(settled_);
+}
+
+void HopperFill::load_state(StateReader& in) {
+  in.get(t_start_);
+  in.get(inserted_);
+  in.get(last_batch_begin_);
+  in.get(last_band_bottom_m_);
+  in.get(last_insert_time_);
+  in.get(min_flight_);
+  in.get(diameter_sum_);
+  in.get(steps_);
+  in.get(settled_);
+}
+
 FillOutcome fill_hopper(Simulation& sim, const RunConfig& config, const Hopper& hopper, Rng& rng,
                         const std::function<void(double)>& check) {
-  const int n_total = config.particles.count;
-  const int batch = std::max(1, static_cast<int>(std::lround(config.fill.batch_fraction * n_total)));
-  const double g = config.gravity_G * kStandardGravity;
-  const double fall_time = std::sqrt(2.0 * (hopper.y_top_m - hopper.y_exit_m) / g);
-  const int batches = (n_total + batch - 1) / batch;
-  const double time_cap = config.fill.max_time_s > 0 ? config.fill.max_time_s : (batches + 40) * fall_time;
-  const int check_every = 50;
-  const double landed_speed = 0.5 * std::sqrt(g * mean_diameter_m(config.particles.diameter));
-
-  const double t_start = sim.time();
-  std::vector<double> radii;
-  radii.reserve(static_cast<std::size_t>(batch));
-  int inserted = 0;
-  std::size_t last_batch_begin = 0;
-  Band last_band{0, 0};
-  double last_insert_time = -1e300;
-  // A batch starts at rest: before it has had the time to fall through its band onto the
-  // pile, a low speed means it has not started falling, not that it has landed.
-  double min_flight = 0;
-  double diameter_sum = 0;
-  FillOutcome out;
+  HopperFill fill(sim, config, hopper, rng);
   while (true) {
-    const double t = sim.time() - t_start;
-    if (inserted < n_total) {
-      const Particles& p = sim.particles();
-      // The next batch goes in once the last one has left its band or landed on the pile.
-      bool band_clear = true;
-      double batch_speed = 0;
-      for (std::size_t i = last_batch_begin; i < p.size(); ++i) {
-        band_clear = band_clear && p.y[i] + p.radius[i] < last_band.bottom_m;
-        batch_speed += std::hypot(p.vx[i], p.vy[i]);
-      }
-      const std::size_t batch_size = p.size() - last_batch_begin;
-      const bool landed = batch_size > 0 && t - last_insert_time >= min_flight &&
-                          batch_speed / static_cast<double>(batch_size) < landed_speed;
-      if (band_clear || landed || t - last_insert_time > fall_time) {
-        radii.clear();
-        for (int k = 0; k < std::min(batch, n_total - inserted); ++k) {
-          radii.push_back(0.5 * sample_diameter(config.particles.diameter, rng));
-          diameter_sum += 2.0 * radii.back();
-        }
-        last_batch_begin = p.size();
-        last_band = insert_batch(sim, hopper, radii, rng);
-        last_insert_time = t;
-        const double r_max = *std::max_element(radii.begin(), radii.end());
-        min_flight = std::sqrt(2.0 * (last_band.top_m - last_band.bottom_m + 2.0 * r_max) / g);
-        inserted += static_cast<int>(radii.size());
-      }
-    }
-    sim.step(check_every);
-    out.steps += check_every;
-    check(sim.time() - t_start);
-    if (sim.unstable()) break;
-    if (inserted == n_total && sim.time() - t_start - last_insert_time >= min_flight) {
-      const double mean_d = diameter_sum / n_total;
-      if (mean_speed(sim.particles()) < config.fill.settle_speed_factor * std::sqrt(g * mean_d)) {
-        out.settled = true;
-        break;
-      }
-    }
-    if (sim.time() - t_start > time_cap) break;
+    const bool going = fill.advance();
+    check(fill.time_s());
+    if (!going) break;
   }
-  out.time_s = sim.time() - t_start;
-  out.packing_fraction = packing_fraction(sim.particles(), hopper);
-  return out;
+  return fill.outcome();
 }
 
 }  // namespace clogmap::engine

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "engine/material.hpp"
 
@@ -23,6 +24,33 @@ DischargeObserver::DischargeObserver(const Hopper& hopper, int n, double g, doub
   speed_hist_max_ = 1.5 * std::sqrt(2.0 * g * (hopper.y_top_m - hopper.y_exit_m));
   speed_hist_.assign(kSpeedBins, 0);
   vy_hist_.assign(kVyBins, 0);
+}
+
+void DischargeObserver::save_state(StateWriter& out) const {
+  out.put(last_y_);
+  out.put(exits_);
+  out.put(exit_mass_);
+  out.put(crossings_);
+  out.put(speed_hist_);
+  out.put(vy_hist_);
+  out.put(speed_sum_);
+  out.put(speed_sq_sum_);
+  out.put(speed_samples_);
+}
+
+void DischargeObserver::load_state(StateReader& in) {
+  const std::size_t n = last_y_.size();
+  in.get(last_y_);
+  in.get(exits_);
+  in.get(exit_mass_);
+  in.get(crossings_);
+  in.get(speed_hist_);
+  in.get(vy_hist_);
+  in.get(speed_sum_);
+  in.get(speed_sq_sum_);
+  in.get(speed_samples_);
+  if (last_y_.size() != n || speed_hist_.size() != kSpeedBins || vy_hist_.size() != kVyBins)
+    throw std::runtime_error("run state: another run's observer");
 }
 
 void DischargeObserver::start(const Simulation& sim) {

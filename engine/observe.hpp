@@ -35,6 +35,9 @@ class DischargeObserver {
   const std::vector<ExitEvent>& exits() const { return exits_; }
   void finish(RunResult& result) const;  // speed stats, throat profile, flow rate
 
+  void save_state(StateWriter& out) const;
+  void load_state(StateReader& in);
+
  private:
   const Hopper& hopper_;
   double gravity_, cohesion_, density_;

@@ -69,78 +69,178 @@ FilledHopper fill_only(const RunConfig& config) {
   return filled;
 }
 
-RunResult run(const RunConfig& config, const RunHooks& hooks) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  FilledHopper state = empty_hopper(config);
-  const Hopper& hopper = state.hopper;
-  Simulation& sim = *state.simulation;
-  Rng rng(config.seed);
-  const double g = config.gravity_G * kStandardGravity;
-  const int n = config.particles.count;
+namespace {
 
-  RunResult result;
-  result.seed = config.seed;
-  result.n_particles = n;
-  result.dt_s = sim.dt();
+// Bump the number when a state_fields / save_state list changes; the sizes below catch a
+// changed struct among those saved whole.
+constexpr char kStateMagic[] = "clogmap run state 1";
 
-  // Progress and cancellation, both throttled to the simulated-time interval of the hooks.
-  double next_progress = 0;
-  const char* phase = "fill";
-  double phase_limit = 0;
-  int discharged = 0;
-  auto check = [&](double t) {
-    if (hooks.cancel && hooks.cancel->load(std::memory_order_relaxed)) throw RunCancelled{};
-    if (hooks.on_progress && t >= next_progress) {
-      next_progress = t + hooks.progress_interval_s;
-      hooks.on_progress({phase, t, phase_limit, static_cast<int>(sim.particles().size()), discharged,
-                         sim.particle_steps()});
-    }
-  };
+std::int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
 
-  const FillOutcome fill = fill_hopper(sim, config, hopper, rng, check);
-  result.fill_time_s = fill.time_s;
-  result.fill_steps = fill.steps;
-  result.fill_settled = fill.settled;
-  result.packing_fraction = fill.packing_fraction;
+// What makes a state this build's and this config's: a state is only valid in the engine that
+// wrote it (the same code and compiler give the same bits), for the run it was taken from.
+std::string state_fingerprint(const RunConfig& config, double dt_s) {
+  std::string f = std::string(kStateMagic) + "\nmodel " + kModelVersion + "\ncompiler " + __VERSION__;
+  f += "\nsizes";
+  for (const std::size_t size : {sizeof(StopCriteria), sizeof(BondHistogram), sizeof(DrainEstimate), sizeof(ExitEvent),
+                                 sizeof(Crossing), sizeof(Rng), sizeof(RunStatus)})
+    f.append(1, ' ').append(std::to_string(size));
+  f += "\nseed " + std::to_string(config.seed) + " n " + std::to_string(config.particles.count);
+  StateWriter dt;
+  dt.put(dt_s);
+  return f + "\ndt " + dt.bytes();
+}
 
-  DrainEstimate drain = estimate_drain(sim.particles(), hopper, config.hopper.orifice_m, g, config.max_time_s);
+}  // namespace
+
+ResumableRun::ResumableRun(const RunConfig& config)
+    : config_(config), hopper_(make_hopper(config_.hopper)), rng_(config_.seed), wall_start_ns_(now_ns()) {
+  check_runnable(config_);
+  sim_ = std::make_unique<Simulation>(hopper_simulation_setup(config_, hopper_));
+  result_.seed = config_.seed;
+  result_.n_particles = config_.particles.count;
+  result_.dt_s = sim_->dt();
+  fill_ = std::make_unique<HopperFill>(*sim_, config_, hopper_, rng_);
+}
+
+ResumableRun::ResumableRun(const RunConfig& config, std::string_view state) : ResumableRun(config) {
+  StateReader in(state);
+  std::string fingerprint;
+  in.get(fingerprint);
+  if (fingerprint != state_fingerprint(config_, sim_->dt()))
+    throw std::runtime_error(fingerprint.rfind(kStateMagic, 0) == 0
+                                 ? "run state: written by another build or model version, or for another run"
+                                 : "run state: not a clogmap run state");
+  in.get(phase_);
+  in.get(rng_);
+  sim_->load_state(in);
+  for (auto* field : {&result_.fill_time_s, &result_.packing_fraction, &result_.t_drain_estimate_s, &result_.max_time_s})
+    in.get(*field);
+  in.get(result_.fill_steps);
+  in.get(result_.fill_settled);
+  in.get(result_.fill_particle_steps);
+  in.get(result_.bond_at_plug_removal);
+  in.get(result_.bond_during_flow);
+  in.get(wall_s_before_);
+  if (phase_ == Phase::fill) {
+    fill_->load_state(in);
+  } else if (phase_ == Phase::discharge) {
+    fill_.reset();
+    in.get(drain_);
+    make_observer();
+    observer_->load_state(in);
+    discharge_ = std::make_unique<Discharge>(*sim_, hopper_, *observer_, discharge_setup(), &result_.bond_during_flow, in);
+  } else {
+    throw std::runtime_error("run state: not a running phase");
+  }
+  if (!in.done()) throw std::runtime_error("run state: longer than this build's");
+}
+
+std::string ResumableRun::save_state() const {
+  if (phase_ == Phase::done) throw std::logic_error("save_state: the run has ended");
+  StateWriter out;
+  out.put(state_fingerprint(config_, sim_->dt()));
+  out.put(phase_);
+  out.put(rng_);
+  sim_->save_state(out);
+  for (const double field : {result_.fill_time_s, result_.packing_fraction, result_.t_drain_estimate_s, result_.max_time_s})
+    out.put(field);
+  out.put(result_.fill_steps);
+  out.put(result_.fill_settled);
+  out.put(result_.fill_particle_steps);
+  out.put(result_.bond_at_plug_removal);
+  out.put(result_.bond_during_flow);
+  out.put(wall_s_before_ + 1e-9 * static_cast<double>(now_ns() - wall_start_ns_));
+  if (phase_ == Phase::fill) {
+    fill_->save_state(out);
+  } else {
+    out.put(drain_);
+    observer_->save_state(out);
+    discharge_->save_state(out);
+  }
+  return out.bytes();
+}
+
+DischargeSetup ResumableRun::discharge_setup() const {
+  return {config_.particles.count, drain_.t_drain_s,       drain_.max_time_s,
+          drain_.mean_diameter_m,  config_.unclog_taps,    config_.hopper.orifice_m};
+}
+
+void ResumableRun::make_observer() {
+  observer_ = std::make_unique<DischargeObserver>(hopper_, config_.particles.count, config_.gravity_G * kStandardGravity,
+                                                  derive_material(config_).cohesion_N_per_m,
+                                                  config_.particles.density_kg_m3);
+}
+
+// Plug removal: the fill's outcome, the drain estimate and time cap, the observers' start.
+void ResumableRun::end_fill() {
+  const FillOutcome fill = fill_->outcome();
+  fill_.reset();
+  result_.fill_time_s = fill.time_s;
+  result_.fill_steps = fill.steps;
+  result_.fill_settled = fill.settled;
+  result_.packing_fraction = fill.packing_fraction;
+
+  const double g = config_.gravity_G * kStandardGravity;
+  drain_ = estimate_drain(sim_->particles(), hopper_, config_.hopper.orifice_m, g, config_.max_time_s);
   // Each tap adds a clog's wait (tau >= 0.1 T_drain) and a restart to the run: the automatic
   // cap leaves half a T_drain for each.
-  if (config.max_time_s <= 0) drain.max_time_s += 0.5 * config.unclog_taps * drain.t_drain_s;
-  result.t_drain_estimate_s = drain.t_drain_s;
-  result.max_time_s = drain.max_time_s;
+  if (config_.max_time_s <= 0) drain_.max_time_s += 0.5 * config_.unclog_taps * drain_.t_drain_s;
+  result_.t_drain_estimate_s = drain_.t_drain_s;
+  result_.max_time_s = drain_.max_time_s;
 
-  DischargeObserver observer(hopper, n, g, derive_material(config).cohesion_N_per_m, config.particles.density_kg_m3);
-  if (hooks.capture_snapshots) result.snapshots.push_back(take_snapshot(sim, "plug_removal"));
-  observer.sample_bond(sim, result.bond_at_plug_removal);
-  observer.start(sim);
-  result.fill_particle_steps = sim.particle_steps();
+  make_observer();
+  observer_->sample_bond(*sim_, result_.bond_at_plug_removal);
+  observer_->start(*sim_);
+  result_.fill_particle_steps = sim_->particle_steps();
+  if (sim_->unstable()) {
+    phase_ = Phase::done;
+    return;
+  }
+  discharge_ = std::make_unique<Discharge>(*sim_, hopper_, *observer_, discharge_setup(), &result_.bond_during_flow);
+  phase_ = Phase::discharge;
+}
 
-  if (!sim.unstable()) {
-    phase = "discharge";
-    phase_limit = result.max_time_s;
-    next_progress = 0;
-    Discharge discharge(sim, hopper, observer,
-                        {n, drain.t_drain_s, drain.max_time_s, drain.mean_diameter_m, config.unclog_taps,
-                         config.hopper.orifice_m},
-                        &result.bond_during_flow);
-    const double snapshot_every = hooks.capture_snapshots ? hooks.snapshot_interval_s : 0.0;
-    double next_snapshot = snapshot_every;
-    while (discharge.advance()) {
-      discharged = discharge.criteria().exits();
-      if (snapshot_every > 0 && discharge.time_s() >= next_snapshot) {
-        result.snapshots.push_back(take_snapshot(sim, snapshot_label(next_snapshot).c_str()));
-        next_snapshot += snapshot_every;
-      }
-      check(discharge.time_s());
-    }
+bool ResumableRun::advance() {
+  switch (phase_) {
+    case Phase::fill:
+      if (!fill_->advance()) end_fill();
+      return phase_ != Phase::done;
+    case Phase::discharge:
+      if (!discharge_->advance()) phase_ = Phase::done;
+      return phase_ != Phase::done;
+    case Phase::done:
+      break;
+  }
+  return false;
+}
+
+const char* ResumableRun::phase() const {
+  return phase_ == Phase::fill ? "fill" : phase_ == Phase::discharge ? "discharge" : "done";
+}
+double ResumableRun::phase_time_s() const {
+  return fill_ ? fill_->time_s() : discharge_ ? discharge_->time_s() : 0.0;
+}
+double ResumableRun::phase_time_limit_s() const { return phase_ == Phase::fill ? 0.0 : result_.max_time_s; }
+int ResumableRun::discharged() const { return discharge_ ? discharge_->criteria().exits() : 0; }
+
+RunResult ResumableRun::finish() {
+  if (phase_ != Phase::done) throw std::logic_error("finish: the run has not ended");
+  RunResult& result = result_;
+  const Simulation& sim = *sim_;
+  const int n = config_.particles.count;
+  if (discharge_) {
+    const Discharge& discharge = *discharge_;
     result.status = discharge.status();
     result.restarts = discharge.criteria().restarts();
     if (result.status == RunStatus::clogged) {
       result.clog_time_s = discharge.criteria().last_exit_s();
       result.avalanche_size = discharge.criteria().exits();
     }
-    if (config.unclog_taps > 0) {
+    if (config_.unclog_taps > 0) {
       result.avalanche_sizes = discharge.avalanche_sizes();
       result.failed_taps = discharge.failed_taps();
       result.avalanche_size.reset();
@@ -155,14 +255,66 @@ RunResult run(const RunConfig& config, const RunHooks& hooks) {
   }
   if (result.status == RunStatus::unstable) result.unstable_reason = sim.instability();
 
-  observer.finish(result);
+  observer_->finish(result);
   result.discharged_fraction = static_cast<double>(result.discharged) / n;
-  if (hooks.capture_snapshots) result.snapshots.push_back(take_snapshot(sim, "end"));
   result.steps = sim.steps();
   result.particle_steps = sim.particle_steps();
   result.max_overlap_ratio_seen = sim.max_overlap_ratio_seen();
-  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  result.wall_time_s = wall_s_before_ + 1e-9 * static_cast<double>(now_ns() - wall_start_ns_);
   result.particle_steps_per_s = result.wall_time_s > 0 ? static_cast<double>(result.particle_steps) / result.wall_time_s : 0;
+  return std::move(result);
+}
+
+RunResult run(const RunConfig& config, const RunHooks& hooks, std::string_view resume_state) {
+  if (hooks.on_checkpoint && hooks.capture_snapshots)
+    throw std::invalid_argument("checkpoints: not with snapshots (a snapshot list is not part of a run's state)");
+  std::unique_ptr<ResumableRun> owned =
+      resume_state.empty() ? std::make_unique<ResumableRun>(config) : std::make_unique<ResumableRun>(config, resume_state);
+  ResumableRun& r = *owned;
+  std::vector<Snapshot> snapshots;
+  bool plug_removal_taken = false;
+  double next_snapshot = hooks.snapshot_interval_s;
+  const char* progress_phase = r.phase();
+  double next_progress = 0;
+  std::int64_t next_checkpoint_ns = now_ns() + static_cast<std::int64_t>(hooks.checkpoint_interval_s * 1e9);
+
+  auto progress = [&] {
+    return RunProgress{r.phase(), r.phase_time_s(), r.phase_time_limit_s(),
+                       static_cast<int>(r.simulation().particles().size()), r.discharged(),
+                       r.simulation().particle_steps()};
+  };
+  while (r.advance()) {
+    const bool discharging = std::string_view(r.phase()) == "discharge";
+    if (hooks.capture_snapshots && discharging) {
+      if (!plug_removal_taken) snapshots.push_back(take_snapshot(r.simulation(), "plug_removal"));
+      plug_removal_taken = true;
+      if (hooks.snapshot_interval_s > 0 && r.phase_time_s() >= next_snapshot) {
+        snapshots.push_back(take_snapshot(r.simulation(), snapshot_label(next_snapshot).c_str()));
+        next_snapshot += hooks.snapshot_interval_s;
+      }
+    }
+    // Progress and cancellation, throttled to the simulated-time interval of the hooks.
+    if (hooks.cancel && hooks.cancel->load(std::memory_order_relaxed)) {
+      if (hooks.on_checkpoint) hooks.on_checkpoint(r.save_state(), progress());
+      throw RunCancelled{};
+    }
+    if (progress_phase != r.phase()) {
+      progress_phase = r.phase();
+      next_progress = 0;
+    }
+    if (hooks.on_progress && r.phase_time_s() >= next_progress) {
+      next_progress = r.phase_time_s() + hooks.progress_interval_s;
+      hooks.on_progress(progress());
+    }
+    if (hooks.on_checkpoint && now_ns() >= next_checkpoint_ns) {
+      hooks.on_checkpoint(r.save_state(), progress());
+      next_checkpoint_ns = now_ns() + static_cast<std::int64_t>(hooks.checkpoint_interval_s * 1e9);
+    }
+  }
+  if (hooks.capture_snapshots && !plug_removal_taken) snapshots.push_back(take_snapshot(r.simulation(), "plug_removal"));
+  RunResult result = r.finish();
+  if (hooks.capture_snapshots) snapshots.push_back(take_snapshot(r.simulation(), "end"));
+  result.snapshots = std::move(snapshots);
   return result;
 }
 

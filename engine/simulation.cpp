@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 namespace clogmap::engine {
 
@@ -523,6 +524,52 @@ double Simulation::forces_and_kick(Kick kind) {
   }
   flag_step(flags);
   return vmax_sq;
+}
+
+template <typename Self, typename F>
+void Simulation::state_fields(Self& s, F&& field) {
+  field(s.setup_.gravity_m_per_s2);
+  field(s.wall_active_);
+  for (auto* v : {&s.p_.x, &s.p_.y, &s.p_.vx, &s.p_.vy, &s.p_.omega, &s.p_.fx, &s.p_.fy, &s.p_.torque, &s.p_.radius,
+                  &s.p_.mass, &s.p_.inv_mass, &s.p_.inv_inertia})
+    field(*v);
+  field(s.p_.id);
+  field(s.removed_);
+  field(s.next_id_);
+  field(s.needs_rebuild_);
+  field(s.forces_valid_);
+  field(s.skin_m_);
+  field(s.drift_since_rebuild_m_);
+  field(s.steps_at_rebuild_);
+  field(s.pair_i_);
+  field(s.pair_j_);
+  for (auto* v : {&s.pair_radius_sum_, &s.pair_const_.effective_radius, &s.pair_const_.damping, &s.pair_spring_,
+                  &s.wall_const_.effective_radius, &s.wall_const_.damping})
+    field(*v);
+  field(s.wall_i_);
+  field(s.wall_w_);
+  for (auto* v : {&s.wall_spring_, &s.wall_ax_, &s.wall_ay_, &s.wall_ex_, &s.wall_ey_, &s.wall_length_sq_}) field(*v);
+  field(s.wall_owns_);
+  field(s.wall_bin_start_);
+  field(s.wall_bin_items_);
+  field(s.wall_bin_fill_);
+  field(s.wall_bins_x0_m_);
+  field(s.wall_bins_inv_width_);
+  field(s.time_);
+  field(s.steps_);
+  field(s.particle_steps_);
+  field(s.rebuilds_);
+  field(s.instability_);
+  field(s.max_overlap_ratio_seen_);
+}
+
+void Simulation::save_state(StateWriter& out) const {
+  state_fields(*this, [&](const auto& value) { out.put(value); });
+}
+
+void Simulation::load_state(StateReader& in) {
+  state_fields(*this, [&](auto& value) { in.get(value); });
+  if (wall_active_.size() != setup_.walls.size()) throw std::runtime_error("run state: another hopper's walls");
 }
 
 void Simulation::step(int count) {

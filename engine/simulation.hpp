@@ -14,6 +14,7 @@
 #include "engine/material.hpp"
 #include "engine/neighbors.hpp"
 #include "engine/pair_block.hpp"
+#include "engine/state_io.hpp"
 #include "engine/walls.hpp"
 
 namespace clogmap::engine {
@@ -92,6 +93,11 @@ class Simulation {
   // Forces for the current state without moving anything (first step, tests).
   void compute_forces();
 
+  // Everything a later step reads that the step does not rebuild from scratch: a simulation
+  // made from the same setup and given this state continues bit for bit (checkpoints).
+  void save_state(StateWriter& out) const;
+  void load_state(StateReader& in);
+
  private:
   // What one step's force pass saw, for its end-of-step bookkeeping: the worst pair overlap
   // and the first wall overlap beyond the limit.
@@ -116,6 +122,9 @@ class Simulation {
   void flag_step(const StepFlags& flags);
   void flag_instability(const std::string& what, std::size_t particle, double value);
   std::string overlap_limit_text() const;
+  // The members save_state writes, in order: one list for saving and loading.
+  template <typename Self, typename F>
+  static void state_fields(Self& self, F&& field);
 
   SimulationSetup setup_;
   std::vector<bool> wall_active_;

@@ -23,7 +23,8 @@ namespace {
 namespace fs = std::filesystem;
 using config::InputError;
 
-// Everything a sweep writes into DIR; --restart removes exactly these, nothing else.
+// Everything a sweep writes into DIR (and its checkpoints/ folder); --restart removes exactly
+// these, nothing else.
 const char* const kOwnedFiles[] = {kSpecFile,           kJournalFile,        "results.h5",
                                    "phase_diagram.csv", "phase_diagram.svg", "boundary.csv"};
 
@@ -103,6 +104,8 @@ void run_rounds(const SweepSpec& spec, const TaskSet& outer, const SweepOptions&
     so.total_tasks = recorded + pending.size();
     so.done_before = recorded;
     so.failed_before = failed;
+    if (options.checkpoint_interval_s > 0) so.checkpoints.emplace(options.dir);
+    so.checkpoint_interval_s = options.checkpoint_interval_s;
     so.run_config = [&run_of](const Task& task) {
       json config = run_of.at(task.index)->resolved;
       config["seed"] = task.seed;
@@ -252,8 +255,10 @@ SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepO
     check_shard(options.dir, options);
   }
   std::error_code ec;
-  if (options.restart)
+  if (options.restart) {
     for (const char* name : kOwnedFiles) fs::remove(options.dir / name, ec);
+    fs::remove_all(options.dir / kCheckpointFolder, ec);
+  }
   if (!fs::exists(options.dir / kSpecFile)) write_spec_file(spec, options.dir);
 
   const bool sharded = options.shard_count > 1;
@@ -292,6 +297,8 @@ SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepO
   so.total_tasks = outcome.total;
   so.done_before = outcome.done_before;
   so.failed_before = failed_before;
+  if (options.checkpoint_interval_s > 0) so.checkpoints.emplace(options.dir);
+  so.checkpoint_interval_s = options.checkpoint_interval_s;
   if (!pending.empty()) outcome.run = run_tasks(tasks, pending, journal, so);
   outcome.failed_total = failed_before + outcome.run.failed;
   outcome.complete = outcome.done_before + outcome.run.finished == outcome.total;

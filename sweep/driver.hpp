@@ -27,6 +27,9 @@ struct SweepOptions {
   // grid points it gives shard K) (stored as shard_index = K - 1); a shard writes no outputs:
   // `clogmap merge` joins the shards' journals.
   std::size_t shard_index = 0, shard_count = 1;
+  // Wall time between checkpoints of each run in flight (DIR/checkpoints/, checkpoint.hpp); a
+  // run also checkpoints when the sweep is stopped. 0: no checkpoints.
+  double checkpoint_interval_s = 600.0;
 };
 
 struct SweepOutcome {

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "config/run_config_json.hpp"
 #include "engine/run.hpp"
@@ -121,12 +122,51 @@ json task_record(const Task& task, const json& result, const std::string& status
 }
 
 json run_task(const Task& task, const json& run_config, const std::atomic<bool>* cancel,
-              const std::function<void(std::uint64_t)>& on_steps) {
+              const std::function<void(std::uint64_t)>& on_steps, const CheckpointStore* checkpoints,
+              double checkpoint_interval_s) {
   engine::RunHooks hooks;
   hooks.cancel = cancel;
-  if (on_steps) hooks.on_progress = [&on_steps](const engine::RunProgress& p) { on_steps(p.particle_steps); };
+  // A resumed run counts its steps from where it resumed, so that the progress line's rate is
+  // this call's.
+  std::uint64_t steps_before = 0;
+  bool first_progress = true;
+  const std::string task_name = "task " + std::to_string(task.index) + " (" + hex64(task.id) + ")";
+  std::string resume;
+  if (checkpoints != nullptr) {
+    std::string why;
+    if (std::optional<std::string> state = checkpoints->load(task, run_config, why))
+      resume = std::move(*state);
+    else if (!why.empty())
+      std::fprintf(stderr, "clogmap sweep: the checkpoint of %s is %s: the run starts over\n", task_name.c_str(),
+                   why.c_str());
+    hooks.checkpoint_interval_s = checkpoint_interval_s;
+    hooks.on_checkpoint = [&](const std::string& state, const engine::RunProgress& at) {
+      try {
+        checkpoints->save(task, run_config, state, at);
+      } catch (const std::exception& e) {  // the run goes on; only its progress is unsaved
+        std::fprintf(stderr, "clogmap sweep: cannot checkpoint %s: %s\n", task_name.c_str(), e.what());
+      }
+    };
+  }
+  if (on_steps)
+    hooks.on_progress = [&](const engine::RunProgress& p) {
+      if (first_progress && !resume.empty()) steps_before = p.particle_steps;
+      first_progress = false;
+      on_steps(p.particle_steps - steps_before);
+    };
   try {
-    const engine::RunResult result = engine::run(config::to_run_config(run_config), hooks);
+    const engine::RunConfig config = config::to_run_config(run_config);
+    engine::RunResult result;
+    try {
+      result = engine::run(config, hooks, resume);
+    } catch (const std::runtime_error& e) {
+      // A state this build cannot continue (another build's, or damaged past its checksum).
+      if (resume.empty() || std::string_view(e.what()).rfind("run state:", 0) != 0) throw;
+      std::fprintf(stderr, "clogmap sweep: the checkpoint of %s cannot be used (%s): the run starts over\n",
+                   task_name.c_str(), e.what());
+      resume.clear();
+      result = engine::run(config, hooks);
+    }
     const std::string status = engine::to_string(result.status);
     json result_json = config::result_to_json(result, run_config);
     // Per-particle exit details and the config (the task id stands for it) would multiply the
@@ -172,10 +212,13 @@ SchedulerReport run_tasks(const TaskSet& tasks, std::vector<const Task*> pending
     json record;
     const auto run_start = Clock::now();
     try {
-      record = run_task(task, options.run_config ? options.run_config(task) : tasks.run_config(task), cancel, [slot, &progress](std::uint64_t steps) {
-        slot->store(steps, std::memory_order_relaxed);
-        progress.tick();
-      });
+      record = run_task(
+          task, options.run_config ? options.run_config(task) : tasks.run_config(task), cancel,
+          [slot, &progress](std::uint64_t steps) {
+            slot->store(steps, std::memory_order_relaxed);
+            progress.tick();
+          },
+          options.checkpoints ? &*options.checkpoints : nullptr, options.checkpoint_interval_s);
     } catch (const engine::RunCancelled&) {
       slot->store(0);
       std::lock_guard<std::mutex> lock(report_mutex);
@@ -196,6 +239,7 @@ SchedulerReport run_tasks(const TaskSet& tasks, std::vector<const Task*> pending
       continue;
     }
     const double journal_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (options.checkpoints) options.checkpoints->remove(task);  // recorded: no longer in flight
     slot->store(0);
     progress.task_done(task.expected_cost_s, failed, steps);
     std::lock_guard<std::mutex> lock(report_mutex);

@@ -5,8 +5,10 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
+#include "sweep/checkpoint.hpp"
 #include "sweep/journal.hpp"
 #include "sweep/tasks.hpp"
 
@@ -27,6 +29,10 @@ struct SchedulerOptions {
   // The run config of a task, when it is not its grid point's (the boundary search's runs);
   // called from the worker threads, so it must only read.
   std::function<json(const Task&)> run_config;
+  // Checkpoints of the runs in flight (checkpoint.hpp), every checkpoint_interval_s of wall
+  // time and when cancelled; none when unset.
+  std::optional<CheckpointStore> checkpoints;
+  double checkpoint_interval_s = 600.0;
 };
 
 struct SchedulerReport {
@@ -44,9 +50,12 @@ struct SchedulerReport {
 json task_record(const Task& task, const json& result, const std::string& status, const std::string& error);
 
 // Runs one task and returns its record; on_steps (optional) sees the run's particle steps so
-// far. Never throws except engine::RunCancelled.
+// far. With `checkpoints`, goes on from the task's checkpoint when there is a usable one (else
+// says why on stderr and starts over) and saves one every checkpoint_interval_s and when
+// cancelled. Never throws except engine::RunCancelled.
 json run_task(const Task& task, const json& run_config, const std::atomic<bool>* cancel,
-              const std::function<void(std::uint64_t)>& on_steps);
+              const std::function<void(std::uint64_t)>& on_steps, const CheckpointStore* checkpoints = nullptr,
+              double checkpoint_interval_s = 600.0);
 
 // Runs pending tasks (any order given; scheduled longest expected first, ties by index).
 // Throws std::runtime_error if the journal cannot be written (after stopping the farm).

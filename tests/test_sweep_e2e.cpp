@@ -115,7 +115,13 @@ TEST_CASE(
   sweep_under_test().reference();
   t::TempDir tmp;
   const fs::path out = tmp / "out";
-  std::size_t before = 0;
+  std::size_t before = 0, checkpointed = 0;
+  const auto checkpoint_files = [&] {
+    std::size_t n = 0;
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(out / "checkpoints", ec)) n += entry.path().extension() == ".state";
+    return n;
+  };
   for (const int sig : {SIGTERM, SIGINT}) {
     CAPTURE(sig);
     const pid_t child = t::spawn(sweep_args(out, 2), tmp / "o.txt", tmp / "e.txt");
@@ -133,12 +139,18 @@ TEST_CASE(
     CHECK(scan.records.size() < kTasks);
     CHECK_FALSE(fs::exists(out / "phase_diagram.csv"));  // no outputs from a partial sweep
     before = scan.records.size();
+    // The runs in flight saved checkpoints (a thread between two tasks has none to save).
+    checkpointed += checkpoint_files();
   }
+  CHECK(checkpointed >= 1);
   const t::Result status = t::run({CLOGMAP_BINARY, "status", out.string()}, tmp.path());
   CHECK(status.out.find(std::to_string(kTasks - before) + " pending") != std::string::npos);
+  if (checkpoint_files() > 0) CHECK(status.out.find("checkpointed runs in flight: ") != std::string::npos);
   const t::Result resumed = t::run({CLOGMAP_BINARY, "sweep", "--resume", "--out", out.string(), "--quiet"}, tmp.path());
   REQUIRE_MESSAGE(resumed.status == 0, resumed.err);
   CHECK(resumed.err.find(std::to_string(before) + " already in the journal") != std::string::npos);
+  CHECK(resumed.err.find("starts over") == std::string::npos);  // every checkpoint was used
+  CHECK(checkpoint_files() == 0);  // each went once its run was journalled
   check_same_as_reference(out);
 }
 
