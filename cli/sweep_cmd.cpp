@@ -211,6 +211,9 @@ int sweep_main(SweepArgs args) {
     const int sig = g_signal != 0 ? g_signal : SIGINT;
     std::fprintf(stderr, "clogmap sweep: interrupted by %s: %zu/%zu tasks done and journalled in %s\n",
                  sig == SIGTERM ? "SIGTERM" : "SIGINT", done, outcome.total, options.dir.c_str());
+    if (const std::size_t saved = sweep::checkpoint_headers(options.dir).size(); saved > 0)
+      std::fprintf(stderr, "clogmap sweep: %zu run(s) in flight checkpointed in %s: resuming goes on from them\n",
+                   saved, (options.dir / sweep::kCheckpointFolder).c_str());
     std::fprintf(stderr, "resume with: %s\n", resume_command.c_str());
     return 128 + sig;
   }

@@ -9,7 +9,7 @@ namespace clogmap::engine {
 
 // The per-contact state is one column per field (pair_spring_, wall_spring_, PairBlock::spring,
 // the sources' spring, Carried); a new ContactState field needs its own in each
-// (docs/contact_law.md).
+// (docs/contact_law.md), and in state_fields (checkpoints).
 static_assert(sizeof(ContactState) == sizeof(double), "a new ContactState field needs its columns");
 
 SimulationSetup default_simulation_setup(const RunConfig& config) {

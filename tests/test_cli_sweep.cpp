@@ -135,3 +135,32 @@ TEST_CASE("sweep: a shard's own folder resumes as that shard") {
   CHECK(again.err.find("1/1 tasks done (0 ran now, 1 already in the journal)") != std::string::npos);
   CHECK_FALSE(fs::exists(shard / "results.h5"));
 }
+
+TEST_CASE("sweep: --checkpoint-every-min below 0 is one line naming it, exit 2, nothing written; --restart drops "
+          "the checkpoints with the journal") {
+  t::TempDir tmp;
+  t::write_text(tmp / "two.json", kTwoTasks);
+  const fs::path out = tmp / "out";
+  const t::Result bad = t::run({CLOGMAP_BINARY, "sweep", (tmp / "two.json").string(), "--out", out.string(),
+                                "--checkpoint-every-min", "-1"},
+                               tmp.path());
+  CHECK(bad.status == 2);
+  CHECK(lines(bad.err) == 1);
+  CHECK(bad.err.find("--checkpoint-every-min") != std::string::npos);
+  CHECK_FALSE(fs::exists(out));
+  const t::Result validate = t::run(
+      {CLOGMAP_BINARY, "sweep", (tmp / "two.json").string(), "--validate", "--checkpoint-every-min", "5"}, tmp.path());
+  CHECK(validate.status == 2);  // no effect when nothing runs
+
+  REQUIRE(t::run({CLOGMAP_BINARY, "sweep", (tmp / "two.json").string(), "--out", out.string(), "--quiet",
+                  "--checkpoint-every-min", "0"},
+                 tmp.path())
+              .status == 0);
+  CHECK_FALSE(fs::exists(out / "checkpoints"));  // 0: none, not even the folder
+  fs::create_directories(out / "checkpoints");
+  t::write_text(out / "checkpoints" / "0000000000000001.state", "left by a stopped sweep");
+  REQUIRE(t::run({CLOGMAP_BINARY, "sweep", (tmp / "two.json").string(), "--out", out.string(), "--quiet", "--restart"},
+                 tmp.path())
+              .status == 0);
+  CHECK_FALSE(fs::exists(out / "checkpoints" / "0000000000000001.state"));
+}
