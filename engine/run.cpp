@@ -96,6 +96,18 @@ std::string state_fingerprint(const RunConfig& config, double dt_s) {
 
 }  // namespace
 
+// What the ended phases have put in the result so far.
+template <typename Self, typename F>
+void ResumableRun::result_fields(Self& s, F&& field) {
+  auto& r = s.result_;
+  for (auto* v : {&r.fill_time_s, &r.packing_fraction, &r.t_drain_estimate_s, &r.max_time_s}) field(*v);
+  field(r.fill_steps);
+  field(r.fill_settled);
+  field(r.fill_particle_steps);
+  field(r.bond_at_plug_removal);
+  field(r.bond_during_flow);
+}
+
 ResumableRun::ResumableRun(const RunConfig& config)
     : config_(config), hopper_(make_hopper(config_.hopper)), rng_(config_.seed), wall_start_ns_(now_ns()) {
   check_runnable(config_);
@@ -117,13 +129,7 @@ ResumableRun::ResumableRun(const RunConfig& config, std::string_view state) : Re
   in.get(phase_);
   in.get(rng_);
   sim_->load_state(in);
-  for (auto* field : {&result_.fill_time_s, &result_.packing_fraction, &result_.t_drain_estimate_s, &result_.max_time_s})
-    in.get(*field);
-  in.get(result_.fill_steps);
-  in.get(result_.fill_settled);
-  in.get(result_.fill_particle_steps);
-  in.get(result_.bond_at_plug_removal);
-  in.get(result_.bond_during_flow);
+  result_fields(*this, [&](auto& value) { in.get(value); });
   in.get(wall_s_before_);
   if (phase_ == Phase::fill) {
     fill_->load_state(in);
@@ -146,13 +152,7 @@ std::string ResumableRun::save_state() const {
   out.put(phase_);
   out.put(rng_);
   sim_->save_state(out);
-  for (const double field : {result_.fill_time_s, result_.packing_fraction, result_.t_drain_estimate_s, result_.max_time_s})
-    out.put(field);
-  out.put(result_.fill_steps);
-  out.put(result_.fill_settled);
-  out.put(result_.fill_particle_steps);
-  out.put(result_.bond_at_plug_removal);
-  out.put(result_.bond_during_flow);
+  result_fields(*this, [&](const auto& value) { out.put(value); });
   out.put(wall_s_before_ + 1e-9 * static_cast<double>(now_ns() - wall_start_ns_));
   if (phase_ == Phase::fill) {
     fill_->save_state(out);

@@ -90,6 +90,8 @@ class ResumableRun {
   void end_fill();
   void make_observer();
   DischargeSetup discharge_setup() const;
+  template <typename Self, typename F>
+  static void result_fields(Self& self, F&& field);
 
   RunConfig config_;
   Hopper hopper_;
