@@ -274,7 +274,7 @@ RunResult run(const RunConfig& config, const RunHooks& hooks, std::string_view r
   std::vector<Snapshot> snapshots;
   bool plug_removal_taken = false;
   double next_snapshot = hooks.snapshot_interval_s;
-  const char* progress_phase = r.phase();
+  std::string_view progress_phase = r.phase();
   double next_progress = 0;
   std::int64_t next_checkpoint_ns = now_ns() + static_cast<std::int64_t>(hooks.checkpoint_interval_s * 1e9);
 
@@ -293,12 +293,13 @@ RunResult run(const RunConfig& config, const RunHooks& hooks, std::string_view r
         next_snapshot += hooks.snapshot_interval_s;
       }
     }
-    // Progress and cancellation, throttled to the simulated-time interval of the hooks.
+    // Cancellation at every check (after a last checkpoint); progress every progress_interval_s
+    // of the phase's simulated time; checkpoints every checkpoint_interval_s of wall time.
     if (hooks.cancel && hooks.cancel->load(std::memory_order_relaxed)) {
       if (hooks.on_checkpoint) hooks.on_checkpoint(r.save_state(), progress());
       throw RunCancelled{};
     }
-    if (progress_phase != r.phase()) {
+    if (progress_phase != r.phase()) {  // progress restarts with each phase's clock
       progress_phase = r.phase();
       next_progress = 0;
     }
