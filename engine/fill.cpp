@@ -180,13 +180,9 @@ void HopperFill::load_state(StateReader& in) {
   in.get(settled_);
 }
 
-FillOutcome fill_hopper(Simulation& sim, const RunConfig& config, const Hopper& hopper, Rng& rng,
-                        const std::function<void(double)>& check) {
+FillOutcome fill_hopper(Simulation& sim, const RunConfig& config, const Hopper& hopper, Rng& rng) {
   HopperFill fill(sim, config, hopper, rng);
-  while (true) {
-    const bool going = fill.advance();
-    check(fill.time_s());
-    if (!going) break;
+  while (fill.advance()) {
   }
   return fill.outcome();
 }

@@ -6,7 +6,6 @@
 #include "engine/config.hpp"
 #include "engine/hopper.hpp"
 #include "engine/rng.hpp"
-#include <functional>
 #include <vector>
 
 #include "engine/simulation.hpp"
@@ -62,8 +61,7 @@ class HopperFill {
   std::vector<double> radii_;  // scratch
 };
 
-// `check` is called every few steps with the phase's time; it may throw RunCancelled.
-FillOutcome fill_hopper(Simulation& sim, const RunConfig& config, const Hopper& hopper, Rng& rng,
-                        const std::function<void(double)>& check);
+// The whole fill at once (export-lammps, the benchmarks): HopperFill advanced to its end.
+FillOutcome fill_hopper(Simulation& sim, const RunConfig& config, const Hopper& hopper, Rng& rng);
 
 }  // namespace clogmap::engine

@@ -65,7 +65,7 @@ FilledHopper empty_hopper(const RunConfig& config) {
 FilledHopper fill_only(const RunConfig& config) {
   FilledHopper filled = empty_hopper(config);
   Rng rng(config.seed);
-  filled.fill = fill_hopper(*filled.simulation, config, filled.hopper, rng, [](double) {});
+  filled.fill = fill_hopper(*filled.simulation, config, filled.hopper, rng);
   return filled;
 }
 
