@@ -266,26 +266,6 @@ int merge_main(const std::string& out, const std::vector<std::string>& inputs) {
   return 0;
 }
 
-// The runs a stopped sweep left checkpointed, and how far each got: what resuming continues.
-std::string checkpoints_text(const fs::path& dir) {
-  const std::vector<sweep::json> headers = sweep::checkpoint_headers(dir);
-  if (headers.empty()) return "";
-  std::string text = "checkpointed runs in flight: " + std::to_string(headers.size()) + " (in " +
-                     (dir / sweep::kCheckpointFolder).string() + "; resuming goes on from them)\n";
-  for (const sweep::json& h : headers) {
-    const std::string phase = h.value("phase", std::string("?"));
-    char limit[64] = "";
-    if (phase == "discharge") std::snprintf(limit, sizeof limit, " of %.4g s", h.value("phase_time_limit_s", 0.0));
-    char line[256];
-    std::snprintf(line, sizeof line, "  task %d (point %d, repetition %d): %s at %.4g s%s, %d disks in, %d out, %.3g particle-steps\n",
-                  h.value("index", -1), h.value("point", -1), h.value("repetition", -1), phase.c_str(),
-                  h.value("phase_time_s", 0.0), limit, h.value("present", 0), h.value("discharged", 0),
-                  h.value("particle_steps", 0.0));
-    text += line;
-  }
-  return text;
-}
-
 int status_main(const std::string& dir, bool runs) {
   std::error_code ec;
   if (!fs::exists(sweep::spec_file_of(dir), ec))
@@ -297,7 +277,7 @@ int status_main(const std::string& dir, bool runs) {
   if (!shards) {
     std::fputs((runs ? sweep::runs_text(spec, tasks, journal.records) : sweep::status_text(spec, tasks, journal)).c_str(),
                stdout);
-    if (!runs) std::fputs(checkpoints_text(dir).c_str(), stdout);
+    if (!runs) std::fputs(sweep::checkpoints_text(spec, tasks, journal.records, dir).c_str(), stdout);
     return 0;
   }
   // A folder split into shards: the grid table over every journal in it, then the shards.
@@ -309,6 +289,10 @@ int status_main(const std::string& dir, bool runs) {
   }
   std::fputs(sweep::status_text(spec, tasks, journal).c_str(), stdout);
   std::fputs(cluster_status_text(spec, tasks, dir, *shards).c_str(), stdout);
+  for (std::size_t k = 1; k <= *shards; ++k)
+    std::fputs(sweep::checkpoints_text(spec, tasks, journal.records, fs::path(dir) / sweep::shard_folder_name(k, *shards))
+                   .c_str(),
+               stdout);
   return 0;
 }
 

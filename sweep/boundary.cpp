@@ -22,13 +22,6 @@ json::json_pointer pointer_of(const std::string& dotted) {
   return json::json_pointer(text);
 }
 
-std::string describe_point(const SweepSpec& spec, const GridPoint& point) {
-  std::string out;
-  for (std::size_t a = 0; a < spec.grid.size(); ++a)
-    out += (a ? ", " : "") + spec.grid[a].path + "=" + value_text(spec.grid[a].values[point.axis_index[a]]);
-  return out;
-}
-
 std::unordered_map<std::uint64_t, const json*> records_by_id(const std::vector<json>& journal_records) {
   std::unordered_map<std::uint64_t, const json*> by_id;
   for (const json& record : journal_records) {
@@ -145,7 +138,7 @@ void check_boundary_range(const SweepSpec& spec, const TaskSet& outer) {
         (void)boundary_run_config(spec, outer, p, end == 0 ? s.range_lo : s.range_hi);
       } catch (const InputError& e) {
         const std::string where = outer.points.size() > 1 || !spec.grid.empty()
-                                      ? " (at grid point " + describe_point(spec, outer.points[p]) + ")"
+                                      ? " (at grid point " + describe_point(spec, outer.points[p].axis_index) + ")"
                                       : "";
         throw InputError("boundary.range[" + std::to_string(end) + "]", error_reason(e) + where);
       }

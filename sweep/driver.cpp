@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <stdexcept>
 #include <unordered_map>
 #include <unordered_set>
@@ -14,6 +15,7 @@
 #include "config/run_config_json.hpp"
 #include "sweep/aggregate.hpp"
 #include "sweep/boundary.hpp"
+#include "sweep/checkpoint.hpp"
 #include "sweep/hash.hpp"
 #include "sweep/output.hpp"
 
@@ -483,6 +485,46 @@ std::string run_row(const json& record) {
 }
 
 }  // namespace
+
+std::string checkpoints_text(const SweepSpec& spec, const TaskSet& tasks, const std::vector<json>& records,
+                             const fs::path& dir) {
+  const std::vector<json> headers = checkpoint_headers(dir);
+  if (headers.empty()) return "";
+  std::map<std::string, std::string> label_of;  // by task id (hex), of the runs planned now
+  const auto label = [&](const Task& task, const std::string& extra) {
+    std::string text = describe_point(spec, tasks.points[task.point].axis_index);
+    if (!extra.empty()) text += (text.empty() ? "" : ", ") + extra;
+    label_of[hex64(task.id)] = text.empty() ? "" : text + ", ";
+  };
+  if (spec.boundary) {
+    const BoundaryPlan plan = plan_boundary(spec, tasks, records);
+    for (const BoundaryRun* run : plan.pending())
+      label(run->task, spec.boundary->axis + "=" + value_text(json(run->value)));
+  } else {
+    std::unordered_set<std::string> wanted;
+    for (const json& h : headers) wanted.insert(h.value("task", std::string()));
+    for (const Task& t : tasks.tasks)
+      if (wanted.count(hex64(t.id)) != 0) label(t, "");
+  }
+  std::string text = "checkpointed runs in flight: " + std::to_string(headers.size()) + " (in " +
+                     (dir / kCheckpointFolder).string() + "; resuming goes on from them)\n";
+  for (const json& h : headers) {
+    const std::string phase = h.value("phase", std::string("?"));
+    char limit[64] = "";
+    if (phase == "discharge") std::snprintf(limit, sizeof limit, " of %.4g s", h.value("phase_time_limit_s", 0.0));
+    const auto known = label_of.find(h.value("task", std::string()));
+    // A checkpoint of no run planned now (another spec's task) is listed all the same: resuming
+    // this spec will not use it, and a user should see what the folder holds.
+    const std::string what = known != label_of.end() ? known->second : "not a run this spec plans now, ";
+    char line[512];
+    std::snprintf(line, sizeof line, "  task %d (%spoint %d, repetition %d): %s at %.4g s%s, %d disks in, %d out, %.3g particle-steps\n",
+                  h.value("index", -1), what.c_str(), h.value("point", -1), h.value("repetition", -1), phase.c_str(),
+                  h.value("phase_time_s", 0.0), limit, h.value("present", 0), h.value("discharged", 0),
+                  h.value("particle_steps", 0.0));
+    text += line;
+  }
+  return text;
+}
 
 std::string runs_text(const SweepSpec& spec, const TaskSet& tasks, const std::vector<json>& records) {
   std::string out;

@@ -101,6 +101,12 @@ Completion sweep_completion(const SweepSpec& spec, const TaskSet& tasks, const s
 // counts the tasks of the other shards apart ("other_shards"), not as pending.
 std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const JournalScan& journal);
 
+// `clogmap status`'s list of the runs checkpointed in `dir` (a sweep folder or a shard's) and
+// how far each got, each named by what it varies: its grid point, and for a boundary search
+// the axis value of its round (from the journal's records). "" when none.
+std::string checkpoints_text(const SweepSpec& spec, const TaskSet& tasks, const std::vector<json>& records,
+                             const std::filesystem::path& dir);
+
 // One tab-separated line per recorded run (grid coordinates, the boundary axis value and round
 // for a boundary search, repetition, status, disks out, wall time and the cost ledger), in
 // point then run order: what an unfinished sweep has found so far, before its outputs exist.

@@ -21,13 +21,6 @@ bool path_within(const std::string& path, const std::string& axis) {
                           (path[axis.size()] == '.' || path[axis.size()] == '['));
 }
 
-std::string describe_point(const SweepSpec& spec, const std::vector<std::size_t>& index) {
-  std::string out;
-  for (std::size_t a = 0; a < spec.grid.size(); ++a)
-    out += (a ? ", " : "") + spec.grid[a].path + "=" + value_text(spec.grid[a].values[index[a]]);
-  return out;
-}
-
 // Resolves base + the given axis values; an error is reported under the spec path that
 // caused it: the axis value when the failing key is the axis, otherwise the base key.
 json resolve_point(const SweepSpec& spec, const std::vector<std::size_t>& index, const std::vector<bool>& use) {
@@ -56,6 +49,13 @@ json resolve_point(const SweepSpec& spec, const std::vector<std::size_t>& index,
 }
 
 }  // namespace
+
+std::string describe_point(const SweepSpec& spec, const std::vector<std::size_t>& index) {
+  std::string out;
+  for (std::size_t a = 0; a < spec.grid.size(); ++a)
+    out += (a ? ", " : "") + spec.grid[a].path + "=" + value_text(spec.grid[a].values[index[a]]);
+  return out;
+}
 
 std::uint64_t task_id(const json& resolved_config, int repetition) {
   json identity = resolved_config;

@@ -34,6 +34,9 @@ struct TaskSet {
   json run_config(const Task& task) const;
 };
 
+// The grid point as text, "path=value, path=value" over the grid axes ("" without a grid).
+std::string describe_point(const SweepSpec& spec, const std::vector<std::size_t>& axis_index);
+
 // Resolves every grid point (errors name grid.<axis>[i] or base.<key>) and builds the tasks.
 // Throws config::InputError.
 TaskSet expand_tasks(const SweepSpec& spec);

@@ -9,7 +9,9 @@
 
 #include "config/run_config_json.hpp"
 #include "engine/run.hpp"
+#include "sweep/boundary.hpp"
 #include "sweep/checkpoint.hpp"
+#include "sweep/driver.hpp"
 #include "sweep/hash.hpp"
 #include "sweep/scheduler.hpp"
 #include "sweep/spec.hpp"
@@ -161,6 +163,9 @@ TEST_CASE("checkpoint: a sweep task stopped mid-run goes on from its file to the
   REQUIRE(headers.size() == 1);
   CHECK(headers[0]["index"] == task.index);
   CHECK(headers[0]["particle_steps"].get<std::uint64_t>() > 8'000'000);
+  const std::string listed = sweep::checkpoints_text(spec, tasks, {}, tmp.path());
+  CHECK(listed.find("checkpointed runs in flight: 1 ") == 0);
+  CHECK(listed.find("  task 0 (material.cohesion_N_per_m=0, point 0, repetition 0): ") != std::string::npos);
 
   std::string why;
   CHECK(store.load(task, run_config, why).has_value());
@@ -181,4 +186,29 @@ TEST_CASE("checkpoint: a sweep task stopped mid-run goes on from its file to the
   CHECK(without_wall_clock(sweep::run_task(task, run_config, nullptr, {}, &store, 600.0)) == straight);
   store.remove(task);
   CHECK_FALSE(fs::exists(file));
+}
+
+TEST_CASE("checkpoint: status names a boundary-search run by its grid point and axis value, and lists a foreign one") {
+  sweep_test::TempDir tmp;
+  const sweep::SweepSpec spec = sweep::parse_spec(config::json::parse(
+      R"({"name": "b", "base": {"particles": {"count": 60}}, "grid": {"gravity_G": [1.0, 0.16]},
+          "boundary": {"axis": "material.cohesion_N_per_m", "range": [1e-4, 1], "batch": 3, "max_runs_per_point": 12}})"));
+  const sweep::TaskSet outer = sweep::expand_tasks(spec);
+  const sweep::BoundaryPlan plan = sweep::plan_boundary(spec, outer, {});
+  const sweep::BoundaryRun& run = plan.points.at(1).runs.at(2);  // 0.16 G, the round's third value
+  const sweep::CheckpointStore store(tmp.path());
+  const engine::RunProgress at{"discharge", 0.25, 2.0, 40, 20, 123456};
+  store.save(run.task, run.resolved, "state bytes", at);
+  sweep::Task foreign = run.task;
+  foreign.id ^= 1;  // a task this spec does not plan (another spec's folder, another model)
+  foreign.index = 99;
+  store.save(foreign, run.resolved, "other bytes", at);
+
+  const std::string listed = sweep::checkpoints_text(spec, outer, {}, tmp.path());
+  CHECK(listed.find("checkpointed runs in flight: 2 ") == 0);
+  const std::string expected = "  task " + std::to_string(run.task.index) + " (gravity_G=0.16, material.cohesion_N_per_m=" +
+                               sweep::value_text(config::json(run.value)) + ", point 1, repetition 2): discharge at 0.25 s of 2 s, 40 disks in, 20 out, 1.23e+05 particle-steps\n";
+  CHECK_MESSAGE(listed.find(expected) != std::string::npos, listed);
+  CHECK(listed.find("  task 99 (not a run this spec plans now, point 1, repetition 2)") != std::string::npos);
+  CHECK(sweep::checkpoints_text(spec, outer, {}, tmp / "elsewhere").empty());
 }

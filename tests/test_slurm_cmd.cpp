@@ -5,6 +5,9 @@
 
 #include <algorithm>
 
+#include "sweep/boundary.hpp"
+#include "sweep/checkpoint.hpp"
+#include "sweep/driver.hpp"
 #include "sweep_test_support.hpp"
 
 namespace {
@@ -96,6 +99,24 @@ TEST_CASE("clogmap slurm: a boundary search's shards hold outer points, done whe
   CHECK(status.out.find("\n2\t1\t0\t1\t") != std::string::npos);
   CHECK(status.out.find("total: 1/2 points done, 6 runs recorded") != std::string::npos);
   CHECK(status.out.find("unfinished shards: 2;") != std::string::npos);
+  CHECK(status.out.find("checkpointed runs in flight") == std::string::npos);
+  // A run of shard 2 left checkpointed (as a SLURM time limit leaves it): the folder's status lists
+  // it under its shard, named by its grid point and cohesion.
+  namespace sw = clogmap::sweep;
+  const sw::SweepSpec parsed = sw::load_spec((dir / "spec.json").string());
+  const sw::TaskSet outer = sw::expand_tasks(parsed);
+  const sw::BoundaryPlan plan =
+      sw::plan_boundary(parsed, outer, sw::read_journal(dir / "shard-1-of-2" / "journal.log").records);
+  REQUIRE(plan.pending().size() == 2);
+  const sw::BoundaryRun& waiting = *plan.pending()[1];
+  sw::CheckpointStore(dir / "shard-2-of-2").save(waiting.task, waiting.resolved, "state", {"fill", 0.01, 0.05, 30, 0, 99});
+  const t::Result listed = t::run({CLOGMAP_BINARY, "status", dir.string()}, tmp.path());
+  CAPTURE(listed.out);
+  CHECK(listed.out.find("checkpointed runs in flight: 1 (in " + (dir / "shard-2-of-2" / "checkpoints").string()) !=
+        std::string::npos);
+  CHECK(listed.out.find("(" + sw::describe_point(parsed, outer.points[waiting.task.point].axis_index) +
+                        ", material.cohesion_N_per_m=" + sw::value_text(sw::json(waiting.value)) + ", point ") !=
+        std::string::npos);
   const t::Result second = t::run({CLOGMAP_BINARY, "slurm", spec, "--out", dir.string(), "--shards", "2"}, tmp.path());
   REQUIRE_MESSAGE(second.status == 0, second.err);
   CHECK(t::read_file(dir / "slurm" / "array.sbatch").find("#SBATCH --array=2\n") != std::string::npos);
