@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "config/run_config_json.hpp"
+#include "sweep/boundary.hpp"
 #include "sweep/cost.hpp"
 #include "sweep/driver.hpp"
 #include "sweep/journal.hpp"
@@ -40,10 +41,19 @@ int main(int argc, char** argv) {
       if (std::filesystem::is_directory(path)) {
         const sweep::SweepSpec spec = sweep::load_spec((path / sweep::kSpecFile).string());
         const sweep::TaskSet tasks = sweep::expand_tasks(spec);
-        const auto records = sweep::records_by_task(tasks, sweep::read_journal(path / sweep::kJournalFile).records);
-        for (const sweep::Task& t : tasks.tasks)
-          if (!records[t.index].is_null())
-            show(path.string() + " #" + std::to_string(t.index), tasks.run_config(t), records[t.index]["result"]);
+        const std::vector<sweep::json> journal = sweep::read_journal(path / sweep::kJournalFile).records;
+        if (spec.boundary) {
+          // A boundary search's runs are planned from its journal, not listed by the grid.
+          for (const sweep::PointSearch& point : sweep::plan_boundary(spec, tasks, journal).points)
+            for (const sweep::BoundaryRun& run : point.runs)
+              if (!run.record.is_null())
+                show(path.string() + " #" + std::to_string(run.task.index), run.resolved, run.record["result"]);
+        } else {
+          const auto records = sweep::records_by_task(tasks, journal);
+          for (const sweep::Task& t : tasks.tasks)
+            if (!records[t.index].is_null())
+              show(path.string() + " #" + std::to_string(t.index), tasks.run_config(t), records[t.index]["result"]);
+        }
       } else {
         const sweep::json result = config::read_json_file(path.string());
         show(path.string(), result["config"], result);
