@@ -243,6 +243,8 @@ std::string boundary_status_text(const SweepSpec& spec, const TaskSet& outer, co
   // mean run time so far (a search may stop sooner; a point with no run yet cannot be costed).
   std::size_t runs_left = 0, searching = 0, uncosted = 0;
   double seconds_left = 0;
+  // The values the current rounds run at, so that a long search shows where it is looking.
+  std::string pending_lines;
   const auto text = [](const std::optional<double>& v) { return v ? value_text(json(*v)) : std::string("-"); };
   for (std::size_t p = 0; p < plan.points.size(); ++p) {
     const PointSearch& s = plan.points[p];
@@ -261,6 +263,15 @@ std::string boundary_status_text(const SweepSpec& spec, const TaskSet& outer, co
     // While a round is pending the estimate is the one its values were chosen from.
     out += text(s.assessment.critical) + "\t" + text(s.assessment.critical_lo) + "\t" +
            text(s.assessment.critical_hi) + "\n";
+    if (waiting > 0) {
+      const std::string label = describe_point(spec, outer.points[p].axis_index);
+      pending_lines += "  ";
+      pending_lines += label.empty() ? "point " + std::to_string(p) : label;
+      pending_lines += ":";
+      for (const BoundaryRun& run : s.runs)
+        if (run.record.is_null()) pending_lines += ' ' + value_text(json(run.value));
+      pending_lines += "\n";
+    }
     runs += s.recorded();
     pending += waiting;
     done += s.done() ? 1 : 0;
@@ -289,6 +300,8 @@ std::string boundary_status_text(const SweepSpec& spec, const TaskSet& outer, co
   if (discarded > 0)
     out += " (" + std::to_string(discarded) + " damaged journal line(s) will be discarded on resume)";
   out += "\n";
+  if (!pending_lines.empty())
+    out += "pending runs (" + b.axis + " of the current round, per point):\n" + pending_lines;
   if (searching == 0) {
     out += "budget left: none, every point's search has stopped\n";
   } else {

@@ -160,3 +160,31 @@ TEST_CASE("boundary plan: the law log10 critical = a + s log10 g through the out
   CHECK(*law[0].slope_stderr > 0);
   CHECK(*law[0].slope_stderr < 0.05);
 }
+
+TEST_CASE("boundary status lists each searching point's pending runs by their axis values") {
+  const SweepSpec spec = spec_of(kBlock);
+  const TaskSet outer = expand_tasks(spec);
+  BoundaryPlan plan = plan_boundary(spec, outer, {});
+  // The first round of point 0 answered, point 1's still pending: point 0 has its second round
+  // pending, point 1 its first.
+  std::vector<json> journal;
+  for (const BoundaryRun& run : plan.points[0].runs) journal.push_back(record_of(run, run.value > 0.003 ? "clogged" : "drained"));
+  plan = plan_boundary(spec, outer, journal);
+  REQUIRE(plan.points[0].runs.size() == 6);
+  const std::string text = boundary_status_text(spec, outer, plan, 0, {});
+  const auto line_of = [&](std::size_t p) {
+    std::string line = "  gravity_G=" + value_text(spec.grid[0].values[p]) + ":";
+    for (std::size_t i = plan.points[p].recorded(); i < plan.points[p].runs.size(); ++i)
+      line += ' ' + value_text(json(plan.points[p].runs[i].value));
+    return line + "\n";
+  };
+  CHECK(text.find("pending runs (material.cohesion_N_per_m of the current round, per point):\n" + line_of(0) +
+                  line_of(1)) != std::string::npos);
+  // A finished search lists none.
+  while (!plan.complete()) {
+    const std::vector<json> fresh = answer(plan, 0.003);
+    journal.insert(journal.end(), fresh.begin(), fresh.end());
+    plan = plan_boundary(spec, outer, journal);
+  }
+  CHECK(boundary_status_text(spec, outer, plan, 0, {}).find("pending runs") == std::string::npos);
+}
