@@ -33,6 +33,11 @@ for name in "$@"; do
   out=$out_root/$name
   # A bad spec (or a folder holding another spec) stops here, before anything is written.
   "$bin" sweep "$spec" --out "$out" --validate > /dev/null
+  # Science folders are committed as they progress; .gitignore ignores results/*/ unless it lists
+  # the folder, and a folder it ignores is silently left out of every commit.
+  if command -v git > /dev/null && git check-ignore -q "$out/journal.log" 2> /dev/null; then
+    echo "science/run.sh: warning: $out is ignored by git: add '!/$out/' to .gitignore to commit its journal" >&2
+  fi
   start=$(date +%s)
   log_line "$out" started "0 s wall"
   # The sweep runs in the background so that a signal reaches this script at once (bash defers
