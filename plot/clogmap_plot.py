@@ -82,6 +82,7 @@ class Sweep:
         with h5py.File(os.path.join(folder, "results.h5"), "r") as f:
             self.name = f.attrs["spec_name"]
             self.spec = json.loads(f.attrs["spec"])
+            self.base_config = json.loads(f.attrs["base_config"]) if "base_config" in f.attrs else None
             self.axes = json.loads(f["grid"].attrs["axes"]) if "grid" in f else []
             self.grid = {a: self._column(f["grid"][a]) for a in self.axes}
             self.data = {}
@@ -661,13 +662,17 @@ def wilson(k, n, z=1.96):
     return centre - half, centre + half
 
 
-def mean_radius_m(spec):
-    """<R> of the spec's sizes (uniform in diameter; the schema's defaults, the fast preset's,
-    where the spec leaves them to its preset)."""
-    base = spec.get("base", {})
-    d = base.get("particles", {}).get("diameter", {})
-    if base.get("preset", "fast") != "fast" and not d:
-        raise Missing("the sizes are the paper preset's: give base.particles.diameter for <R>")
+def mean_radius_m(sweep):
+    """<R> of the sweep's sizes (uniform in diameter), from results.h5's resolved base config;
+    a file written before it carried one: the spec's sizes or the schema's (the fast preset's)."""
+    if sweep.base_config is not None:
+        d = sweep.base_config["particles"]["diameter"]
+    else:
+        base = sweep.spec.get("base", {})
+        d = base.get("particles", {}).get("diameter", {})
+        if base.get("preset", "fast") != "fast" and not d:
+            raise Missing("the sizes are the paper preset's and this results.h5 predates base_config: "
+                          "resume the folder to rewrite it")
     defaults = RUN_SCHEMA["properties"]["particles"]["properties"]["diameter"]["properties"]
     if d.get("distribution", defaults["distribution"]["default"]) != "uniform_diameter":
         raise Missing("<R> is computed for uniform_diameter sizes only")
@@ -691,7 +696,7 @@ def bond_collapse(sweep):
         g = np.full(len(crit), float(sweep.spec.get("base", {}).get("gravity_G",
                                                                     RUN_SCHEMA["properties"]["gravity_G"]["default"])))
     crit, width = (np.asarray(sweep.data[f"boundary/{k}"], float) for k in ("critical", "width"))
-    radius = mean_radius_m(sweep.spec)
+    radius = mean_radius_m(sweep)
     rho = sweep.spec.get("base", {}).get("particles", {}).get(
         "density_kg_m3", RUN_SCHEMA["properties"]["particles"]["properties"]["density_kg_m3"]["default"])
     run_point = np.asarray(sweep.data["boundary/run_point"], int)

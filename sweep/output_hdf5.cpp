@@ -9,6 +9,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "config/run_config_json.hpp"
 #include "engine/config.hpp"
 #include "sweep/boundary.hpp"
 #include "sweep/hash.hpp"
@@ -326,6 +327,14 @@ void root_attributes(hid_t root, const SweepSpec& spec) {
   string_attribute(root, "spec_name", spec.name);
   string_attribute(root, "spec_hash", spec.hash);
   string_attribute(root, "spec", spec.canonical.dump());
+  // The base with its preset and every default filled in: what a reader needs of the runs' common
+  // settings (the sizes of a preset, for one) without a copy of the presets and defaults. A base
+  // that is valid only with its grid's values (an axis completing it) has none to write.
+  try {
+    string_attribute(root, "base_config",
+                     config::resolve_run_json(spec.base, {}, config::InertKeys::allow).dump());
+  } catch (const config::InputError&) {
+  }
 }
 
 void grid_group(Writer& w, hid_t root, const SweepSpec& spec) {

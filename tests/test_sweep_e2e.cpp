@@ -68,12 +68,16 @@ TEST_CASE("sweep e2e: 1 and 2 threads give bit-identical results.h5 and CSV and 
   check_same_as_reference(tmp / "out");
 }
 
-TEST_CASE("sweep e2e: results.h5 reads back with h5py with units on every dataset and the spec embedded") {
+TEST_CASE("sweep e2e: results.h5 reads back with h5py with units on every dataset, the spec and its resolved base embedded") {
   t::TempDir tmp;
   t::write_text(tmp / "results.h5", sweep_under_test().reference().at("results.h5"));
   const std::string script = t::kOpenH5WithUnits +
       "spec = json.loads(f.attrs['spec'])\n"
       "assert spec['name'] == 'tiny' and isinstance(f.attrs['software_version'], str)\n"
+      // The base resolved: the spec's own keys, and the defaults it leaves out filled in.
+      "base = json.loads(f.attrs['base_config'])\n"
+      "assert base['particles']['diameter']['min_m'] == 0.4e-3 and base['particles']['diameter']['max_m'] == 0.6e-3\n"
+      "assert base['particles']['density_kg_m3'] == 400 and base['particles']['count'] == 60\n"
       "assert f['points/clog_probability'].shape == (4,)\n"
       "assert f['tasks/status'].shape == (8,) and set(s.decode() if isinstance(s, bytes) else s for s in "
       "f['tasks/status'][:]) <= {'drained','clogged','timeout','unstable','failed'}\n"
