@@ -12,6 +12,7 @@ Exit status: 0 (figures written, some kinds perhaps skipped), 2 (DIR is not a fi
 3 (matplotlib, h5py or numpy missing: plotting unavailable).
 """
 import argparse
+import functools
 import json
 import math
 import os
@@ -95,6 +96,17 @@ class Sweep:
         self.index = {a: np.array([list(self.grid[a]).index(v) for v in self.point_axis[a]], dtype=int)
                       for a in self.axes}
         self.repetitions = self.spec.get("repetitions", 0)
+
+    def base_setting(self, *path):
+        """A run-config setting every run shares (gravity_G, particles.density_kg_m3, ...): from
+        results.h5's resolved base; a file written before it carried one: the spec's base, else the
+        schema's default (the fast preset's)."""
+        if self.base_config is not None:
+            return functools.reduce(lambda node, key: node[key], path, self.base_config)
+        node, schema = self.spec.get("base", {}), RUN_SCHEMA
+        for key in path:
+            node, schema = node.get(key, {}) if isinstance(node, dict) else {}, schema["properties"][key]
+        return node if not isinstance(node, dict) else schema["default"]
 
     @staticmethod
     def _column(dataset):
@@ -663,20 +675,16 @@ def wilson(k, n, z=1.96):
 
 
 def mean_radius_m(sweep):
-    """<R> of the sweep's sizes (uniform in diameter), from results.h5's resolved base config;
-    a file written before it carried one: the spec's sizes or the schema's (the fast preset's)."""
-    if sweep.base_config is not None:
-        d = sweep.base_config["particles"]["diameter"]
-    else:
-        base = sweep.spec.get("base", {})
-        d = base.get("particles", {}).get("diameter", {})
-        if base.get("preset", "fast") != "fast" and not d:
-            raise Missing("the sizes are the paper preset's and this results.h5 predates base_config: "
-                          "resume the folder to rewrite it")
-    defaults = RUN_SCHEMA["properties"]["particles"]["properties"]["diameter"]["properties"]
-    if d.get("distribution", defaults["distribution"]["default"]) != "uniform_diameter":
+    """<R> of the sweep's sizes (uniform in diameter)."""
+    base = sweep.spec.get("base", {})
+    if sweep.base_config is None and base.get("preset", "fast") != "fast" and \
+            not base.get("particles", {}).get("diameter"):
+        raise Missing("the sizes are the paper preset's and this results.h5 predates base_config: "
+                      "resume the folder to rewrite it")
+    if sweep.base_setting("particles", "diameter", "distribution") != "uniform_diameter":
         raise Missing("<R> is computed for uniform_diameter sizes only")
-    return 0.25 * (d.get("min_m", defaults["min_m"]["default"]) + d.get("max_m", defaults["max_m"]["default"]))
+    return 0.25 * (sweep.base_setting("particles", "diameter", "min_m") +
+                   sweep.base_setting("particles", "diameter", "max_m"))
 
 
 def bond_collapse(sweep):
@@ -693,12 +701,10 @@ def bond_collapse(sweep):
     if "boundary/gravity_G" in sweep.data:
         g = np.asarray(sweep.data["boundary/gravity_G"], float)
     else:  # gravity is not an outer axis: the base's (or the default) at every point
-        g = np.full(len(crit), float(sweep.spec.get("base", {}).get("gravity_G",
-                                                                    RUN_SCHEMA["properties"]["gravity_G"]["default"])))
+        g = np.full(len(crit), float(sweep.base_setting("gravity_G")))
     crit, width = (np.asarray(sweep.data[f"boundary/{k}"], float) for k in ("critical", "width"))
     radius = mean_radius_m(sweep)
-    rho = sweep.spec.get("base", {}).get("particles", {}).get(
-        "density_kg_m3", RUN_SCHEMA["properties"]["particles"]["properties"]["density_kg_m3"]["default"])
+    rho = sweep.base_setting("particles", "density_kg_m3")
     run_point = np.asarray(sweep.data["boundary/run_point"], int)
     run_value = np.asarray(sweep.data["boundary/run_value"], float)
     run_status = sweep.data["boundary/run_status"]
