@@ -26,12 +26,12 @@ import sys
 import textwrap
 
 try:
-    import h5py
     import numpy as np
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib import colors, cm, transforms
+    from clogmap_results import COUNTED_STATUSES, G, Missing, Results, read_runs_log, wilson
 except ImportError as error:  # the sweep goes on without pictures
     print(f"clogmap plot: plotting unavailable: {error} (install python3-matplotlib python3-h5py)")
     sys.exit(3)
@@ -39,18 +39,9 @@ except ImportError as error:  # the sweep goes on without pictures
 G_AXIS = "gravity_G"
 ORIFICE_AXIS = "hopper.orifice_m"
 PHI_AXIS = "material.cohesion_N_per_m"
-G = 9.8  # m/s^2, the unit of gravity in specs
-# The run statuses that tell whether a point clogs: P_clog = clogged / (runs of these).
-COUNTED_STATUSES = ("drained", "clogged", "timeout", "wall_stuck")
-with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "schemas", "run.schema.json")) as _schema:
-    RUN_SCHEMA = json.load(_schema)  # the run config's defaults
 
 plt.rcParams.update({"font.size": 9, "axes.titlesize": 9, "figure.titlesize": 10, "savefig.dpi": 110,
                      "svg.hashsalt": "clogmap", "svg.fonttype": "path"})
-
-
-class Missing(Exception):
-    """The sweep does not hold what a figure needs."""
 
 
 AXIS_LABELS = {
@@ -62,48 +53,12 @@ AXIS_LABELS = {
 }
 
 
-def axis_label(path):
-    name, unit = AXIS_LABELS.get(path, (path.split(".")[-1], units_of_key(path)))
-    return f"{name} [{unit}]" if unit and unit not in ("1", "none") else name
-
-
-def units_of_key(path):
-    for suffix, unit in (("_N_per_m", "N/m"), ("_m_per_s", "m/s"), ("_kg_m3", "kg/m³"), ("_G", "G"),
-                         ("_m", "m"), ("_s", "s"), ("_Pa", "Pa")):
-        if path.endswith(suffix):
-            return unit
-    return ""
-
-
-def short(path, value):
-    name = AXIS_LABELS.get(path, (path.split(".")[-1], ""))[0]
-    unit = AXIS_LABELS.get(path, ("", units_of_key(path)))[1]
-    unit = "G" if path == G_AXIS else unit
-    text = value if isinstance(value, str) else f"{value:g}"
-    return f"{name} = {text}" + (f" {unit}" if unit and unit not in ("1", "none") else "")
-
-
-class Sweep:
-    """results.h5 of one sweep folder, read into numpy arrays."""
+class Sweep(Results):
+    """results.h5 of one sweep folder (clogmap_results.Results), and what the figure being drawn
+    says in words."""
 
     def __init__(self, folder):
-        self.folder = folder
-        with h5py.File(os.path.join(folder, "results.h5"), "r") as f:
-            self.name = f.attrs["spec_name"]
-            self.spec = json.loads(f.attrs["spec"])
-            self.base_config = json.loads(f.attrs["base_config"]) if "base_config" in f.attrs else None
-            # What the runs are made of in words ("preset fast", or the sizes, density and modulus
-            # of a custom material), and a size table's number fractions as the engine draws
-            # from them; both absent in files written before they were.
-            self.material = str(f.attrs["material"]) if "material" in f.attrs else None
-            self.size_number_fractions = (json.loads(f.attrs["base_size_number_fractions"])
-                                          if "base_size_number_fractions" in f.attrs else None)
-            self.axes = json.loads(f["grid"].attrs["axes"]) if "grid" in f else []
-            self.grid = {a: self._column(f["grid"][a]) for a in self.axes}
-            self.data = {}
-            f.visititems(lambda name, obj: self.data.__setitem__(name, self._column(obj))
-                         if isinstance(obj, h5py.Dataset) else None)
-            self.group_attrs = {k: dict(f[k].attrs) for k in ("boundary",) if k in f}
+        super().__init__(folder)
         self.points = len(self.data.get("points/repetitions", []))
         # A boundary search has grid axes but no /points table: every figure kind then skips.
         self.point_axis = {a: self.data.get(f"points/{a}", []) for a in self.axes}
@@ -113,30 +68,24 @@ class Sweep:
         self.notes = {}  # what the figure being drawn says in words (--notes)
         self.layout_checks = []  # functions of the finished figure that record its geometry
 
-    def base_setting(self, *path):
-        """A run-config setting every run shares (gravity_G, particles.density_kg_m3, ...): from
-        results.h5's resolved base; a file written before it carried one: the spec's base, else the
-        schema's default (the fast preset's)."""
-        if self.base_config is not None:
-            return functools.reduce(lambda node, key: node[key], path, self.base_config)
-        node, schema = self.spec.get("base", {}), RUN_SCHEMA
-        for key in path:
-            node, schema = node.get(key, {}) if isinstance(node, dict) else {}, schema["properties"][key]
-        return node if not isinstance(node, dict) else schema["default"]
+    def shown_units(self, path):
+        """An axis's units as its labels write them: AXIS_LABELS's, else results.h5's with powers
+        as superscripts; "" for a number."""
+        units = AXIS_LABELS[path][1] if path in AXIS_LABELS else \
+            self.axis_units(path).replace("^2", "²").replace("^3", "³")
+        return "" if units in ("1", "none") else units
 
-    @staticmethod
-    def _column(dataset):
-        if h5py.check_string_dtype(dataset.dtype) is not None:
-            return np.array(dataset.asstr()[()], dtype=object)
-        return dataset[()]
+    def axis_label(self, path):
+        name = AXIS_LABELS.get(path, (path.split(".")[-1],))[0]
+        units = self.shown_units(path)
+        return f"{name} [{units}]" if units else name
 
-    def has(self, *names):
-        return all(n in self.data for n in names)
-
-    def need(self, *names):
-        for n in names:
-            if n not in self.data:
-                raise Missing(f"results.h5 has no /{n}")
+    def short(self, path, value):
+        """"name = value units" for a panel's or a curve's label (gravity in G)."""
+        name = AXIS_LABELS.get(path, (path.split(".")[-1],))[0]
+        units = "G" if path == G_AXIS else self.shown_units(path)
+        text = value if isinstance(value, str) else f"{value:g}"
+        return f"{name} = {text}" + (f" {units}" if units else "")
 
     def caption(self):
         """Material (the preset, or what a custom one is), N, repetitions and spec name, for
@@ -172,7 +121,7 @@ class Sweep:
         return text
 
     def provenance(self):
-        """What ran the sweep, for how long and where (read_runs_log), in two lines."""
+        """What ran the sweep, for how long and where (runs.log), in two lines."""
         log = read_runs_log(self.folder)
         if log is None:
             return ""
@@ -193,7 +142,7 @@ class Sweep:
             groups.setdefault(key, []).append(p)
         out = []
         for key in sorted(groups):
-            label = ", ".join(short(a, self.grid[a][i]) for a, i in zip(others, key))
+            label = ", ".join(self.short(a, self.grid[a][i]) for a, i in zip(others, key))
             out.append((label, groups[key]))
         return out
 
@@ -209,32 +158,6 @@ class Sweep:
             status = self.data["tasks/status"]
             tasks = [t for t in tasks if status[t] in COUNTED_STATUSES]
         return list(tasks)
-
-
-def read_runs_log(folder):
-    """DIR/runs.log as science/run.sh and validate/run.sh write it (results.h5 itself holds no
-    wall-clock data): {command, run_time, wall_s, calls, killed, machine}, or None without one. A
-    call logs "started" when it begins and its exit status when it ends; a call killed outright
-    leaves only the first, and no wall time. run_time: what the recorded runs cost, summed from
-    the journal when the last call ended (`clogmap status`), or None in logs older than that."""
-    path = os.path.join(folder, "runs.log")
-    if not os.path.isfile(path):
-        return None
-    lines = [line.rstrip("\n").split("\t") for line in open(path) if line.count("\t") >= 4]
-    calls = [c for c in lines if c[4] != "started"]
-    if not calls:
-        return None
-    killed, open_call = 0, False
-    for c in lines:
-        killed += 1 if open_call and c[4] == "started" else 0
-        open_call = c[4] == "started"
-    words = calls[-1][1].split()
-    # The last ending line's sixth field, when it has one: the recorded runs' summed wall time.
-    run_time = calls[-1][5] if len(calls[-1]) > 5 and calls[-1][5] else None
-    return {"command": " ".join(["clogmap"] + words[1:]) if words else "", "run_time": run_time,
-            "wall_s": sum(float(c[2].split()[0]) for c in calls if c[2].split()[0].replace(".", "", 1).isdigit()),
-            "calls": len(calls), "killed": killed + (1 if open_call else 0),
-            "machine": calls[-1][3].split(", load")[0]}
 
 
 def finish(fig, sweep, title):
@@ -446,7 +369,7 @@ def throat_profiles(sweep):
                 continue
             v = values[sweep.index[colour_axis][p]] if colour_axis else None
             c = palette(v)
-            curve = (short(colour_axis, v) if colour_axis else "all") + runs_text(p)
+            curve = (sweep.short(colour_axis, v) if colour_axis else "all") + runs_text(p)
             ax.plot(x_of(p), vm[p], "-o", ms=2.5, color=c, label=curve, gid=f"throat_curve_{p}")
             ax.fill_between(x_of(p), vm[p] - np.nan_to_num(vs[p]), vm[p] + np.nan_to_num(vs[p]), color=c, alpha=0.2,
                             lw=0)
@@ -566,7 +489,7 @@ def velocity_grid(sweep):
             ax.xaxis.set_major_locator(plt.MaxNLocator(3))
         axes[r][0].set_ylabel((label + "\n" if label else "") + "fraction", fontsize=7.5)
     for c, v in enumerate(cols_values):
-        axes[0][c].set_title(short(col_axis, v) if col_axis else "", fontsize=8)
+        axes[0][c].set_title(sweep.short(col_axis, v) if col_axis else "", fontsize=8)
     fig.supxlabel("speed |v| of disks above the exit, sampled every 2 ms of discharge [m/s]\n"
                   "bars: fraction of samples per bin, pooled over a point's runs (log scale); "
                   "background: P_clog, blue flows, red clogs", fontsize=7.5)
@@ -600,15 +523,15 @@ def bond_numbers(sweep):
             for p in points:
                 v = sweep.grid[colour_axis][sweep.index[colour_axis][p]] if colour_axis else None
                 if key == "during_flow" and not flowed(sweep, p):
-                    still.append(short(colour_axis, v) if colour_axis else None)
+                    still.append(sweep.short(colour_axis, v) if colour_axis else None)
                     continue
                 if counts[p].sum() == 0:
                     if samples[p] > 0:
-                        zero_only.append(short(colour_axis, v) if colour_axis else "all")
+                        zero_only.append(sweep.short(colour_axis, v) if colour_axis else "all")
                     continue
                 col = palette(v)
                 ax.stairs(counts[p] / samples[p], edges, color=col, lw=1.4,
-                          label=short(colour_axis, v) if colour_axis else None, gid=f"bond_curve_{key}_{p}")
+                          label=sweep.short(colour_axis, v) if colour_axis else None, gid=f"bond_curve_{key}_{p}")
                 drawn += 1
                 if means is not None and not math.isnan(means[p]) and means[p] > 0:
                     ax.axvline(means[p], color=col, ls="--", lw=1)
@@ -662,7 +585,7 @@ def discharge_curves(sweep):
                 if len(ts) == 0:
                     continue
                 n = np.arange(1, len(ts) + 1)
-                name = short(colour_axis, v) if colour_axis and v not in seen else None
+                name = sweep.short(colour_axis, v) if colour_axis and v not in seen else None
                 seen.add(v)
                 for side, ax, x in (("t", axes[r][0], ts), ("scaled", axes[r][1], ts * math.sqrt(g_task[t]))):
                     ax.step(np.concatenate([[0], x]), np.concatenate([[0], n]), where="post", color=palette(v),
@@ -730,9 +653,9 @@ def clog_probability(sweep):
     sweep.notes["geometry"] = {"break_x": break_x, "curves": drawn}
     if log_x:
         value_ticks(ax, "x", xs, xpos)
-        ax.set_xlabel(axis_label(x_axis) + " (log scale" + ("; 0 set apart at the left" if has_zero else "") + ")")
+        ax.set_xlabel(sweep.axis_label(x_axis) + " (log scale" + ("; 0 set apart at the left" if has_zero else "") + ")")
     else:
-        ax.set_xlabel(axis_label(x_axis))
+        ax.set_xlabel(sweep.axis_label(x_axis))
     ax.set_ylim(-0.03, 1.03)
     ax.set_ylabel("clog probability P_clog [1]")
     ax.axhline(0.5, color="#999", lw=0.8, ls=":")
@@ -829,8 +752,8 @@ def boundary(sweep):
     pad = 10 ** (0.1 * math.log10(g.max() / g.min()) + 0.1)
     ax.set_xlim(g.min() / pad, g.max() * pad)
     ax.set_ylim(lo_range / 1.5, hi_range * 1.5)
-    ax.set_xlabel(axis_label("gravity_G"))
-    ax.set_ylabel(axis_label(axis))
+    ax.set_xlabel(sweep.axis_label("gravity_G"))
+    ax.set_ylabel(sweep.axis_label(axis))
     ax.grid(alpha=0.3, which="both")
     legend = ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     footnote(fig, "triangles: interval end beyond the searched range (not extrapolated); labels: why the search "
@@ -846,38 +769,6 @@ def boundary(sweep):
             "axes_pt": box(ax.get_window_extent()), "legend_pt": box(legend.get_window_extent())}
     sweep.layout_checks.append(geometry)
     return finish(fig, sweep, f"Boundary search: {axis} where P_clog = {sweep.spec['boundary'].get('probability', 0.5)}")
-
-
-def wilson(k, n, z=1.96):
-    """95 % Wilson score interval of k successes in n trials (as the sweep's clog_probability_lo/hi)."""
-    p = k / n
-    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    return centre - half, centre + half
-
-
-def mean_radius_m(sweep):
-    """<R>, the number-weighted mean radius of the sweep's sizes: of a size table, from the number
-    fractions the engine draws from (a mass or cumulative table converted, results.h5's
-    base_size_number_fractions)."""
-    base = sweep.spec.get("base", {})
-    if sweep.base_config is None and base.get("preset", "fast") != "fast" and \
-            not base.get("particles", {}).get("diameter"):
-        raise Missing("the sizes are the paper preset's and this results.h5 predates base_config: "
-                      "resume the folder to rewrite it")
-    distribution = sweep.base_setting("particles", "diameter", "distribution")
-    if distribution in ("uniform_diameter", "uniform_radius"):  # one distribution (docs/model.md §1)
-        return 0.25 * (sweep.base_setting("particles", "diameter", "min_m") +
-                       sweep.base_setting("particles", "diameter", "max_m"))
-    if distribution == "monodisperse":
-        return 0.5 * sweep.base_setting("particles", "diameter", "median_m")
-    if distribution == "table":
-        rows = sweep.size_number_fractions
-        if not rows:
-            raise Missing("a size table's number fractions are not in this results.h5 (it predates "
-                          "base_size_number_fractions): resume the folder to rewrite it")
-        return 0.5 * sum(d * n for d, n in rows) / sum(n for _, n in rows)
-    raise Missing(f"<R> is not computed for {distribution} sizes")
 
 
 def bond_collapse(sweep):
@@ -896,7 +787,7 @@ def bond_collapse(sweep):
     else:  # gravity is not an outer axis: the base's (or the default) at every point
         g = np.full(len(crit), float(sweep.base_setting("gravity_G")))
     crit, width = (np.asarray(sweep.data[f"boundary/{k}"], float) for k in ("critical", "width"))
-    radius = mean_radius_m(sweep)
+    radius = sweep.mean_radius_m()
     sweep.notes["mean_radius_m"] = radius
     rho = sweep.base_setting("particles", "density_kg_m3")
     run_point = np.asarray(sweep.data["boundary/run_point"], int)

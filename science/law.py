@@ -20,13 +20,10 @@ import os
 import subprocess
 import sys
 
-import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "plot"))
-from clogmap_plot import G, Sweep  # noqa: E402  (one reader of results.h5)
-
-Z95 = 1.959963984540054
+from clogmap_results import G, Z95, Results  # noqa: E402  (one reader of a results folder)
 
 
 def chi2_sf(x, dof):
@@ -45,15 +42,12 @@ def chi2_sf(x, dof):
 
 
 def main(folder, out):
-    sweep = Sweep(folder)
-    with h5py.File(os.path.join(folder, "results.h5"), "r") as f:
-        spec_hash, model_version = str(f.attrs["spec_hash"]), str(f.attrs["model_version"])
+    sweep = Results(folder)
     if "boundary/critical" not in sweep.data:
         sys.exit(f"science/law.py: {folder} holds no boundary search")
     if sweep.base_setting("particles", "diameter", "distribution") != "uniform_diameter":
         sys.exit("science/law.py: only a uniform_diameter search is supported")
-    mean_radius = 0.25 * (sweep.base_setting("particles", "diameter", "min_m") +
-                          sweep.base_setting("particles", "diameter", "max_m"))
+    mean_radius = sweep.mean_radius_m()
     rho = sweep.base_setting("particles", "density_kg_m3")
     modulus = sweep.base_setting("material", "youngs_modulus_Pa")
     g_axis = np.asarray(sweep.data["boundary/gravity_G"], float)
@@ -85,7 +79,7 @@ def main(folder, out):
                  "kappa = E/(rho g <R>); fitted by science/law.py (docs/model.md §8)",
         "format": "clogmap-law 1",
         "source": {"folder": os.path.relpath(os.path.abspath(folder), root),
-                   "spec_name": str(sweep.name), "spec_hash": spec_hash, "model_version": model_version,
+                   "spec_name": str(sweep.name), "spec_hash": sweep.spec_hash, "model_version": sweep.model_version,
                    "revision": revision, "command": " ".join(["/usr/bin/python3 science/law.py"] + sys.argv[1:])},
         "domain_config": sweep.spec["base"],
         "mean_radius_m": mean_radius,

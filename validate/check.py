@@ -9,12 +9,10 @@ and draws one figure RESULTS_DIR/X.png. A sweep that is missing or unfinished is
 such and its check is skipped. The summary table goes to stdout and RESULTS_DIR/summary.md.
 Exit status: 0 when every finished check passes, 1 when one fails.
 """
-import json
 import math
 import os
 import sys
 
-import h5py
 import numpy as np
 
 import matplotlib
@@ -23,42 +21,22 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "plot"))
-from clogmap_plot import read_runs_log  # noqa: E402  (one reader of runs.log for every figure)
+from clogmap_results import COUNTED_STATUSES, Results, wilson  # noqa: E402  (one reader of a results folder)
 
-G = 9.8  # m/s^2, the unit of gravity_G
+# The text sizes of the sweep's own figures (plot/clogmap_plot.py), so that both sets read alike.
+plt.rcParams.update({"font.size": 9, "axes.titlesize": 9, "figure.titlesize": 10})
 
 
-class Sweep:
-    """The per-task and per-point tables of one sweep's results.h5."""
-
-    def __init__(self, folder):
-        self.folder = folder
-        with h5py.File(os.path.join(folder, "results.h5"), "r") as f:
-            self.spec = json.loads(f.attrs["spec"])
-            self.model_version = str(f.attrs["model_version"])
-            self.tasks = {k: f["tasks"][k][()] for k in f["tasks"] if f["tasks"][k].ndim == 1}
-            self.status = f["tasks/status"].asstr()[()]
-            self.points = {k: f["points"][k][()] for k in f["points"] if isinstance(f["points"][k], h5py.Dataset)}
-            self.exit_times = None  # per task: its exit times since plug removal [s]
-            if "tasks/exit_times_s" in f:
-                times, offset = f["tasks/exit_times_s"][()], f["tasks/exit_times_offset"][()]
-                self.exit_times = [times[offset[t]:offset[t + 1]] for t in range(len(offset) - 1)]
-
-    def task_axis(self, axis):
-        """The axis value of every task."""
-        return self.points[axis][self.tasks["point"].astype(int)]
-
-    def label(self):
-        """What ran: spec, preset, N, repetitions, model, and from runs.log the wall time and machine."""
-        base = self.spec.get("base", {})
-        n = base.get("particles", {}).get("count", 1500)
-        text = (f"clogmap sweep validate/specs/{os.path.basename(self.folder)}.json: preset {base.get('preset', 'fast')}, "
-                f"N = {n}, {self.spec.get('repetitions', 16)} repetitions, model {self.model_version}")
-        log = read_runs_log(self.folder)
-        if log is not None:
-            text += f"; {log['wall_s'] / 60:.1f} min wall in {log['calls']} call(s) on {log['machine']}"
-            text += f" (runs: {log['run_time']})" if log["run_time"] else ""
-        return text
+def label(sweep):
+    """What ran: spec, preset, N, repetitions, model, and from runs.log the wall time and machine."""
+    text = (f"clogmap sweep validate/specs/{os.path.basename(sweep.folder)}.json: preset {sweep.base_setting('preset')}, "
+            f"N = {sweep.base_setting('particles', 'count')}, {sweep.spec['repetitions']} repetitions, "
+            f"model {sweep.model_version}")
+    log = sweep.runs_log()
+    if log is not None:
+        text += f"; {log['wall_s'] / 60:.1f} min wall in {log['calls']} call(s) on {log['machine']}"
+        text += f" (runs: {log['run_time']})" if log["run_time"] else ""
+    return text
 
 
 def finish(fig, ax, sweep, out, xlabel, ylabel, title):
@@ -67,7 +45,7 @@ def finish(fig, ax, sweep, out, xlabel, ylabel, title):
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=10)
     ax.legend(fontsize=8)
-    fig.text(0.01, 0.01, sweep.label().replace("; ", "\n", 1), fontsize=6)  # what ran, then where
+    fig.text(0.01, 0.01, label(sweep).replace("; ", "\n", 1), fontsize=6)  # what ran, then where
     fig.tight_layout(rect=(0, 0.05, 1, 1))
     fig.savefig(out, dpi=110)
     plt.close(fig)
@@ -88,8 +66,8 @@ def fit_line(x, y):
 
 def drained_rates(sweep, axis):
     """(axis value, flow rate [1/s]) of every drained run with a rate."""
-    rate = sweep.tasks["flow_rate_per_s"]
-    keep = (sweep.status == "drained") & np.isfinite(rate)
+    rate = sweep.data["tasks/flow_rate_per_s"]
+    keep = (sweep.data["tasks/status"] == "drained") & np.isfinite(rate)
     return sweep.task_axis(axis)[keep], rate[keep]
 
 
@@ -110,7 +88,7 @@ def check_beverloo_gravity(sweep, out):
     finish(fig, ax, sweep, out,
            "g [G = 9.8 m/s²]", "discharge rate W [disks/s]", "Beverloo: rate against gravity (φ = 0)")
 
-    if sweep.exit_times is not None:
+    if sweep.exit_times() is not None:
         rows.append(check_collapse(sweep, out.replace(".png", "_collapse.png")))
     else:
         rows.append(("discharge curves collapse in t sqrt(g)", "results.h5 has no per-run exit times",
@@ -121,13 +99,14 @@ def check_beverloo_gravity(sweep, out):
 def check_collapse(sweep, out):
     """N_out(t)/N against t sqrt(g/G): the largest gap between each gravity's mean curve and 1 G's."""
     g_task = sweep.task_axis("gravity_G")
-    n = sweep.spec.get("base", {}).get("particles", {}).get("count", 1500)
+    n = sweep.base_setting("particles", "count")
+    status, exit_times = sweep.data["tasks/status"], sweep.exit_times()
     curves = {}
     for gv in sorted(set(g_task), reverse=True):
-        rows = [i for i in np.flatnonzero(g_task == gv) if sweep.status[i] == "drained"]
+        rows = [i for i in np.flatnonzero(g_task == gv) if status[i] == "drained"]
         if not rows:
             continue
-        times = [np.sort(sweep.exit_times[i][np.isfinite(sweep.exit_times[i])]) * math.sqrt(gv) for i in rows]
+        times = [np.sort(exit_times[i][np.isfinite(exit_times[i])]) * math.sqrt(gv) for i in rows]
         curves[gv] = times
     if 1.0 not in curves or len(curves) < 2:
         return ("discharge curves collapse in t sqrt(g)", "needs drained runs at 1 G and another g",
@@ -152,7 +131,7 @@ def check_collapse(sweep, out):
 
 
 def check_beverloo_orifice(sweep, out, height_sweep=None):
-    d_mean = 0.2e-3  # fast preset: diameters uniform in 0.1-0.3 mm
+    d_mean = 2 * sweep.mean_radius_m()
     D, w = drained_rates(sweep, "hopper.orifice_m")
     if len(set(D)) < 3:
         return [("W^(2/3) linear in D", "fewer than 3 orifices with drained runs", "R^2 >= 0.99", "no data")]
@@ -171,8 +150,8 @@ def check_beverloo_orifice(sweep, out, height_sweep=None):
         g2, w2 = drained_rates(height_sweep, "gravity_G")
         w_small = w2[g2 == 1.0]
         w_large = w[np.isclose(D, 1.75e-3)]
-        n_small = height_sweep.spec["base"]["particles"]["count"]
-        n_large = sweep.spec["base"]["particles"]["count"]
+        n_small = height_sweep.base_setting("particles", "count")
+        n_large = sweep.base_setting("particles", "count")
         if len(w_small) >= 2 and len(w_large) >= 2:
             diff = w_large.mean() - w_small.mean()
             err = math.sqrt(w_large.var(ddof=1) / len(w_large) + w_small.var(ddof=1) / len(w_small))
@@ -220,8 +199,10 @@ def permutation_p(outcomes, groups, rounds=20000, seed=0):
 def check_clog_noncohesive(sweep, out):
     D = sweep.task_axis("hopper.orifice_m")
     g = sweep.task_axis("gravity_G")
-    counted = np.isin(sweep.status, ["drained", "clogged", "timeout", "wall_stuck"])
-    clogged = (sweep.status == "clogged").astype(int)
+    d_mean = 2 * sweep.mean_radius_m()
+    status = sweep.data["tasks/status"]
+    counted = np.isin(status, COUNTED_STATUSES)
+    clogged = (status == "clogged").astype(int)
     rows = []
     fig, ax = plt.subplots(figsize=(6, 4.5))
     for Dv in sorted(set(D)):
@@ -231,11 +212,11 @@ def check_clog_noncohesive(sweep, out):
         probs = [clogged[sel & (g == gv)].mean() for gv in gs]
         ns = [int((sel & (g == gv)).sum()) for gv in gs]
         detail = ", ".join(f"{gv:g} G: {pr:.2f} (n={n})" for gv, pr, n in zip(gs, probs, ns))
-        rows.append((f"P(clog) independent of g at D/<d> = {Dv / 0.2e-3:.1f}", detail,
+        rows.append((f"P(clog) independent of g at D/<d> = {Dv / d_mean:.1f}", detail,
                      "homogeneity p >= 0.05", f"{'pass' if p >= 0.05 else 'FAIL'} (p = {p:.3f})"))
         lo, hi = zip(*[wilson(clogged[sel & (g == gv)].sum(), n) for gv, n in zip(gs, ns)])
         ax.errorbar(gs, probs, yerr=[np.array(probs) - lo, np.array(hi) - probs], marker="o", capsize=3,
-                    label=f"D/<d> = {Dv / 0.2e-3:.1f}")
+                    label=f"D/<d> = {Dv / d_mean:.1f}")
     # Between orifices, at each g: the dependence on D/<d> the law keeps.
     sel = counted
     _, p_d = permutation_p(clogged[sel], D[sel])
@@ -261,12 +242,13 @@ def fisher_exact_p(k1, n1, k2, n2):
 def check_dt_convergence(sweep, out):
     """docs/model.md §3: halving dt leaves P(clog) unchanged within its error."""
     dt = sweep.task_axis("dt_s")
-    counted = np.isin(sweep.status, ["drained", "clogged", "timeout", "wall_stuck"])
-    clogged = sweep.status == "clogged"
+    status = sweep.data["tasks/status"]
+    counted = np.isin(status, COUNTED_STATUSES)
+    clogged = status == "clogged"
     arms = sorted(set(dt), reverse=True)
     k = [int((clogged & (dt == d)).sum()) for d in arms]
     n = [int((counted & (dt == d)).sum()) for d in arms]
-    wanted = sweep.spec.get("repetitions", 32)
+    wanted = sweep.spec["repetitions"]
     detail = ", ".join(f"dt = {d:.4g} s: {kk}/{nn} clogged" for d, kk, nn in zip(arms, k, n))
     if len(arms) != 2 or min(n) < wanted:
         return [("P(clog) unchanged when dt is halved", detail + f" (of {wanted} each)", "p >= 0.05", "in progress")]
@@ -285,15 +267,6 @@ def check_dt_convergence(sweep, out):
              f"{'pass' if p >= 0.05 else 'FAIL'} (p = {p:.3f})")]
 
 
-def wilson(k, n, z=1.959963984540054):
-    if n == 0:
-        return (0.0, 1.0)
-    p = k / n
-    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    return centre - half, centre + half
-
-
 def exponential_d_star(sizes):
     """Stephens' (1974) modified Kolmogorov statistic for an exponential whose mean is estimated
     from the data: D* = (D - 0.2/n)(sqrt(n) + 0.26 + 0.5/sqrt(n)); 5 % critical value 1.094."""
@@ -309,20 +282,10 @@ def survival(ax, sizes, style, label):
     ax.semilogy(x, 1 - np.arange(len(x)) / len(x), style, mfc="none", label=label)
 
 
-def journal_results(folder):
-    """The result of every run recorded in folder/journal.log."""
-    results = []
-    for line in open(os.path.join(folder, "journal.log")):
-        record = json.loads(line.partition(" ")[2])
-        if "result" in record:
-            results.append(record["result"])
-    return results
-
-
 def check_avalanche(sweep, out):
     """Avalanches between successive clogs, each clog broken by a tap (unclog_taps): a run's
     first avalanche starts from the settled pile and is left out (see check_avalanche_first)."""
-    results = journal_results(sweep.folder)
+    results = [record["result"] for record in sweep.journal() if "result" in record]
     runs = [r.get("avalanche_sizes") or [] for r in results]
     first = [r[0] for r in runs if r]
     sizes = np.array([s for r in runs for s in r[1:]], float)
@@ -349,10 +312,11 @@ def check_avalanche(sweep, out):
 def check_avalanche_first(sweep, out):
     """The first avalanche after plug removal, one per run: the same exponential test, and
     diagnostics of why it may fail."""
-    sizes = sweep.tasks["avalanche_size"][sweep.status == "clogged"]
+    status = sweep.data["tasks/status"]
+    sizes = sweep.data["tasks/avalanche_size"][status == "clogged"]
     sizes = np.sort(sizes[np.isfinite(sizes)])
     n = len(sizes)
-    drained = int((sweep.status == "drained").sum())
+    drained = int((status == "drained").sum())
     if n < 10:
         return [("first avalanche exponential", f"{n} clogged runs", "D* < 1.094 (5 %)", "no data")]
     mean, cv, d_star = sizes.mean(), sizes.std(ddof=1) / sizes.mean(), exponential_d_star(sizes)
@@ -401,7 +365,7 @@ def load(root, name):
     folder = os.path.join(root, name)
     if not os.path.exists(os.path.join(folder, "results.h5")):
         return None
-    return Sweep(folder)
+    return Results(folder)
 
 
 def main(root):
