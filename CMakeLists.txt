@@ -83,4 +83,9 @@ if(CLOGMAP_TESTS)
   # renumbered specification cannot leave citations pointing at the wrong text.
   add_test(NAME model_citations
            COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/check_model_citations.py ${CMAKE_SOURCE_DIR})
+  # The Python side's one reader of a results folder (plot/clogmap_results.py) on folders the
+  # engine made (tests/data/results_tiny*), and validate/check.py's verdicts on synthetic sweeps.
+  # -B and no cache provider: nothing written into the source tree.
+  add_test(NAME python_results
+           COMMAND /usr/bin/python3 -B -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/test_results.py)
 endif()
