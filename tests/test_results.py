@@ -158,6 +158,21 @@ def test_base_settings_and_mean_radius():
     assert r.base_setting("material", "friction") == cr.run_schema()["properties"]["material"]["properties"]["friction"]["default"]
 
 
+def test_the_example_in_docs_python_md_runs_and_says_what_it_shows(monkeypatch, capsys):
+    pytest.importorskip("pandas")
+    with open(os.path.join(ROOT, "docs", "python.md")) as f:
+        block = f.read().split("```python\n", 1)[1].split("```", 1)[0]
+    monkeypatch.chdir(ROOT)
+    namespace = {}
+    exec(compile(block, "docs/python.md", "exec"), namespace)
+    r = namespace["r"]
+    assert r.axes == ["gravity_G", "hopper.orifice_m"]
+    assert [r.axis_units(a) for a in r.axes] == ["G (9.8 m/s^2)", "m"]
+    assert r.units("points/flow_rate_per_s_mean") == "1/s"
+    assert namespace["points"].attrs["units"]["flow_rate_per_s_mean"] == "1/s"
+    assert "clog_probability_hi" in capsys.readouterr().out
+
+
 # ---------------------------------------------------------------------------------------------
 # The Wilson interval
 
