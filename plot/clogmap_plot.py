@@ -70,9 +70,15 @@ class Sweep(Results):
 
     def shown_units(self, path):
         """An axis's units as its labels write them: AXIS_LABELS's, else results.h5's with powers
-        as superscripts; "" for a number."""
-        units = AXIS_LABELS[path][1] if path in AXIS_LABELS else \
-            self.axis_units(path).replace("^2", "²").replace("^3", "³")
+        as superscripts; "" for a number, and for a name the file gives no units (the boundary
+        figure's "critical value" of a file without the search's axis)."""
+        if path in AXIS_LABELS:
+            units = AXIS_LABELS[path][1]
+        else:
+            try:
+                units = self.axis_units(path).replace("^2", "²").replace("^3", "³")
+            except Missing:
+                units = ""
         return "" if units in ("1", "none") else units
 
     def axis_label(self, path):
