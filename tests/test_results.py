@@ -79,6 +79,10 @@ def test_grid_sweep_tables_have_one_row_per_point_and_per_task():
     assert "throat_profile/x_m" not in points  # a per-bin axis, not a per-point column
     assert "exit_times_s" not in tasks and "exit_times_offset" not in tasks
     np.testing.assert_array_equal(r.task_axis("gravity_G"), r.data["tasks/gravity_G"])
+    # Over (g, phi) the sweep fits a boundary, one row per slice (one here), from its crossings.
+    fit, crossings = r.table("boundary"), r.table("crossings")
+    assert list(fit["slice"]) == [""] and set(fit) >= {"slope", "intercept", "crossings"}
+    assert len(crossings["crossing_gravity_G"]) == int(fit["crossings"].sum())
     times = r.exit_times()
     assert len(times) == len(tasks["status"])
     assert sum(len(t) for t in times) == len(r.data["tasks/exit_times_s"])
