@@ -7,12 +7,15 @@ touching disk-disk contacts per disk from the plug-removal snapshot, the Bond nu
 neck) and, where the discharge is run, its outcome (status, flow rate), with the fill's cost in
 particle-steps. `compare` prints two such folders side by side: per (g, phi) the means with
 standard errors and z = (B - A) / sqrt(se_A^2 + se_B^2) (|z| < 2: no difference at ~95 %),
-clog counts with a two-proportion z, and the fill's particle-steps ratio.
+clog counts with a two-proportion z, and the fill's particle-steps ratio. `compare --equivalence`
+judges B against A by the margins of docs/model.md §9 instead: two one-sided Welch t tests per
+observable (equivalent when the 90 % interval of the difference lies within the margin, p < 0.05),
+and for the clog counts the difference and a Fisher exact test (p > 0.05, |difference| < 0.2).
 
     bench/fill_statistics.py run --binary OLD --out A [--count 400] [--throat-length-m 0.002]
         [--seeds 16] [--gravity 1,0.05] [--phi 0,0.01] [--fill-only-gravity 0.05] [--jobs 2]
         [--set key=value ...]
-    bench/fill_statistics.py compare A B
+    bench/fill_statistics.py compare A B [--equivalence]
 
 Runs at a gravity listed in --fill-only-gravity stop right after plug removal
 (max_time_s = 1e-7 s: one observer check), so they cost the fill alone and say nothing about
@@ -27,7 +30,46 @@ import os
 import subprocess
 from concurrent.futures import ThreadPoolExecutor
 
+import sys
+
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "validate"))
+from check import fisher_exact_p  # noqa: E402
+
+# docs/model.md §9: (label, key, margin, relative). A relative margin is a fraction of A's mean.
+EQUIVALENCE_MARGINS = [("packing fraction", "packing", 0.005, False),
+                       ("contacts per disk", "contacts", 0.02, True),
+                       ("mean Bond number at plug removal", "bond_mean", 0.03, True),
+                       ("flow rate [1/s] (phi = 0)", "flow_rate_per_s", 0.03, True)]
+
+
+def student_t_cdf(x, dof):
+    """P(T <= x) for Student's t with `dof` degrees of freedom (Simpson's rule on the density)."""
+    c = math.exp(math.lgamma((dof + 1) / 2) - math.lgamma(dof / 2)) / math.sqrt(dof * math.pi)
+    t = np.linspace(0.0, abs(x), 4001)
+    f = c * (1 + t * t / dof) ** (-(dof + 1) / 2)
+    h = t[1] - t[0]
+    half = float(h / 3 * (f[0] + f[-1] + 4 * f[1:-1:2].sum() + 2 * f[2:-1:2].sum())) if x != 0 else 0.0
+    return 0.5 + math.copysign(half, x)
+
+
+def tost(va, vb, margin):
+    """Two one-sided Welch t tests of |mean(vb) - mean(va)| < margin: (difference, its 90 % interval, p)."""
+    na, nb = len(va), len(vb)
+    ma, mb = sum(va) / na, sum(vb) / nb
+    wa = sum((x - ma) ** 2 for x in va) / (na - 1) / na
+    wb = sum((x - mb) ** 2 for x in vb) / (nb - 1) / nb
+    se = math.sqrt(wa + wb)
+    dof = (wa + wb) ** 2 / (wa * wa / (na - 1) + wb * wb / (nb - 1))
+    diff = mb - ma
+    p = max(1 - student_t_cdf((diff + margin) / se, dof), student_t_cdf((diff - margin) / se, dof))
+    lo_q = 0.0
+    lo, hi = -20.0, 0.0  # the 5 % quantile of t(dof), by bisection
+    for _ in range(60):
+        lo_q = 0.5 * (lo + hi)
+        (lo, hi) = (lo_q, hi) if student_t_cdf(lo_q, dof) < 0.05 else (lo, lo_q)
+    return diff, (diff + lo_q * se, diff - lo_q * se), p
 
 
 def contacts_per_disk(dump_path):
@@ -104,9 +146,48 @@ def mean_se(v):
     return m, se, len(v)
 
 
+def cmd_equivalence(A, B):
+    groups = sorted({(r["g"], r["phi"]) for r in A["runs"]})
+    print(f"{'g [G]':>6} {'phi':>8} {'quantity':<34} {'A':>18} {'B':>18} {'B - A, 90 % interval':>30} "
+          f"{'margin':>9} {'TOST p':>7} verdict")
+    for g, phi in groups:
+        ra = [r for r in A["runs"] if (r["g"], r["phi"]) == (g, phi)]
+        rb = [r for r in B["runs"] if (r["g"], r["phi"]) == (g, phi)]
+        if len(ra) < 2 or len(rb) < 2:
+            continue
+        for label, key, margin, relative in EQUIVALENCE_MARGINS:
+            if key == "bond_mean" and phi == 0:
+                continue
+            if key == "flow_rate_per_s" and (phi != 0 or ra[0]["fill_only"]):
+                continue
+            va = [r[key] for r in ra if r[key] is not None]
+            vb = [r[key] for r in rb if r[key] is not None]
+            ma, sa, _ = mean_se(va)
+            mb, sb, _ = mean_se(vb)
+            m = margin * ma if relative else margin
+            diff, (lo, hi), p = tost(va, vb, m)
+            print(f"{g:>6g} {phi:>8g} {label:<34} {ma:>9.5g} ± {sa:<6.2g} {mb:>9.5g} ± {sb:<6.2g} "
+                  f"{f'{diff:+.4g} [{lo:+.4g}, {hi:+.4g}]':>30} {m:>9.3g} {p:>7.3f} "
+                  f"{'equivalent' if p < 0.05 else 'NOT shown equivalent'}  (n {len(va)}/{len(vb)})")
+        if not ra[0]["fill_only"]:
+            ka, kb = sum(r["status"] == "clogged" for r in ra), sum(r["status"] == "clogged" for r in rb)
+            diff = kb / len(rb) - ka / len(ra)
+            p = fisher_exact_p(ka, len(ra), kb, len(rb))
+            ok = p > 0.05 and abs(diff) < 0.2
+            print(f"{g:>6g} {phi:>8g} {'P(clog)':<34} {f'{ka}/{len(ra)}':>18} {f'{kb}/{len(rb)}':>18} {diff:>+30.3f} "
+                  f"{0.2:>9.3g} {'':>7} Fisher p = {p:.3f}: {'passes' if ok else 'FAILS'}")
+        fa, fb = mean_se([r["fill_particle_steps"] for r in ra])[0], mean_se([r["fill_particle_steps"] for r in rb])[0]
+        print(f"{g:>6g} {phi:>8g} {'fill particle-steps, A / B':<34} {fa:>18.3g} {fb:>18.3g} {fa / fb:>30.2f}")
+
+
 def cmd_compare(a):
     A = json.load(open(os.path.join(a.a, "summary.json")))
     B = json.load(open(os.path.join(a.b, "summary.json")))
+    if a.equivalence:
+        print(f"A = {a.a} ({A['binary']}), B = {a.b} ({B['binary']}); N = {A['count']}, "
+              f"throat {A['throat_length_m'] * 1e3:g} mm; margins of docs/model.md §9")
+        cmd_equivalence(A, B)
+        return
     print(f"A = {a.a} ({A['binary']}), B = {a.b} ({B['binary']}); N = {A['count']}, throat {A['throat_length_m'] * 1e3:g} mm")
     groups = sorted({(r["g"], r["phi"]) for r in A["runs"]})
     print(f"{'g [G]':>6} {'phi':>6} {'quantity':<24} {'A':>20} {'B':>20} {'z':>6}")
@@ -175,6 +256,7 @@ def main():
     c = sub.add_parser("compare")
     c.add_argument("a")
     c.add_argument("b")
+    c.add_argument("--equivalence", action="store_true", help="two one-sided tests against the margins of docs/model.md §9")
     a = ap.parse_args()
     cmd_run(a) if a.cmd == "run" else cmd_compare(a)
 
