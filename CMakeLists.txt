@@ -44,6 +44,14 @@ target_compile_definitions(clogmap_config PUBLIC CLOGMAP_VERSION="${PROJECT_VERS
 file(GLOB SWEEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sweep/*.cpp)
 add_library(clogmap_core STATIC ${SWEEP_SOURCES})
 target_link_libraries(clogmap_core PUBLIC clogmap_config hdf5::hdf5 OpenMP::OpenMP_CXX)
+# generated/source_revision.hpp: the commit the build came from, for results.h5 and --version.
+add_custom_target(clogmap_source_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/source_revision.hpp
+          -P ${CMAKE_SOURCE_DIR}/cmake/source_revision.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/source_revision.hpp
+  COMMENT "source revision")
+add_dependencies(clogmap_core clogmap_source_revision)
+target_include_directories(clogmap_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
 
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.cpp)
 add_executable(clogmap ${CLI_SOURCES})

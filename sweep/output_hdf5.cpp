@@ -17,6 +17,7 @@
 #include "sweep/hash.hpp"
 #include "sweep/journal.hpp"
 #include "sweep/output.hpp"
+#include "source_revision.hpp"
 
 namespace clogmap::sweep {
 namespace {
@@ -325,6 +326,7 @@ std::vector<double> pooled_bond_mean(const SweepData& d, const char* when) {
 void root_attributes(hid_t root, const SweepSpec& spec) {
   string_attribute(root, "format", "clogmap-sweep-results 1");
   string_attribute(root, "software_version", CLOGMAP_VERSION);
+  string_attribute(root, "source_revision", CLOGMAP_SOURCE_REVISION);
   string_attribute(root, "model_version", engine::kModelVersion);
   string_attribute(root, "spec_name", spec.name);
   string_attribute(root, "spec_hash", spec.hash);

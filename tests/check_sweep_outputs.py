@@ -15,6 +15,7 @@ import csv
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -107,9 +108,14 @@ def main(folder):
             fail("datasets without units: %s" % missing)
         if json.loads(f.attrs["spec"])["name"] != spec["name"]:
             fail("results.h5 embeds another spec")
-        for key in ("software_version", "model_version", "spec_hash"):
+        for key in ("software_version", "source_revision", "model_version", "spec_hash"):
             if key not in f.attrs:
                 fail("results.h5 lacks attribute " + key)
+        # The build's commit (CI and the tests build from a checkout), never an empty text.
+        revision = f.attrs["source_revision"]
+        revision = revision.decode() if isinstance(revision, bytes) else revision
+        if not re.fullmatch(r"[0-9a-f]{7,40}(-dirty)?|unknown", revision):
+            fail("results.h5 source_revision is %r" % revision)
         if f["points/clog_probability"].shape != (points,):
             fail("points table has shape %s" % (f["points/clog_probability"].shape,))
         if f["tasks/status"].shape != (points * repetitions,):
