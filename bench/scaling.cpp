@@ -134,7 +134,7 @@ Pile prepare(int n, int settle, int relax_cap, bool verbose) {
   // unloads without rebounding, and the pile left to come to rest at 1 G (the fill's own
   // criterion, mean speed < 1e-3 sqrt(g <d>), or --relax / 2 more steps): the measured flow
   // starts from a pile at rest under its own weight at every N.
-  const double g_run = engine::kStandardGravity * config.gravity_G, g_settle = 20.0 * scale * g_run;
+  const double g_run = engine::gravity_m_per_s2(config), g_settle = 20.0 * scale * g_run;
   engine::SimulationSetup setup = engine::hopper_simulation_setup(config, hopper);
   setup.gravity_m_per_s2 = g_settle;
   Pile pile{hopper, std::make_unique<engine::Simulation>(setup)};
@@ -373,7 +373,7 @@ int main(int argc, char** argv) {
   o.check_all_used();
   const engine::RunConfig defaults = config::to_run_config(config::resolve_run_json(config::json::object()));
   const double rest_speed_unit = defaults.fill.settle_speed_factor *
-                                 std::sqrt(engine::kStandardGravity * engine::mean_diameter_m(defaults.particles.diameter));
+                                 std::sqrt(engine::gravity_m_per_s2(defaults) * engine::mean_diameter_m(defaults.particles.diameter));
   if (!sizes.empty()) {
     std::printf("Widened hopper (every length x sqrt(N / 1500)):\n");
     std::printf("%7s | %15s %10s %10s %12s | %8s %10s %8s %8s %10s %9s %8s %10s\n", "", "at rest:", "", "", "",

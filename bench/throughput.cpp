@@ -234,7 +234,7 @@ Flow build(const engine::RunConfig& cfg, const engine::Hopper& hopper, const Sta
   f.sim = std::make_unique<engine::Simulation>(engine::hopper_simulation_setup(cfg, hopper));
   for (std::size_t i = 0; i < s.x.size(); ++i) f.sim->add_particle(s.x[i], s.y[i], s.r[i], s.vx[i], s.vy[i], s.w[i]);
   const int n = static_cast<int>(s.x.size());
-  const double g = cfg.gravity_G * engine::kStandardGravity;
+  const double g = engine::gravity_m_per_s2(cfg);
   f.observer = std::make_unique<engine::DischargeObserver>(hopper, n, g, engine::derive_material(cfg).cohesion_N_per_m,
                                                            cfg.particles.density_kg_m3);
   f.observer->start(*f.sim);

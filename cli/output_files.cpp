@@ -50,7 +50,7 @@ std::size_t write_snapshots(const std::string& dir, const engine::RunConfig& con
       {"format", "clogmap-snapshots 1"},
       {"about", "walls and physics of the LAMMPS dumps in this folder; times since plug removal"},
       {"gravity_G", config.gravity_G},
-      {"gravity_m_per_s2", config.gravity_G * engine::kStandardGravity},
+      {"gravity_m_per_s2", engine::gravity_m_per_s2(config)},
       {"cohesion_N_per_m", engine::derive_material(config).cohesion_N_per_m},
       {"density_kg_m3", config.particles.density_kg_m3},
       {"orifice_m", config.hopper.orifice_m},

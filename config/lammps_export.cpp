@@ -135,7 +135,7 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
   LammpsExport ex;
   ex.pair_style = style == LammpsPairStyle::hertz_history ? "gran/hertz/history" : "granular";
   ex.dt_s = setup.dt_s;
-  const double g = config.gravity_G * engine::kStandardGravity;
+  const double g = engine::gravity_m_per_s2(config);
   const std::size_t n = p.size();
   // engine::run's cap after plug removal, from the disks present.
   const double max_time =

@@ -70,7 +70,7 @@ std::vector<PlausibilityWarning> plausibility_warnings(const engine::RunConfig& 
     const int batch = std::max(1, static_cast<int>(std::lround(c.fill.batch_fraction * n)));
     const int batches = (n + batch - 1) / batch;
     const double pour = batches * std::sqrt(2.0 * engine::largest_diameter_m(c.particles.diameter) /
-                                            (c.gravity_G * engine::kStandardGravity));
+                                            engine::gravity_m_per_s2(c));
     if (c.fill.max_time_s < pour)
       out.push_back({"fill.max_time_s", "fill.max_time_s " + significant_text(c.fill.max_time_s, 3) + " s is shorter than the pour of " +
                                             std::to_string(batches) + " batches can take (at least " + significant_text(pour, 3) +

@@ -448,12 +448,7 @@ engine::RunConfig to_run_config(const json& resolved) {
   c.unclog_taps = static_cast<int>(r.integer("unclog_taps", 0, 100000));
   c.seed = static_cast<std::uint64_t>(r.integer("seed", 0, std::numeric_limits<long long>::max()));
 
-  if (c.dt_s > 0 && !c.force_dt) {
-    const double bound = engine::stable_time_step(c);
-    if (c.dt_s > bound)
-      throw InputError("dt_s", Reader::format(c.dt_s) + " s exceeds the stable bound " + Reader::format(bound) +
-                                   " s (docs/model.md §3); set force_dt=true to run anyway");
-  }
+  if (const std::string refusal = engine::dt_refusal(c); !refusal.empty()) throw InputError("dt_s", refusal);
   return c;
 }
 

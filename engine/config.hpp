@@ -89,5 +89,9 @@ struct RunConfig {
   std::uint64_t seed = 1;
 };
 
+// The run's gravity in SI units (configs and specs give it in G, as the paper does): the one
+// conversion, so that every part of the code computes the same bits.
+inline double gravity_m_per_s2(const RunConfig& config) { return config.gravity_G * kStandardGravity; }
+
 
 }  // namespace clogmap::engine

@@ -103,7 +103,7 @@ HopperFill::HopperFill(Simulation& sim, const RunConfig& config, const Hopper& h
       rng_(rng),
       n_total_(config.particles.count),
       batch_(std::max(1, static_cast<int>(std::lround(config.fill.batch_fraction * n_total_)))),
-      g_(config.gravity_G * kStandardGravity),
+      g_(gravity_m_per_s2(config)),
       fall_time_(std::sqrt(2.0 * (hopper.y_top_m - hopper.y_exit_m) / g_)),
       landed_speed_(0.5 * std::sqrt(g_ * mean_diameter_m(config.particles.diameter))),
       t_start_(sim.time()) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -110,7 +111,7 @@ TimeScales time_scales(const RunConfig& config) {
   const DerivedMaterial mat = derive_material(config);
   const double nu = config.material.poisson_ratio;
   const double r = 0.5 * smallest_diameter_m(config.particles.diameter);
-  const double g = config.gravity_G * kStandardGravity;
+  const double g = gravity_m_per_s2(config);
   const double t0 = std::sqrt(r / g);
   const double weight_stress = config.particles.density_kg_m3 * g * r;  // rho g R [Pa]
   // An equal pair of the smallest disks: R_eff = R/2, m_eff = m/2 = c_m rho R^3.
@@ -149,6 +150,19 @@ double auto_time_step(const RunConfig& config) {
 double stable_time_step(const RunConfig& config) {
   const TimeScales t = time_scales(config);
   return std::min({0.2 * t.rayleigh_s, t.collision_s / 15.0, t.cohesive_oscillation_s / 15.0});
+}
+
+std::string dt_refusal(const RunConfig& config) {
+  if (!(config.dt_s > 0) || config.force_dt) return {};
+  const double bound = stable_time_step(config);
+  if (!(config.dt_s > bound)) return {};
+  const auto text = [](double x) {  // as the config reader writes numbers in its errors
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.15g", x);
+    return std::string(buffer);
+  };
+  return text(config.dt_s) + " s exceeds the stable bound " + text(bound) +
+         " s (docs/model.md §3); set force_dt=true to run anyway";
 }
 
 }  // namespace clogmap::engine

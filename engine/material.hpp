@@ -5,6 +5,8 @@
 #include "engine/config.hpp"
 #include "engine/contact.hpp"
 
+#include <string>
+
 namespace clogmap::engine {
 
 struct DerivedMaterial {
@@ -44,5 +46,8 @@ TimeScales time_scales(const RunConfig& config);
 double auto_time_step(const RunConfig& config);
 // A user dt is refused above min(0.2 T_R, t_c/15, T_eq/15): 4/3 of the auto margin.
 double stable_time_step(const RunConfig& config);
+// Why the config's dt_s cannot run (above the stable bound, force_dt off), for the config
+// reader's error and the engine's own guard alike; empty when it can.
+std::string dt_refusal(const RunConfig& config);
 
 }  // namespace clogmap::engine

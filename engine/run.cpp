@@ -48,8 +48,8 @@ SimulationSetup hopper_simulation_setup(const RunConfig& config, const Hopper& h
 namespace {
 
 void check_runnable(const RunConfig& config) {
-  if (config.dt_s > 0 && !config.force_dt && config.dt_s > stable_time_step(config))
-    throw std::invalid_argument("dt_s: above the stable bound (set force_dt to run anyway)");
+  if (const std::string refusal = dt_refusal(config); !refusal.empty())
+    throw std::invalid_argument("dt_s: " + refusal);
 }
 
 // The hopper and its simulation, before the fill.
@@ -171,7 +171,7 @@ DischargeSetup ResumableRun::discharge_setup() const {
 }
 
 void ResumableRun::make_observer() {
-  observer_ = std::make_unique<DischargeObserver>(hopper_, config_.particles.count, config_.gravity_G * kStandardGravity,
+  observer_ = std::make_unique<DischargeObserver>(hopper_, config_.particles.count, gravity_m_per_s2(config_),
                                                   derive_material(config_).cohesion_N_per_m,
                                                   config_.particles.density_kg_m3);
 }
@@ -185,7 +185,7 @@ void ResumableRun::end_fill() {
   result_.fill_settled = fill.settled;
   result_.packing_fraction = fill.packing_fraction;
 
-  const double g = config_.gravity_G * kStandardGravity;
+  const double g = gravity_m_per_s2(config_);
   drain_ = estimate_drain(sim_->particles(), hopper_, config_.hopper.orifice_m, g, config_.max_time_s);
   // Each tap adds a clog's wait (tau >= 0.1 T_drain) and a restart to the run: the automatic
   // cap leaves half a T_drain for each.

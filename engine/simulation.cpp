@@ -20,7 +20,7 @@ SimulationSetup default_simulation_setup(const RunConfig& config) {
   const double skin = std::max(0.1 * d_mean, 0.5 * d_min);
   return {.material = derive_material(config),
           .dt_s = config.dt_s > 0 ? config.dt_s : auto_time_step(config),
-          .gravity_m_per_s2 = config.gravity_G * kStandardGravity,
+          .gravity_m_per_s2 = gravity_m_per_s2(config),
           .walls = {},
           .skin_m = skin,
           .cell_size_m = d_mean + skin,

@@ -11,7 +11,7 @@
 namespace clogmap::sweep {
 
 CostEstimate estimate_cost(const engine::RunConfig& config) {
-  const double g = config.gravity_G * engine::kStandardGravity;
+  const double g = engine::gravity_m_per_s2(config);
   const double n = config.particles.count;
   const double d_mean = engine::mean_diameter_m(config.particles.diameter);
   const double area = 0.25 * std::numbers::pi * d_mean * d_mean;

@@ -114,7 +114,7 @@ Law parse_law(const json& file, const std::string& name) {
 
 double stiffness_number(const engine::RunConfig& c) {
   return c.material.youngs_modulus_Pa /
-         (c.particles.density_kg_m3 * c.gravity_G * engine::kStandardGravity * mean_radius(c));
+         (c.particles.density_kg_m3 * engine::gravity_m_per_s2(c) * mean_radius(c));
 }
 
 Prediction predict(const Law& law, const engine::RunConfig& c) {
@@ -122,7 +122,7 @@ Prediction predict(const Law& law, const engine::RunConfig& c) {
   p.kappa = stiffness_number(c);
   p.mean_radius_m = mean_radius(c);
   p.orifice_over_mean_diameter = c.hopper.orifice_m / (2.0 * p.mean_radius_m);
-  p.weight_N_per_m = c.particles.density_kg_m3 * c.gravity_G * engine::kStandardGravity * p.mean_radius_m * p.mean_radius_m;
+  p.weight_N_per_m = c.particles.density_kg_m3 * engine::gravity_m_per_s2(c) * p.mean_radius_m * p.mean_radius_m;
   p.bond_c = law.bond_at(p.kappa);
   p.phi_c = p.bond_c.bond * p.weight_N_per_m;
   p.phi_c_lo = p.bond_c.bond_lo * p.weight_N_per_m;

@@ -8,6 +8,7 @@
 #include "config/json_path.hpp"
 #include "config/run_config_json.hpp"
 #include "engine/material.hpp"
+#include "engine/run.hpp"
 #include "test_helpers.hpp"
 
 using namespace clogmap;
@@ -39,6 +40,20 @@ TEST_CASE("auto dt is ~1e-7 s for fast and ~5e-9 s for paper (docs/model.md §3)
   // The paper's own dt is stable for R_min = 0.05 mm (fast) but not for paper sizes.
   CHECK(1.1359e-7 < engine::stable_time_step(fast));
   CHECK(1.1359e-7 > engine::stable_time_step(paper));
+}
+
+TEST_CASE("a dt above the stable bound: the config reader and the engine refuse it in the same words") {
+  engine::RunConfig c = config::to_run_config(config::resolve_run_json(config::json{{"dt_s", 1e-6}, {"force_dt", true}}));
+  CHECK(engine::dt_refusal(c).empty());  // forced: runs
+  c.force_dt = false;
+  const std::string refusal = engine::dt_refusal(c);
+  REQUIRE(refusal.find("exceeds the stable bound") != std::string::npos);
+  CHECK(refusal.rfind("1e-06 s", 0) == 0);
+  CHECK_THROWS_WITH(config::to_run_config(config::resolve_run_json(config::json{{"dt_s", 1e-6}})),
+                    ("dt_s: " + refusal).c_str());
+  CHECK_THROWS_WITH(engine::fill_only(c), ("dt_s: " + refusal).c_str());
+  c.dt_s = 0.5 * engine::stable_time_step(c);
+  CHECK(engine::dt_refusal(c).empty());
 }
 
 TEST_CASE("cohesion given as a LAMMPS surface energy is doubled (phi = 2 gamma)") {
