@@ -57,12 +57,22 @@ std::string describe_point(const SweepSpec& spec, const std::vector<std::size_t>
   return out;
 }
 
+const std::vector<NeutralKey>& neutral_keys() {
+  static const std::vector<NeutralKey> keys = {{"unclog_taps", 0}};
+  return keys;
+}
+
 std::uint64_t task_id(const json& resolved_config, int repetition) {
   json identity = resolved_config;
   identity.erase("seed");  // the seed is derived from the id, never part of it
-  // Keys added under model 5 whose default leaves every result as it was: at that default they
-  // are not part of the identity, so the journals written before them keep their ids.
-  if (identity.value("unclog_taps", 0) == 0) identity.erase("unclog_taps");
+  for (const NeutralKey& key : neutral_keys()) {
+    const std::string path = key.path;
+    const std::size_t dot = path.rfind('.');
+    json* parent = dot == std::string::npos ? &identity : config::find_path(identity, path.substr(0, dot));
+    const std::string leaf = dot == std::string::npos ? path : path.substr(dot + 1);
+    if (parent != nullptr && parent->is_object() && parent->contains(leaf) && (*parent)[leaf] == key.default_value)
+      parent->erase(leaf);
+  }
   // Likewise the keys that say how a size table is read: without a table they have no effect
   // (and are at their defaults; resolve_run_json leaves them out then, this holds for any
   // resolved config), so they are no part of such a task's identity.

@@ -46,6 +46,15 @@ TaskSet expand_tasks(const SweepSpec& spec);
 // shortest round-trip doubles).
 std::uint64_t task_id(const json& resolved_config, int repetition);
 
+// Keys added after journals existed whose default leaves every result as it was: at that
+// default they are no part of a task's identity, so the journals written before them keep their
+// ids. A new such key goes here (and its test and docs/sweep.md follow from this table).
+struct NeutralKey {
+  const char* path;  // dotted path in the resolved config
+  json default_value;
+};
+const std::vector<NeutralKey>& neutral_keys();
+
 // Seed in [0, 2^53): SplitMix64 of the id mixed with SplitMix64 of the sweep's base seed.
 std::uint64_t task_seed(std::uint64_t base_seed, std::uint64_t id);
 

@@ -81,7 +81,7 @@ MUTANTS = [
     ("size table: cumulative rows not differenced", "config/size_table.cpp",
      "fraction = passing - below;", "fraction = passing;", "cumulative"),
     ("task ids: unclog_taps ignored", "sweep/tasks.cpp",
-     'if (identity.value("unclog_taps", 0) == 0) identity.erase("unclog_taps");', 'identity.erase("unclog_taps");',
+     '(*parent)[leaf] == key.default_value)', 'true)',
      "task id|tasks"),
     ("cost gate: a core-week read as ten", "sweep/cost.hpp",
      "inline constexpr double kConfirmTotal_s = 168.0 * 3600.0;", "inline constexpr double kConfirmTotal_s = 1680.0 * 3600.0;",

@@ -2,8 +2,10 @@
 #include <doctest/doctest.h>
 
 #include <fstream>
+#include <iterator>
 #include <set>
 
+#include "config/json_path.hpp"
 #include "config/run_config_json.hpp"
 #include "engine/hash.hpp"
 #include "sweep/hash.hpp"
@@ -109,6 +111,13 @@ TEST_CASE("sweep tasks: ids are stable and unique and seeds follow the base seed
 
 namespace {
 
+void erase_path(json& tree, const std::string& dotted) {
+  const std::size_t dot = dotted.rfind('.');
+  json* parent = dot == std::string::npos ? &tree : clogmap::config::find_path(tree, dotted.substr(0, dot));
+  REQUIRE(parent != nullptr);
+  parent->erase(dot == std::string::npos ? dotted : dotted.substr(dot + 1));
+}
+
 // Every leaf of `node` (dotted path -> a changed copy of the whole config), the seed excepted.
 void each_changed_leaf(const json& root, const json& node, const std::string& path,
                        std::vector<std::pair<std::string, json>>& out) {
@@ -143,13 +152,33 @@ TEST_CASE("sweep tasks: every key of the resolved config that can change a run c
   each_changed_leaf(resolved, resolved, "", changes);
   REQUIRE(changes.size() > 30);
   const std::uint64_t id = sw::task_id(resolved, 0);
-  bool saw_taps = false;
+  std::size_t neutral_changed = 0;
   for (const auto& [path, changed] : changes) {
     CAPTURE(path);
     CHECK(sw::task_id(changed, 0) != id);
-    saw_taps = saw_taps || path == "unclog_taps";
+    for (const sw::NeutralKey& key : sw::neutral_keys()) neutral_changed += path == key.path ? 1 : 0;
   }
-  CHECK(saw_taps);
+  CHECK(neutral_changed == sw::neutral_keys().size());
+}
+
+TEST_CASE("neutral keys: at their default no part of the id, named in docs/sweep.md") {
+  const sw::TaskSet a = sw::expand_tasks(spec_of(kSpec));
+  const json& resolved = a.points[0].resolved;
+  std::ifstream in(std::string(CLOGMAP_SOURCE_DIR) + "/docs/sweep.md");
+  const std::string docs((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  REQUIRE_FALSE(sw::neutral_keys().empty());
+  for (const sw::NeutralKey& key : sw::neutral_keys()) {
+    CAPTURE(key.path);
+    const json* value = clogmap::config::find_path(resolved, key.path);
+    REQUIRE(value != nullptr);
+    CHECK(*value == key.default_value);  // every resolved config carries it, at its default here
+    json without = resolved;
+    erase_path(without, key.path);
+    CHECK(sw::task_id(without, 0) == sw::task_id(resolved, 0));
+    std::string quoted = "`";
+    quoted.append(key.path).push_back('`');
+    CHECK(docs.find(quoted) != std::string::npos);
+  }
 }
 
 TEST_CASE("canonical text: sorted keys, no spaces, shortest round-trip doubles in a fixed layout") {
@@ -191,9 +220,12 @@ TEST_CASE("canonical text: ids of journals written before it existed are unchang
     for (const sw::Task& t : set.tasks) {
       json identity = set.points[t.point].resolved;
       identity.erase("seed");
-      // Added under model 5 and neutral at its default: not part of the old identity.
-      REQUIRE(identity.at("unclog_taps") == 0);
-      identity.erase("unclog_taps");
+      // Added since and neutral at their defaults: not part of the old identity.
+      for (const sw::NeutralKey& key : sw::neutral_keys()) {
+        REQUIRE(clogmap::config::find_path(identity, key.path) != nullptr);
+        REQUIRE(*clogmap::config::find_path(identity, key.path) == key.default_value);
+        erase_path(identity, key.path);
+      }
       const std::uint64_t old_id = sw::fnv1a64(identity.dump() + "\nrepetition=" + std::to_string(t.repetition) +
                                                "\nmodel=" + clogmap::engine::kModelVersion);
       CHECK(t.id == old_id);
