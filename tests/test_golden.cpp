@@ -1,11 +1,15 @@
 // The golden run: a small complete run (fill, plug removal, discharge; 300 cohesive disks,
-// ~76000 steps) whose final state fingerprint and result JSON (wall-clock fields aside) are
-// pinned in tests/data/, on every instruction-set path this CPU has. Any change that alters
-// results fails here; it is then a model change, and the pinned data may follow it only under
-// a new kModelVersion (engine/config.hpp):
+// ~76000 steps) whose final state fingerprint and result JSON (wall-clock fields and the
+// embedded config aside) are pinned in tests/data/, on every instruction-set path this CPU has.
+// Any change that alters results fails here; it is then a model change, and the pinned data may
+// follow it only under a new kModelVersion (engine/config.hpp):
 //   CLOGMAP_REPIN_GOLDEN=1 build/clogmap_tests -tc='golden*'
 // rewrites tests/data/golden_run.txt and golden_run_result.json, and refuses to while
 // kModelVersion is still the version the old data was pinned under.
+// The run's resolved config is pinned on its own (golden_run_config.json): a new key neutral at
+// its default changes the config and nothing else, and is re-pinned without a model change by
+//   CLOGMAP_REPIN_GOLDEN_CONFIG=1 build/clogmap_tests -tc='golden*'
+// which still refuses while the state or the result differ.
 #include <doctest/doctest.h>
 
 #include <cstdint>
@@ -29,6 +33,7 @@ namespace {
 const std::string kVersion = engine::kModelVersion;
 const std::string kPinnedState = std::string(CLOGMAP_SOURCE_DIR) + "/tests/data/golden_run.txt";
 const std::string kPinnedResult = std::string(CLOGMAP_SOURCE_DIR) + "/tests/data/golden_run_result.json";
+const std::string kPinnedConfig = std::string(CLOGMAP_SOURCE_DIR) + "/tests/data/golden_run_config.json";
 
 // Strong gravity and capped fill times keep the run short while it still goes through every
 // part of a step: a cohesive pile against the plug and the walls, springs at the friction cap,
@@ -42,8 +47,16 @@ config::json golden_config() {
 
 struct GoldenOutcome {
   std::string state_hex;  // fingerprint of the final state
-  std::string result;     // result JSON without wall-clock fields, dump(1)
+  std::string result;     // result JSON without wall-clock fields and config, dump(1)
+  std::string config;     // the config the result embeds, dump(1)
 };
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
 
 std::string hex(std::uint64_t v) {
   std::ostringstream out;
@@ -75,8 +88,10 @@ GoldenOutcome golden_run(engine::InstructionSet path) {
   config::json j = config::result_to_json(r, resolved);
   j.erase("wall_time_s");
   j.erase("particle_steps_per_s");
+  const config::json embedded = j.at("config");
+  j.erase("config");
   return {hex(h) + " (" + std::to_string(end.particles.size()) + " disks, step " + std::to_string(end.step) + ")",
-          j.dump(1) + "\n"};
+          j.dump(1) + "\n", embedded.dump(1) + "\n"};
 }
 
 struct Pinned {
@@ -102,10 +117,7 @@ Pinned read_pinned() {
       p.state[rest.substr(0, space)] = rest.substr(space + 1);
     }
   }
-  std::ifstream result(kPinnedResult);
-  std::ostringstream text;
-  text << result.rdbuf();
-  p.result = text.str();
+  p.result = file_text(kPinnedResult);
   return p;
 }
 
@@ -116,6 +128,7 @@ void write_pinned(const std::map<std::string, GoldenOutcome>& outcomes) {
   out << "model_version " << kVersion << "\n";
   for (const auto& [path, outcome] : outcomes) out << "state " << path << " " << outcome.state_hex << "\n";
   std::ofstream(kPinnedResult) << outcomes.begin()->second.result;
+  std::ofstream(kPinnedConfig) << outcomes.begin()->second.config;
 }
 
 }  // namespace
@@ -150,4 +163,22 @@ TEST_CASE("golden run: final state and result are the pinned ones, on every inst
     CHECK_MESSAGE(outcome.result == pinned.result,
                   "result JSON changed under the same kModelVersion " << kVersion);
   }
+}
+
+TEST_CASE("golden run: the config it runs is the pinned one") {
+  const GoldenOutcome outcome = golden_run(engine::available_instruction_sets().front());
+  const Pinned pinned = read_pinned();
+  // Only a config whose run is unchanged may be re-pinned on its own.
+  const bool results_same = pinned.model_version == kVersion && outcome.result == pinned.result &&
+                            pinned.state.count(engine::to_string(engine::available_instruction_sets().front())) &&
+                            pinned.state.at(engine::to_string(engine::available_instruction_sets().front())) == outcome.state_hex;
+  if (std::getenv("CLOGMAP_REPIN_GOLDEN_CONFIG") != nullptr) {
+    REQUIRE_MESSAGE(results_same, "the run itself changed: that is a model change (CLOGMAP_REPIN_GOLDEN, new kModelVersion)");
+    std::ofstream(kPinnedConfig) << outcome.config;
+    MESSAGE("golden config re-pinned; the state and the result are unchanged");
+    return;
+  }
+  INFO("a key added or a default moved: if the golden state and result are unchanged, re-pin the config alone with "
+       "CLOGMAP_REPIN_GOLDEN_CONFIG=1");
+  CHECK(outcome.config == file_text(kPinnedConfig));
 }
