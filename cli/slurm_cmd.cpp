@@ -202,7 +202,8 @@ int slurm_main(const SlurmArgs& args) {
   fs::path dir = fs::absolute(args.out).lexically_normal();
   if (!dir.has_filename()) dir = dir.parent_path();  // "runs/x/" -> "runs/x"
   check_args(args, tasks.tasks.size(), dir);
-  sweep::check_directory(spec, dir, /*restart=*/false, /*resume=*/false, /*restart_available=*/false);
+  const sweep::HeldSweep held =
+      sweep::check_directory(spec, dir, /*restart=*/false, /*resume=*/false, /*restart_available=*/false);
   if (fs::exists(dir)) {
     const std::optional<std::size_t> existing = sweep::shard_count_in(dir);
     if (existing && *existing != args.shards)
@@ -257,7 +258,8 @@ int slurm_main(const SlurmArgs& args) {
 
   // Then the scripts, and the submission if asked for.
   fs::create_directories(dir / "slurm" / "logs");
-  if (!fs::exists(dir / sweep::kSpecFile)) sweep::write_spec_file(spec, dir);
+  // The shards' folders take the extended spec from DIR/spec.json when they run.
+  sweep::claim_folder(spec, dir, held);
   sweep::write_shard_count(dir, args.shards);
 
   const fs::path array_file = dir / "slurm" / "array.sbatch", merge_file = dir / "slurm" / "merge.sbatch";
@@ -266,8 +268,9 @@ int slurm_main(const SlurmArgs& args) {
   const std::string units = spec.boundary ? " outer points (searches of up to " +
                                                std::to_string(spec.boundary->settings.max_runs) + " runs)"
                                          : " tasks";
-  std::fprintf(stderr, "clogmap slurm: sweep '%s', %zu%s in %zu shards; %s\n", spec.name.c_str(), tasks.tasks.size(),
-               units.c_str(), args.shards, cost.c_str());
+  std::fprintf(stderr, "clogmap slurm: sweep '%s', %zu%s in %zu shards%s; %s\n", spec.name.c_str(),
+               tasks.tasks.size(), units.c_str(), args.shards,
+               held.extension.empty() ? "" : ("; extending: " + held.extension).c_str(), cost.c_str());
   std::vector<std::size_t> flying(in_flight.begin(), in_flight.end());
   if (!flying.empty())
     std::fprintf(stderr, "clogmap slurm: shards %s are queued or running already: not submitted again\n",

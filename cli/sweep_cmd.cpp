@@ -219,7 +219,11 @@ int sweep_main(SweepArgs args) {
             std::to_string(spec.boundary->settings.max_runs) + " runs each";
   // The folder too, when --validate names one: would this command run, resume or be refused there?
   const bool folder_checked = !args.validate || !args.out.empty() || args.resume || args.restart;
-  if (folder_checked) sweep::check_directory(spec, dir, args.restart, args.resume, /*restart_available=*/true);
+  const sweep::HeldSweep held = folder_checked ? sweep::check_directory(spec, dir, args.restart, args.resume,
+                                                                        /*restart_available=*/true)
+                                               : sweep::HeldSweep{};
+  // An extended search says so where it starts (and --validate where it would).
+  const std::string extending = held.extension.empty() ? "" : "; extending: " + held.extension;
   // The warnings come once the command is known to go ahead: a refusal stays one line.
   const std::vector<config::PlausibilityWarning> warnings = sweep_warnings(spec, tasks);
   // What this command would run: its shard's tasks that DIR's journal does not hold yet (all of
@@ -240,8 +244,8 @@ int sweep_main(SweepArgs args) {
                                            : std::to_string(tasks.points.size()) + " grid points x " +
                                                  std::to_string(spec.repetitions) + " repetitions = " +
                                                  std::to_string(total) + " tasks";
-    std::printf("%s: valid sweep '%s' (spec %s): %s\n", args.spec_path.empty() ? "built-in spec" : args.spec_path.c_str(),
-                spec.name.c_str(), spec.hash.c_str(), size.c_str());
+    std::printf("%s: valid sweep '%s' (spec %s): %s%s\n", args.spec_path.empty() ? "built-in spec" : args.spec_path.c_str(),
+                spec.name.c_str(), spec.hash.c_str(), size.c_str(), extending.c_str());
     return 0;
   }
 
@@ -268,8 +272,9 @@ int sweep_main(SweepArgs args) {
   options.on_started = [&] {
     print_warnings("sweep", warnings);
     std::fprintf(stderr, "clogmap sweep: %s\n", cost_line.c_str());
-    std::fprintf(stderr, "clogmap sweep: '%s', %s%s into %s on %d thread(s)\n", spec.name.c_str(), shape.c_str(),
-                 shard_count > 1 ? (", shard " + args.shard).c_str() : "", options.dir.c_str(), options.threads);
+    std::fprintf(stderr, "clogmap sweep: '%s', %s%s into %s on %d thread(s)%s\n", spec.name.c_str(), shape.c_str(),
+                 shard_count > 1 ? (", shard " + args.shard).c_str() : "", options.dir.c_str(), options.threads,
+                 extending.c_str());
   };
 
   sweep::SweepOutcome outcome;
@@ -283,7 +288,8 @@ int sweep_main(SweepArgs args) {
   if (outcome.foreign > 0)
     std::fprintf(stderr,
                  "clogmap sweep: ignored %zu journal record(s) of tasks not in this sweep (made under another "
-                 "model version or other run-config defaults); their points run again\n",
+                 "model version or other run-config defaults, or in a last round a smaller budget cut short); their "
+                 "points run again\n",
                  outcome.foreign);
   if (outcome.discarded > 0)
     std::fprintf(stderr, "clogmap sweep: discarded %zu damaged journal line(s); those tasks run again\n",

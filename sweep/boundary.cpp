@@ -69,7 +69,7 @@ PointSearch search_point(const SweepSpec& spec, const TaskSet& outer, std::size_
       const int number = static_cast<int>(search.runs.size());
       run.task.point = point;
       run.task.repetition = number;
-      run.task.index = point * static_cast<std::size_t>(settings.max_runs) + static_cast<std::size_t>(number);
+      run.task.index = static_cast<std::size_t>(number) * outer.points.size() + point;
       run.task.id = task_id(run.resolved, number);
       run.task.seed = task_seed(spec.seed, run.task.id);
       const CostEstimate cost = estimate_cost(config::to_run_config(run.resolved));
@@ -304,7 +304,9 @@ std::string boundary_status_text(const SweepSpec& spec, const TaskSet& outer, co
          std::to_string(runs) + " runs recorded, " + std::to_string(pending) + " pending in the current rounds";
   if (elsewhere > 0) out += " (" + std::to_string(elsewhere) + " point(s) in other shards)";
   if (plan.foreign > 0)
-    out += " (" + std::to_string(plan.foreign) + " journal record(s) of another model version or defaults ignored)";
+    out += " (" + std::to_string(plan.foreign) +
+           " journal record(s) of runs this search does not plan ignored: another model version or defaults, or a "
+           "last round a smaller budget cut short)";
   if (discarded > 0)
     out += " (" + std::to_string(discarded) + " damaged journal line(s) will be discarded on resume)";
   out += "\n";

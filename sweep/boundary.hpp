@@ -19,8 +19,9 @@ namespace clogmap::sweep {
 
 struct BoundaryRun {
   // point: the outer grid point; repetition: the run's number within the point's search (its
-  // identity beside the config: two runs at one value differ by it); index: point *
-  // max_runs_per_point + run, unique in the sweep.
+  // identity beside the config: two runs at one value differ by it); index: run * outer points
+  // + point, unique in the sweep and free of the budget, so that a search extended to a larger
+  // budget journals the records one run with that budget from the start does.
   Task task;
   double value = 0.0;  // the axis value, axis units
   json resolved;       // the complete run config, seed not yet set

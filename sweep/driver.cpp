@@ -188,21 +188,24 @@ std::optional<ShardId> journal_shard(const JournalScan& journal) {
   return ShardId{static_cast<std::size_t>(k - 1), static_cast<std::size_t>(n)};
 }
 
-void check_directory(const SweepSpec& spec, const fs::path& dir, bool restart, bool resume, bool restart_available) {
+HeldSweep check_directory(const SweepSpec& spec, const fs::path& dir, bool restart, bool resume,
+                          bool restart_available) {
   const std::string discard = restart_available ? "use --restart to discard it" : "remove it or give another --out";
+  const std::string elsewhere =
+      restart_available ? "use --restart to discard its results, or another --out" : "give another --out";
   std::error_code ec;
   if (!fs::exists(dir, ec)) {
     if (resume) throw InputError("--out", "no sweep to resume in " + dir.string());
-    return;
+    return {};
   }
   if (!fs::is_directory(dir, ec)) throw InputError("--out", dir.string() + " exists and is not a directory");
-  if (restart) return;
+  if (restart) return {};
   const fs::path spec_path = dir / kSpecFile;
   if (!fs::exists(spec_path, ec)) {
     if (fs::exists(dir / kJournalFile, ec))
       throw InputError("--out", dir.string() + " has a journal but no spec.json; " + discard);
     if (resume) throw InputError("--out", "no sweep to resume in " + dir.string());
-    return;
+    return {};
   }
   SweepSpec existing;
   try {
@@ -210,11 +213,47 @@ void check_directory(const SweepSpec& spec, const fs::path& dir, bool restart, b
   } catch (const InputError& e) {
     throw InputError("--out", spec_path.string() + " is not a valid spec (" + e.what() + "); " + discard);
   }
-  if (existing.hash != spec.hash)
+  if (existing.identity != spec.identity)
     throw InputError("--out", dir.string() + " holds a different sweep (spec hash " + existing.hash + ", this spec " +
-                                  spec.hash + "); " +
-                                  (restart_available ? "use --restart to discard its results, or another --out"
-                                                     : "give another --out"));
+                                  spec.hash + "); " + elsewhere);
+  HeldSweep held{existing.hash, ""};
+  if (existing.hash == spec.hash) return held;
+  // The same search with other stop settings. Only a later stop replays the folder's rounds as
+  // they ran: an earlier one would leave points that already ran past it.
+  const SearchSettings& was = existing.boundary->settings;
+  const SearchSettings& now = spec.boundary->settings;
+  if (now.max_runs < was.max_runs)
+    throw InputError("boundary.max_runs_per_point",
+                     dir.string() + " holds a search of up to " + std::to_string(was.max_runs) +
+                         " runs per point and this spec has " + std::to_string(now.max_runs) +
+                         ": a search can be extended to a larger budget, never cut back; " + elsewhere);
+  if (now.relative_precision > was.relative_precision)
+    throw InputError("boundary.relative_precision",
+                     dir.string() + " holds a search to relative_precision " +
+                         value_text(json(was.relative_precision)) + " and this spec has " +
+                         value_text(json(now.relative_precision)) +
+                         ": a search can be extended to a tighter precision, never loosened; " + elsewhere);
+  const auto change = [&](const char* key, const std::string& from, const std::string& to) {
+    if (from == to) return;
+    held.extension += (held.extension.empty() ? "" : ", ") + std::string(key) + " " + from + " -> " + to;
+  };
+  change("max_runs_per_point", std::to_string(was.max_runs), std::to_string(now.max_runs));
+  change("relative_precision", value_text(json(was.relative_precision)), value_text(json(now.relative_precision)));
+  return held;
+}
+
+void claim_folder(const SweepSpec& spec, const fs::path& dir, const HeldSweep& held) {
+  std::error_code ec;
+  if (held.extension.empty()) {
+    if (!fs::exists(dir / kSpecFile, ec)) write_spec_file(spec, dir);
+    return;
+  }
+  // The journal first: a crash between the two leaves a header naming the identity, which
+  // either spec accepts.
+  const json header = read_journal(dir / kJournalFile).header;
+  if (header.is_object() && header.value("spec_hash", std::string()) == held.hash)
+    rename_journal_spec(dir / kJournalFile, spec.identity);
+  write_spec_file(spec, dir);
 }
 
 std::string spec_file_of(const fs::path& dir) { return (dir / kSpecFile).string(); }
@@ -292,22 +331,23 @@ SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepO
   check_shard(options.dir, options);
   config::prepare_output_directory("--out", options.dir);
   const DirectoryLock lock(options.dir);
-  if (!options.restart) {  // as it is now, locked
-    check_directory(spec, options.dir, false, options.resume, true);
-    check_shard(options.dir, options);
-  }
   std::error_code ec;
+  HeldSweep held;
   if (options.restart) {
     for (const char* name : kOwnedFiles) fs::remove(options.dir / name, ec);
     fs::remove_all(options.dir / kCheckpointFolder, ec);
+  } else {
+    held = check_directory(spec, options.dir, false, options.resume, true);  // as it is now, locked
+    check_shard(options.dir, options);
   }
-  if (!fs::exists(options.dir / kSpecFile)) write_spec_file(spec, options.dir);
+  claim_folder(spec, options.dir, held);
 
   const bool sharded = options.shard_count > 1;
   json header_fields = json::object();
   if (sharded) header_fields["shard"] = {{"index", options.shard_index + 1}, {"count", options.shard_count}};
   SweepOutcome outcome;
-  Journal journal(options.dir / kJournalFile, spec.hash, header_fields);
+  // A boundary search's journal from before its header named the identity names the spec's hash.
+  Journal journal(options.dir / kJournalFile, spec.identity, header_fields, {spec.hash});
   outcome.discarded = journal.discarded();
   if (options.on_started) options.on_started();
   if (spec.boundary) {
@@ -355,19 +395,46 @@ SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepO
 
 std::size_t merge_sweeps(const fs::path& out, const std::vector<fs::path>& inputs) {
   if (inputs.empty()) throw InputError("inputs", "give at least one sweep folder to merge");
-  const SweepSpec spec = load_spec((inputs.front() / kSpecFile).string());
+  // The shards of one search may hold it extended to different stops (a shard whose points had
+  // all stopped need not run again): the join is the most extended of them and of out's.
+  SweepSpec spec = load_spec((inputs.front() / kSpecFile).string());
+  std::string spec_of = inputs.front().string();
+  const auto widen = [&](const SweepSpec& other, const std::string& where) {
+    if (other.hash == spec.hash) return;
+    const SearchSettings &a = spec.boundary->settings, &b = other.boundary->settings;
+    if (b.max_runs >= a.max_runs && b.relative_precision <= a.relative_precision) {
+      spec = other;
+      spec_of = where;
+    } else if (b.max_runs > a.max_runs || b.relative_precision < a.relative_precision) {
+      throw InputError(where, "extends the search of " + spec_of + " another way (max_runs_per_point " +
+                                  std::to_string(b.max_runs) + " and relative_precision " +
+                                  value_text(json(b.relative_precision)) + ", there " + std::to_string(a.max_runs) +
+                                  " and " + value_text(json(a.relative_precision)) +
+                                  "): extend every shard to the same spec");
+    }
+  };
   for (const fs::path& in : inputs) {
     const SweepSpec other = load_spec((in / kSpecFile).string());
-    if (other.hash != spec.hash)
+    if (other.identity != spec.identity)
       throw InputError(in.string(),
                        "holds spec " + other.hash + ", not " + spec.hash + " of " + inputs.front().string());
+    widen(other, in.string());
     if (!fs::exists(in / kJournalFile)) throw InputError(in.string(), "has no journal");
   }
+  std::error_code ec;
+  if (fs::exists(out / kSpecFile, ec)) {
+    // A folder holding another sweep, or no valid spec, is check_directory's to refuse.
+    try {
+      const SweepSpec held = load_spec((out / kSpecFile).string());
+      if (held.identity == spec.identity) widen(held, out.string());
+    } catch (const InputError&) {
+    }
+  }
   const TaskSet tasks = expand_tasks(spec);
-  check_directory(spec, out, /*restart=*/false, /*resume=*/false, /*restart_available=*/false);
+  const HeldSweep held = check_directory(spec, out, /*restart=*/false, /*resume=*/false, /*restart_available=*/false);
   config::prepare_output_directory("--out", out);
   const DirectoryLock lock(out);
-  if (!fs::exists(out / kSpecFile)) write_spec_file(spec, out);
+  claim_folder(spec, out, held);
   std::size_t recorded = 0;
   if (spec.boundary) {
     // Every input's records pooled (ours first), the search replayed over them, and the
@@ -380,7 +447,7 @@ std::size_t merge_sweeps(const fs::path& out, const std::vector<fs::path>& input
     std::unordered_set<std::string> have;
     for (std::size_t i = 0; i < ours; ++i) have.insert(pooled[i].value("id", std::string()));
     {
-      Journal journal(out / kJournalFile, spec.hash);
+      Journal journal(out / kJournalFile, spec.identity, json::object(), {spec.hash});
       for (const PointSearch& p : plan.points)
         for (const BoundaryRun& run : p.runs)
           if (!run.record.is_null() && have.count(hex64(run.task.id)) == 0) journal.append(run.record);

@@ -50,11 +50,29 @@ struct SweepOutcome {
   CostLedger particle_steps;     // the cost ledger of every recorded run, when outputs were written
 };
 
+// What DIR holds, as check_directory found it.
+struct HeldSweep {
+  std::string hash;       // the spec_hash of DIR/spec.json; empty when DIR holds no spec
+  // How the spec extends the boundary search DIR holds ("max_runs_per_point 12 -> 24"); empty
+  // when DIR holds this very spec, or none.
+  std::string extension;
+};
+
 // Refusals (a different spec in DIR, --resume of nothing, DIR not a folder) throw
 // config::InputError with path "--out"; nothing is created or changed before that check.
-// `restart_available`: whether the command has --restart to suggest.
-void check_directory(const SweepSpec& spec, const std::filesystem::path& dir, bool restart, bool resume,
-                     bool restart_available);
+// A spec may continue a boundary search of the same identity (SweepSpec::identity) with a
+// larger boundary.max_runs_per_point or a smaller boundary.relative_precision: that search,
+// replayed under the new stop rule, is the one the new spec runs from its start. A smaller
+// budget or a looser precision is refused naming the key (its stopped points may have spent
+// more than it allows). `restart_available`: whether the command has --restart to suggest.
+HeldSweep check_directory(const SweepSpec& spec, const std::filesystem::path& dir, bool restart, bool resume,
+                          bool restart_available);
+
+// Makes DIR (checked by check_directory) hold `spec`: writes DIR/spec.json when DIR has none,
+// and when the spec extends DIR's search, first makes DIR's journal header name the spec's
+// identity (a journal from before extensions names the old spec's hash), then rewrites
+// spec.json, so that DIR describes the search it holds from then on.
+void claim_folder(const SweepSpec& spec, const std::filesystem::path& dir, const HeldSweep& held);
 
 // DIR/spec.json as a path string.
 std::string spec_file_of(const std::filesystem::path& dir);

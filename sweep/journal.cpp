@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -95,14 +96,16 @@ JournalScan scan_journal(const std::string& text) {
 
 JournalScan read_journal(const std::filesystem::path& file) { return scan_journal(read_all(file)); }
 
-Journal::Journal(const std::filesystem::path& file, const std::string& spec_hash, const json& header_fields)
+Journal::Journal(const std::filesystem::path& file, const std::string& spec_hash, const json& header_fields,
+                 const std::vector<std::string>& also_accepted)
     : file_(file) {
   const std::string text = read_all(file);
   scan_ = scan_journal(text);
   json header = header_fields;
   header["clogmap_journal"] = 1;
   header["spec_hash"] = spec_hash;
-  if (!scan_.header.is_null() && scan_.header.value("spec_hash", "") != spec_hash)
+  const std::string named = scan_.header.is_null() ? spec_hash : scan_.header.value("spec_hash", std::string());
+  if (named != spec_hash && std::find(also_accepted.begin(), also_accepted.end(), named) == also_accepted.end())
     throw std::runtime_error("journal " + file.string() + " belongs to spec " +
                              scan_.header.value("spec_hash", std::string("?")) + ", not " + spec_hash);
   if (scan_.header.is_null()) {
@@ -137,6 +140,18 @@ void Journal::append(const json& record) {
   // O_APPEND + one write per record: a crash leaves at most one torn line, at the end.
   write_all(fd_, line, file_);
   if (::fsync(fd_) != 0) fail("cannot fsync", file_);
+}
+
+void rename_journal_spec(const std::filesystem::path& file, const std::string& spec_hash) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) return;
+  const std::string text = read_all(file);
+  JournalScan scan = scan_journal(text);
+  if (scan.header.is_null()) return;  // nothing trustworthy: opening it starts it afresh
+  scan.header["spec_hash"] = spec_hash;
+  // Only the first line changes: the records, and any damage for the next open to report and
+  // cut, stay byte for byte.
+  write_file_atomic(file, encode_record(scan.header) + text.substr(text.find('\n') + 1));
 }
 
 void write_file_atomic(const std::filesystem::path& path, const std::string& bytes) {

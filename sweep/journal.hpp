@@ -36,9 +36,10 @@ class Journal {
   // Opens file for appending, creating it with a header naming spec_hash (plus header_fields,
   // e.g. the shard the folder runs) if absent or empty. Damaged lines are removed first (a
   // torn tail is truncated; damage further in rewrites the file from its valid lines,
-  // atomically). Throws std::runtime_error if the header names another spec.
+  // atomically). Throws std::runtime_error if the header names another spec than spec_hash or
+  // one of also_accepted (a hash that journals of the same sweep written before may name).
   Journal(const std::filesystem::path& file, const std::string& spec_hash,
-          const json& header_fields = json::object());
+          const json& header_fields = json::object(), const std::vector<std::string>& also_accepted = {});
   const json& header() const { return scan_.header; }
   ~Journal();
   Journal(const Journal&) = delete;
@@ -56,6 +57,11 @@ class Journal {
   JournalScan scan_;
   std::mutex mutex_;
 };
+
+// Makes the header of the journal `file` name spec_hash, its other fields and every valid
+// record kept (the file rewritten atomically): for a folder whose spec changes in a way that
+// keeps its records valid. A missing file is left missing.
+void rename_journal_spec(const std::filesystem::path& file, const std::string& spec_hash);
 
 // Writes bytes to path via a temporary file in the same folder, fsync and rename, so readers
 // see the old file or the new one, never a half-written one.

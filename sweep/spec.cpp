@@ -336,6 +336,13 @@ SweepSpec parse_spec(const json& document) {
 
   spec.canonical = std::move(canonical);
   spec.hash = hex64(fnv1a64(config::canonical_dump(spec.canonical)));
+  spec.identity = spec.hash;
+  if (spec.boundary) {
+    json held = spec.canonical;
+    held["boundary"].erase("max_runs_per_point");
+    held["boundary"].erase("relative_precision");
+    spec.identity = hex64(fnv1a64(config::canonical_dump(held)));
+  }
   if (document.contains("spec_hash") && document["spec_hash"] != spec.hash)
     throw InputError("spec_hash", document["spec_hash"].dump() + " is not the hash of this spec (" + spec.hash +
                                       "): it was edited after a sweep wrote it; remove spec_hash to use it as a new spec");

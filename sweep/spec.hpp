@@ -43,6 +43,11 @@ struct SweepSpec {
   std::optional<BoundarySpec> boundary;
   json canonical;    // normalised spec (defaults filled in); hashed and saved
   std::string hash;  // 16 hex digits of FNV-1a 64 over canonical text
+  // What a sweep folder holds, compared to let a spec continue it (and named by its journal's
+  // header): a grid sweep's hash; a boundary search's leaves out boundary.max_runs_per_point and
+  // boundary.relative_precision, which only say when the search stops, so that a search can be
+  // extended in its folder by raising the one or tightening the other (sweep/driver.hpp).
+  std::string identity;
 };
 
 // Structure and ranges of the spec itself; grid points are checked by expand_tasks.

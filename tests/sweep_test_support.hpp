@@ -147,6 +147,12 @@ class SpecSweep {
     return *reference_;
   }
 
+  // The reference sweep's folder (swept on first use), for what the output files do not hold.
+  fs::path reference_folder() const {
+    reference();
+    return reference_dir_ / "out";
+  }
+
   void check_same_as_reference(const fs::path& dir) const {
     const Outputs got = outputs_of(dir);
     for (const std::string& name : outputs_) {

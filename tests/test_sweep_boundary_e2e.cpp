@@ -11,6 +11,7 @@
 #include <signal.h>
 
 
+#include "config/run_config_json.hpp"
 #include "tests/sweep_test_support.hpp"
 
 namespace {
@@ -292,4 +293,190 @@ TEST_CASE("boundary e2e: a search's results.h5 holds every dataset schemas/resul
     CAPTURE(name);
     CHECK(py.out.find(name + "\n") != std::string::npos);
   }
+}
+
+namespace {
+
+// The tiny spec with some of its boundary keys changed, written to `file`.
+fs::path tiny_spec_with(const fs::path& file, const clogmap::sweep::json& boundary_changes) {
+  clogmap::sweep::json spec = clogmap::config::read_json_file(sweep_under_test().spec());
+  spec["boundary"].update(boundary_changes);
+  t::write_text(file, spec.dump(2));
+  return file;
+}
+
+// Without the figures: drawing them is most of a tiny search's time, and they are not compared.
+std::vector<std::string> sweep_of(const fs::path& spec, const fs::path& out) {
+  return {CLOGMAP_BINARY, "sweep", spec.string(), "--out", out.string(), "--threads", "2", "--quiet", "--no-plots"};
+}
+
+// `clogmap status DIR` without its line of summed wall times, the one thing two runs of the
+// same search never share.
+std::string status_without_run_time(const fs::path& dir, const fs::path& scratch) {
+  const t::Result r = t::run({CLOGMAP_BINARY, "status", dir.string()}, scratch);
+  REQUIRE(r.status == 0);
+  std::string out;
+  std::istringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("run time: ", 0) != 0) out += line + "\n";
+  return out;
+}
+
+// The journal's records by id, less what a run measures of its machine (its wall time).
+std::map<std::string, clogmap::sweep::json> records_without_timing(const fs::path& dir) {
+  std::map<std::string, clogmap::sweep::json> out;
+  for (clogmap::sweep::json r : clogmap::sweep::read_journal(dir / "journal.log").records) {
+    r["result"].erase("wall_time_s");
+    r["result"].erase("particle_steps_per_s");
+    out[r["id"].get<std::string>()] = r;
+  }
+  return out;
+}
+
+// Every file under dir, by relative path, with its bytes.
+std::map<std::string, std::string> folder_contents(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    if (entry.is_regular_file()) out[fs::relative(entry.path(), dir).string()] = t::read_file(entry.path());
+  return out;
+}
+
+// An extended folder against the reference search swept with the extended spec from the start.
+void check_same_as_reference_search(const fs::path& dir, const fs::path& scratch) {
+  check_same_as_reference(dir);
+  const fs::path reference = sweep_under_test().reference_folder();
+  CHECK(t::read_file(dir / "spec.json") == t::read_file(reference / "spec.json"));
+  CHECK(status_without_run_time(dir, scratch) == status_without_run_time(reference, scratch));
+  CHECK(records_without_timing(dir) == records_without_timing(reference));
+  CHECK(clogmap::sweep::read_journal(dir / "journal.log").header ==
+        clogmap::sweep::read_journal(reference / "journal.log").header);
+}
+
+}  // namespace
+
+TEST_CASE("boundary e2e: a search stopped at its budget and extended to a larger one equals that budget from the start") {
+  sweep_under_test().reference();
+  t::TempDir tmp;
+  const fs::path out = tmp / "out";
+  const fs::path small = tiny_spec_with(tmp / "small.json", {{"max_runs_per_point", 4}});
+  const t::Result first = t::run(sweep_of(small, out), tmp.path());
+  REQUIRE_MESSAGE(first.status == 0, first.err);
+  REQUIRE(valid_records(out) == 2 * 4);
+  CHECK(t::read_file(out / "boundary.csv").find(",budget,") != std::string::npos);
+  CHECK(t::read_file(out / "boundary.csv") != sweep_under_test().reference().at("boundary.csv"));
+  // A journal written before extensions existed names the spec's own hash in its header: make
+  // this one so, to extend such a folder.
+  const std::string small_hash = clogmap::config::read_json_file((out / "spec.json").string())["spec_hash"];
+  clogmap::sweep::JournalScan old = clogmap::sweep::read_journal(out / "journal.log");
+  REQUIRE(old.header["spec_hash"] != small_hash);  // the identity, free of the budget
+  old.header["spec_hash"] = small_hash;
+  std::string text = clogmap::sweep::encode_record(old.header);
+  for (const auto& r : old.records) text += clogmap::sweep::encode_record(r);
+  t::write_text(out / "journal.log", text);
+
+  const t::Result extended = t::run(sweep_of(sweep_under_test().spec(), out), tmp.path());
+  REQUIRE_MESSAGE(extended.status == 0, extended.err);
+  CHECK(extended.err.find("; extending: max_runs_per_point 4 -> 6\n") != std::string::npos);
+  CHECK(extended.err.find("(4 ran now, 8 already in the journal)") != std::string::npos);
+  check_same_as_reference_search(out, tmp.path());
+  // The folder now holds the extended search: its own spec.json resumes it, running nothing.
+  const t::Result again =
+      t::run({CLOGMAP_BINARY, "sweep", (out / "spec.json").string(), "--quiet", "--no-plots"}, tmp.path());
+  CHECK(again.status == 0);
+  CHECK(again.err.find("(0 ran now, 12 already in the journal)") != std::string::npos);
+  CHECK(again.err.find("extending") == std::string::npos);
+}
+
+TEST_CASE("boundary e2e: a lowered budget, a looser precision or any other change is refused in the folder, nothing written") {
+  t::TempDir tmp;
+  const fs::path out = tmp / "out";
+  fs::copy(sweep_under_test().reference_folder(), out, fs::copy_options::recursive);
+  const std::map<std::string, std::string> before = folder_contents(out);
+  const auto refused = [&](const clogmap::sweep::json& changes, const std::string& expected) {
+    CAPTURE(changes.dump());
+    const fs::path spec = tiny_spec_with(tmp / "changed.json", changes);
+    for (const std::vector<std::string>& args :
+         {sweep_of(spec, out), std::vector<std::string>{CLOGMAP_BINARY, "sweep", spec.string(), "--out", out.string(),
+                                                        "--resume", "--validate"},
+          std::vector<std::string>{CLOGMAP_BINARY, "slurm", spec.string(), "--out", out.string(), "--shards", "2"}}) {
+      CAPTURE(args[1]);
+      const t::Result r = t::run(args, tmp.path());
+      CHECK(r.status == 2);
+      CHECK(r.err.find(expected) != std::string::npos);
+      CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+      CHECK(folder_contents(out) == before);
+    }
+  };
+  refused({{"max_runs_per_point", 4}},
+          "boundary.max_runs_per_point: " + out.string() +
+              " holds a search of up to 6 runs per point and this spec has 4: a search can be extended to a larger "
+              "budget, never cut back");
+  refused({{"relative_precision", 2.0}},
+          "boundary.relative_precision: " + out.string() +
+              " holds a search to relative_precision 1 and this spec has 2: a search can be extended to a tighter "
+              "precision, never loosened");
+  // A raised budget does not excuse a lowered precision in the same spec.
+  refused({{"max_runs_per_point", 8}, {"relative_precision", 1.5}}, "boundary.relative_precision: ");
+  for (const clogmap::sweep::json& other :
+       {clogmap::sweep::json{{"batch", 3}}, clogmap::sweep::json{{"range", {0.001, 1.0}}},
+        clogmap::sweep::json{{"probability", 0.4}}, clogmap::sweep::json{{"batch", 3}, {"max_runs_per_point", 12}}})
+    refused(other, "--out: " + out.string() + " holds a different sweep (spec hash ");
+}
+
+TEST_CASE("boundary e2e: a search extended to a tighter precision equals that precision from the start") {
+  sweep_under_test().reference();
+  t::TempDir tmp;
+  const fs::path out = tmp / "out";
+  // So loose that the search at 1 G stops converged after two rounds (the tiny spec's 1 is
+  // out of its reach within the budget).
+  const fs::path loose = tiny_spec_with(tmp / "loose.json", {{"relative_precision", 5000}});
+  const t::Result first = t::run(sweep_of(loose, out), tmp.path());
+  REQUIRE_MESSAGE(first.status == 0, first.err);
+  const std::string csv = t::read_file(out / "boundary.csv");
+  const std::size_t row = csv.find("\n1,");
+  REQUIRE(row != std::string::npos);
+  const std::string earth = csv.substr(row + 1, csv.find('\n', row + 1) - row - 1);
+  REQUIRE(earth.find(",4,2,") != std::string::npos);  // 4 runs in 2 rounds
+  REQUIRE(earth.find(",converged,") != std::string::npos);
+  REQUIRE(valid_records(out) == 4 + kRunsPerPoint);
+
+  const t::Result extended = t::run(sweep_of(sweep_under_test().spec(), out), tmp.path());
+  REQUIRE_MESSAGE(extended.status == 0, extended.err);
+  CHECK(extended.err.find("; extending: relative_precision 5000 -> 1\n") != std::string::npos);
+  CHECK(extended.err.find("(2 ran now, 10 already in the journal)") != std::string::npos);
+  check_same_as_reference_search(out, tmp.path());
+}
+
+TEST_CASE("boundary e2e: shards extended one at a time and merged again equal the extended search") {
+  sweep_under_test().reference();
+  t::TempDir tmp;
+  const fs::path small = tiny_spec_with(tmp / "small.json", {{"max_runs_per_point", 4}});
+  const fs::path merged = tmp / "merged";
+  const auto shard = [&](const fs::path& spec, const char* k) {
+    std::vector<std::string> args = sweep_of(spec, tmp / (std::string("shard") + k[0]));
+    args.insert(args.end(), {"--shard", k});
+    const t::Result r = t::run(args, tmp.path());
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    return r;
+  };
+  const auto merge = [&] {
+    return t::run({CLOGMAP_BINARY, "merge", "--out", merged.string(), (tmp / "shard1").string(),
+                   (tmp / "shard2").string()},
+                  tmp.path());
+  };
+  shard(small, "1/2");
+  shard(small, "2/2");
+  const t::Result small_merge = merge();
+  REQUIRE_MESSAGE(small_merge.status == 0, small_merge.err);
+  // One shard extended: the merge takes the larger budget (into the folder that held the
+  // smaller one), and the other shard's point, stopped at the smaller, is not done under it.
+  CHECK(shard(fs::path(sweep_under_test().spec()), "1/2").err.find("extending: max_runs_per_point 4 -> 6") !=
+        std::string::npos);
+  const t::Result half = merge();
+  CHECK(half.status == 1);
+  CHECK(half.err.find("clogmap merge: 10/12 tasks recorded") != std::string::npos);
+  shard(fs::path(sweep_under_test().spec()), "2/2");
+  const t::Result whole = merge();
+  REQUIRE_MESSAGE(whole.status == 0, whole.err);
+  check_same_as_reference_search(merged, tmp.path());
 }

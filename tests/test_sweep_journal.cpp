@@ -98,3 +98,30 @@ TEST_CASE("sweep journal: a missing or empty or header-less file starts a fresh 
     CHECK(sw::read_journal(file).header["spec_hash"] == "feedface00000000");
   }
 }
+
+TEST_CASE("sweep journal: an earlier hash of the same sweep opens it; renaming its spec changes the header alone") {
+  t::TempDir tmp;
+  const auto file = tmp / "journal.log";
+  const std::string intact = three_records(file);
+  {
+    sw::Journal accepted(file, "0123456789abcdef", json::object(), {"feedface00000000"});
+    CHECK(accepted.records().size() == 3);
+    CHECK(accepted.header()["spec_hash"] == "feedface00000000");  // opening renames nothing
+  }
+  CHECK(t::read_file(file) == intact);
+  CHECK_THROWS_WITH_AS(sw::Journal(file, "0123456789abcdef", json::object(), {"0000000000000000"}),
+                       doctest::Contains("belongs to spec feedface00000000"), std::runtime_error);
+  // Damage behind the header stays for the next open to report and cut.
+  t::write_text(file, intact + "1234abcd {\"id\":");
+  sw::rename_journal_spec(file, "0123456789abcdef");
+  const std::string renamed = t::read_file(file);
+  const std::string old_header = intact.substr(0, intact.find('\n') + 1);
+  CHECK(renamed.substr(renamed.find('\n') + 1) == intact.substr(old_header.size()) + "1234abcd {\"id\":");
+  const sw::JournalScan scan = sw::read_journal(file);
+  CHECK(scan.header["spec_hash"] == "0123456789abcdef");
+  CHECK(scan.header["clogmap_journal"] == 1);
+  CHECK(scan.records.size() == 3);
+  CHECK(scan.discarded == 1);
+  sw::rename_journal_spec(tmp / "none.log", "0123456789abcdef");
+  CHECK_FALSE(std::filesystem::exists(tmp / "none.log"));
+}

@@ -187,3 +187,50 @@ TEST_CASE(
     }
   }
 }
+
+TEST_CASE("sweep spec: a grid spec's hash is unchanged and a boundary search's identity leaves out only its stop keys") {
+  // Folders written before a search's identity existed: their spec.json's spec_hash must still
+  // be the spec's hash, or they could not be resumed (a grid sweep's identity is that hash).
+  const clogmap::sweep::SweepSpec grid =
+      clogmap::sweep::load_spec(std::string(CLOGMAP_SOURCE_DIR) + "/docs/gallery/runs/grid-default/spec.json");
+  CHECK(grid.hash == "777235f4994e88c1");
+  CHECK(grid.identity == grid.hash);
+  const std::string search_file = std::string(CLOGMAP_SOURCE_DIR) + "/docs/gallery/runs/default/spec.json";
+  const clogmap::sweep::SweepSpec search = clogmap::sweep::load_spec(search_file);
+  CHECK(search.hash == "31252784fc9787c6");
+  CHECK(search.identity.size() == 16);
+  CHECK(search.identity != search.hash);
+
+  json doc = clogmap::config::read_json_file(search_file);
+  doc.erase("spec_hash");
+  const auto with = [&](const std::string& pointer, const json& value) {
+    json changed = doc;
+    changed[json::json_pointer(pointer)] = value;
+    return clogmap::sweep::parse_spec(changed);
+  };
+  for (const auto& [pointer, value] :
+       std::vector<std::pair<std::string, json>>{{"/boundary/max_runs_per_point", 24},
+                                                 {"/boundary/relative_precision", 0.125}}) {
+    CAPTURE(pointer);
+    const clogmap::sweep::SweepSpec stop = with(pointer, value);
+    CHECK(stop.hash != search.hash);
+    CHECK(stop.identity == search.identity);
+  }
+  for (const auto& [pointer, value] : std::vector<std::pair<std::string, json>>{
+           {"/boundary/batch", 3},
+           {"/boundary/range", {1e-5, 0.1}},
+           {"/boundary/probability", 0.4},
+           {"/boundary/scale", "linear"},
+           {"/boundary/axis", "material.friction"},
+           {"/grid/gravity_G", {1.0}},
+           {"/base/particles/count", 150},
+           {"/seed", 2},
+           {"/name", "other"}}) {
+    CAPTURE(pointer);
+    CHECK(with(pointer, value).identity != search.identity);
+  }
+  json more = clogmap::config::read_json_file(std::string(CLOGMAP_SOURCE_DIR) + "/docs/gallery/runs/grid-default/spec.json");
+  more.erase("spec_hash");
+  more["repetitions"] = 8;
+  CHECK(clogmap::sweep::parse_spec(more).identity != grid.identity);
+}
