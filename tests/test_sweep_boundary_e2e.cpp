@@ -323,8 +323,8 @@ std::string status_without_run_time(const fs::path& dir, const fs::path& scratch
 }
 
 // The journal's records by id, less what a run measures of its machine (its wall time).
-std::map<std::string, clogmap::sweep::json> records_without_timing(const fs::path& dir) {
-  std::map<std::string, clogmap::sweep::json> out;
+clogmap::sweep::json records_without_timing(const fs::path& dir) {
+  clogmap::sweep::json out = clogmap::sweep::json::object();
   for (clogmap::sweep::json r : clogmap::sweep::read_journal(dir / "journal.log").records) {
     r["result"].erase("wall_time_s");
     r["result"].erase("particle_steps_per_s");
@@ -347,7 +347,10 @@ void check_same_as_reference_search(const fs::path& dir, const fs::path& scratch
   const fs::path reference = sweep_under_test().reference_folder();
   CHECK(t::read_file(dir / "spec.json") == t::read_file(reference / "spec.json"));
   CHECK(status_without_run_time(dir, scratch) == status_without_run_time(reference, scratch));
-  CHECK(records_without_timing(dir) == records_without_timing(reference));
+  // As a patch, so that a difference reads as the fields that differ, not two whole journals.
+  const clogmap::sweep::json patch =
+      clogmap::sweep::json::diff(records_without_timing(reference), records_without_timing(dir));
+  CHECK_MESSAGE(patch.empty(), patch.dump());
   CHECK(clogmap::sweep::read_journal(dir / "journal.log").header ==
         clogmap::sweep::read_journal(reference / "journal.log").header);
 }
