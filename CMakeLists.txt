@@ -26,6 +26,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # engine: one simulation, single-threaded, no I/O, no JSON.
 file(GLOB ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/*.cpp)
@@ -43,7 +44,7 @@ target_compile_definitions(clogmap_config PUBLIC CLOGMAP_VERSION="${PROJECT_VERS
 # sweep: tasks, scheduling, journal, aggregation, outputs (HDF5 lives in one file).
 file(GLOB SWEEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sweep/*.cpp)
 add_library(clogmap_core STATIC ${SWEEP_SOURCES})
-target_link_libraries(clogmap_core PUBLIC clogmap_config hdf5::hdf5 OpenMP::OpenMP_CXX)
+target_link_libraries(clogmap_core PUBLIC clogmap_config hdf5::hdf5 OpenMP::OpenMP_CXX Eigen3::Eigen)
 
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.cpp)
 add_executable(clogmap ${CLI_SOURCES})

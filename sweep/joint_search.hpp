@@ -1,0 +1,67 @@
+// The joint boundary search (boundary.strategy "joint"), free of the engine and the journal:
+// from every outer point's outcomes so far, one smooth model across the outer axis (centre
+// quadratic and ln width linear in ln of the outer value, sweep/joint_model.hpp), each point's
+// own posterior (sweep/boundary_stats.hpp assess), a lack-of-fit test between the two, whether
+// the search may stop, and the next round's values at every point. Rules: docs/boundary.md.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "sweep/boundary_stats.hpp"
+#include "sweep/joint_model.hpp"
+
+namespace clogmap::sweep {
+
+struct JointPointInput {
+  double outer = 1.0;            // the outer axis value (> 0; the model works in its logarithm)
+  double seconds_per_run = 1.0;  // expected core-seconds of one run here (sweep/cost.hpp)
+  std::vector<Observation> observations;
+  std::size_t runs_used = 0;  // every run of the point, timeouts and failures included
+};
+
+// The interval a point reports: its own posterior's, or the joint model's where that one is
+// accepted and the point's own is not yet narrow enough. Axis units; an end beyond the range
+// is absent.
+struct ReportedInterval {
+  std::optional<double> critical, critical_lo, critical_hi;
+  bool from_joint = false;
+  bool converged = false;  // within relative_precision
+};
+
+struct JointSummary {
+  bool fitted = false;  // data at >= 3 outer points (a quadratic centre needs them)
+  ModelFit fit;
+  double v_mid = 0.0, v_half = 1.0;  // v = (ln outer - v_mid) / v_half, so the points span [-1, 1]
+  // Per point: the joint model's centre and 95 % interval (axis units; absent beyond the range)
+  // and width (ln axis on a log axis, axis units on a linear one).
+  std::vector<std::optional<double>> critical, critical_lo, critical_hi;
+  std::vector<double> width;
+  // The scatter of the points' own centres about the curve beyond their own errors (search
+  // coordinate squared: ln(axis)^2 on a log axis), included in the joint intervals.
+  double discrepancy_variance = 0.0;
+  // Likelihood ratio of every point fitted alone (centre and width each) against the joint
+  // model: 2 (ln L_points - ln L_joint), chi-square with dof = 2 points - parameters.
+  double lack_of_fit_statistic = 0.0, lack_of_fit_dof = 0.0, lack_of_fit_p = 1.0;
+  bool accepted = false;  // fitted and lack_of_fit_p >= kJointAcceptP
+};
+
+// The joint model's intervals may be reported only while the lack-of-fit test does not reject
+// it at this level.
+inline constexpr double kJointAcceptP = 0.05;
+
+struct JointRound {
+  std::vector<Assessment> per_point;     // each point's own posterior (next_values unused)
+  std::vector<ReportedInterval> reported;
+  std::vector<StopReason> stop;          // per point: searching until the whole search stops
+  JointSummary joint;
+  bool stopped = false;
+  std::vector<std::vector<double>> next_values;  // per point, empty once stopped
+};
+
+// Pure: the same settings and points give the same bits (the observations' order within a
+// point does not matter).
+JointRound plan_joint_round(const SearchSettings& settings, const std::vector<JointPointInput>& points);
+
+}  // namespace clogmap::sweep
