@@ -198,6 +198,9 @@ std::string sbatch(const std::vector<std::string>& words) {
 int slurm_main(const SlurmArgs& args) {
   // Everything is checked before the first file is written (exit 2, nothing written).
   const sweep::SweepSpec spec = sweep::load_spec(args.spec_path);
+  if (args.shards > 1 && spec.boundary && spec.boundary->strategy == sweep::BoundaryStrategy::joint)
+    throw InputError("--shards", "boundary.strategy joint plans each round from every outer point's runs, which "
+                                 "no shard's journal holds; use --shards 1");
   const sweep::TaskSet tasks = sweep::expand_tasks(spec);
   fs::path dir = fs::absolute(args.out).lexically_normal();
   if (!dir.has_filename()) dir = dir.parent_path();  // "runs/x/" -> "runs/x"

@@ -204,6 +204,9 @@ int sweep_main(SweepArgs args) {
   std::size_t shard_index = 0, shard_count = 1;
   if (!args.shard.empty() && !parse_shard(args.shard, shard_index, shard_count))
     throw config::InputError("--shard", "expected K/N with 1 <= K <= N, got \"" + args.shard + "\"");
+  if (shard_count > 1 && spec.boundary && spec.boundary->strategy == sweep::BoundaryStrategy::joint)
+    throw config::InputError("--shard", "boundary.strategy joint plans each round from every outer point's runs, "
+                                        "which no shard's journal holds; run it unsharded");
   const std::size_t total = tasks.tasks.size();
   const fs::path dir = !args.out.empty() ? fs::path(args.out)
                        : shard_count > 1

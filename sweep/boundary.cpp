@@ -50,6 +50,51 @@ void count(PointSearch& search, const std::string& status) {
   }
 }
 
+// Run `number` of outer point `point` at `value`, with its journal record when there is one.
+BoundaryRun planned_run(const SweepSpec& spec, const TaskSet& outer, std::size_t point, double value,
+                        std::size_t number, std::size_t round,
+                        const std::unordered_map<std::uint64_t, const json*>& by_id,
+                        std::unordered_set<std::uint64_t>& used_ids) {
+  const SearchSettings& settings = spec.boundary->settings;
+  BoundaryRun run;
+  run.value = value;
+  run.round = round;
+  run.resolved = boundary_run_config(spec, outer, point, value);
+  run.task.point = point;
+  run.task.repetition = static_cast<int>(number);
+  run.task.index = point * static_cast<std::size_t>(settings.max_runs) + number;
+  run.task.id = task_id(run.resolved, static_cast<int>(number));
+  run.task.seed = task_seed(spec.seed, run.task.id);
+  const CostEstimate cost = estimate_cost(config::to_run_config(run.resolved));
+  run.task.expected_cost_s = cost.expected_s;
+  run.task.worst_cost_s = cost.worst_s;
+  const auto it = by_id.find(run.task.id);
+  if (it != by_id.end()) {
+    run.record = *it->second;
+    used_ids.insert(run.task.id);
+  }
+  return run;
+}
+
+// Counts the runs from `first` on and returns the observations among them.
+std::vector<Observation> take_round(PointSearch& search, std::size_t first) {
+  std::vector<Observation> seen;
+  for (std::size_t i = first; i < search.runs.size(); ++i) {
+    if (search.runs[i].record.is_null()) continue;
+    const std::string status = search.runs[i].record.value("status", std::string());
+    count(search, status);
+    if (status == "clogged" || status == "drained" || status == "wall_stuck")
+      seen.push_back({search.runs[i].value, status == "clogged"});
+  }
+  return seen;
+}
+
+bool recorded_from(const PointSearch& search, std::size_t first) {
+  for (std::size_t i = first; i < search.runs.size(); ++i)
+    if (search.runs[i].record.is_null()) return false;
+  return true;
+}
+
 PointSearch search_point(const SweepSpec& spec, const TaskSet& outer, std::size_t point,
                          const std::unordered_map<std::uint64_t, const json*>& by_id,
                          std::unordered_set<std::uint64_t>& used_ids) {
@@ -59,45 +104,69 @@ PointSearch search_point(const SweepSpec& spec, const TaskSet& outer, std::size_
   while (true) {
     search.assessment = assess(settings, observations, search.runs.size());
     if (search.done()) return search;
-    bool round_complete = true;
     const std::size_t first = search.runs.size();
-    for (const double value : search.assessment.next_values) {
-      BoundaryRun run;
-      run.value = value;
-      run.round = search.rounds;
-      run.resolved = boundary_run_config(spec, outer, point, value);
-      const int number = static_cast<int>(search.runs.size());
-      run.task.point = point;
-      run.task.repetition = number;
-      run.task.index = point * static_cast<std::size_t>(settings.max_runs) + static_cast<std::size_t>(number);
-      run.task.id = task_id(run.resolved, number);
-      run.task.seed = task_seed(spec.seed, run.task.id);
-      const CostEstimate cost = estimate_cost(config::to_run_config(run.resolved));
-      run.task.expected_cost_s = cost.expected_s;
-      run.task.worst_cost_s = cost.worst_s;
-      const auto it = by_id.find(run.task.id);
-      if (it != by_id.end()) {
-        run.record = *it->second;
-        used_ids.insert(run.task.id);
-      } else {
-        round_complete = false;
-      }
-      search.runs.push_back(std::move(run));
-    }
+    for (const double value : search.assessment.next_values)
+      search.runs.push_back(planned_run(spec, outer, point, value, search.runs.size(), search.rounds, by_id, used_ids));
     ++search.rounds;
+    const bool round_complete = recorded_from(search, first);
+    // A pending round's recorded runs are counted, but the next round waits for all of them.
+    const std::vector<Observation> seen = take_round(search, first);
     if (!round_complete) {
-      // The round's recorded runs are counted, but the next round waits for all of them.
-      for (std::size_t i = first; i < search.runs.size(); ++i)
-        if (!search.runs[i].record.is_null()) count(search, search.runs[i].record.value("status", std::string()));
       search.assessment.stop = StopReason::searching;
       search.assessment.next_values.clear();
       return search;
     }
-    for (std::size_t i = first; i < search.runs.size(); ++i) {
-      const std::string status = search.runs[i].record.value("status", std::string());
-      count(search, status);
-      if (status == "clogged" || status == "drained" || status == "wall_stuck")
-        observations.push_back({search.runs[i].value, status == "clogged"});
+    observations.insert(observations.end(), seen.begin(), seen.end());
+  }
+}
+
+// The joint strategy: global rounds over every outer point (sweep/joint_search.hpp), each
+// planned from all the runs of the rounds before it, up to the first round with a run not yet
+// recorded, or to the stop.
+void search_jointly(const SweepSpec& spec, const TaskSet& outer,
+                    const std::unordered_map<std::uint64_t, const json*>& by_id,
+                    std::unordered_set<std::uint64_t>& used_ids, BoundaryPlan& plan) {
+  const SearchSettings& settings = spec.boundary->settings;
+  const std::size_t n = outer.points.size();
+  plan.points.assign(n, {});
+  std::vector<JointPointInput> inputs(n);
+  // A run's expected cost at the range's middle (log or linear): the placement's price of a
+  // run at each point (the axis value changes it far less than the outer point does).
+  const double middle = settings.scale == AxisScale::log ? std::sqrt(settings.range_lo * settings.range_hi)
+                                                         : (settings.range_lo + settings.range_hi) / 2;
+  for (std::size_t p = 0; p < n; ++p) {
+    inputs[p].outer = spec.grid[0].values[outer.points[p].axis_index[0]].get<double>();
+    inputs[p].seconds_per_run =
+        estimate_cost(config::to_run_config(boundary_run_config(spec, outer, p, middle))).expected_s;
+  }
+  for (std::size_t round = 0;; ++round) {
+    JointRound next = plan_joint_round(settings, inputs);
+    for (std::size_t p = 0; p < n; ++p) {
+      plan.points[p].assessment = next.per_point[p];
+      plan.points[p].assessment.stop = next.stop[p];
+      plan.points[p].assessment.next_values = next.next_values[p];
+    }
+    plan.joint = next.joint;
+    plan.reported = next.reported;
+    if (next.stopped) return;
+    std::vector<std::size_t> first(n);
+    bool round_complete = true;
+    for (std::size_t p = 0; p < n; ++p) {
+      PointSearch& search = plan.points[p];
+      first[p] = search.runs.size();
+      for (const double value : next.next_values[p])
+        search.runs.push_back(planned_run(spec, outer, p, value, search.runs.size(), round, by_id, used_ids));
+      if (!next.next_values[p].empty()) ++search.rounds;
+      round_complete = round_complete && recorded_from(search, first[p]);
+    }
+    for (std::size_t p = 0; p < n; ++p) {
+      const std::vector<Observation> seen = take_round(plan.points[p], first[p]);
+      inputs[p].observations.insert(inputs[p].observations.end(), seen.begin(), seen.end());
+      inputs[p].runs_used = plan.points[p].runs.size();
+    }
+    if (!round_complete) {
+      for (PointSearch& search : plan.points) search.assessment.next_values.clear();
+      return;
     }
   }
 }
@@ -152,7 +221,10 @@ BoundaryPlan plan_boundary(const SweepSpec& spec, const TaskSet& outer, const st
   const auto by_id = records_by_id(journal_records);
   std::unordered_set<std::uint64_t> used;
   BoundaryPlan plan;
-  for (std::size_t p = 0; p < outer.points.size(); ++p) plan.points.push_back(search_point(spec, outer, p, by_id, used));
+  if (spec.boundary->strategy == BoundaryStrategy::joint)
+    search_jointly(spec, outer, by_id, used, plan);
+  else
+    for (std::size_t p = 0; p < outer.points.size(); ++p) plan.points.push_back(search_point(spec, outer, p, by_id, used));
   plan.foreign = by_id.size() - used.size();
   return plan;
 }
@@ -230,6 +302,28 @@ std::vector<LawFit> fit_boundary_law(const SweepSpec& spec, const TaskSet& outer
     fit.slope_stderr = std::sqrt(variance);
   }
   return fits;
+}
+
+// The joint strategy's model beside the points' own posteriors (the table above), so that
+// neither hides the other: its lack-of-fit test, and per point its centre and which interval
+// the point reports.
+std::string joint_status_text(const SweepSpec& spec, const TaskSet& outer, const BoundaryPlan& plan) {
+  const JointSummary& j = *plan.joint;
+  const std::string& along = spec.grid[0].path;
+  std::string out = "joint model (centre quadratic, ln width linear in ln " + along + "): ";
+  if (!j.fitted) return out + "not fitted yet (needs runs at >= 3 points)\n";
+  char test[200];
+  std::snprintf(test, sizeof test, "lack of fit 2 ln(L_points / L_joint) = %.2f on %.0f dof, p = %.3g: %s\n",
+                j.lack_of_fit_statistic, j.lack_of_fit_dof, j.lack_of_fit_p,
+                j.accepted ? "accepted" : "rejected (every point reports its own posterior)");
+  out += test;
+  const auto text = [](const std::optional<double>& v) { return v ? readable_number(*v) : std::string("-"); };
+  out += along + "\tjoint_critical\tjoint_lo\tjoint_hi\tjoint_width\treports\n";
+  for (std::size_t p = 0; p < plan.points.size(); ++p)
+    out += value_text(spec.grid[0].values[outer.points[p].axis_index[0]]) + "\t" + text(j.critical[p]) + "\t" +
+           text(j.critical_lo[p]) + "\t" + text(j.critical_hi[p]) + "\t" + readable_number(j.width[p]) + "\t" +
+           (plan.reported[p].from_joint ? "joint" : "own") + "\n";
+  return out;
 }
 
 std::string boundary_status_text(const SweepSpec& spec, const TaskSet& outer, const BoundaryPlan& plan,
@@ -310,6 +404,7 @@ std::string boundary_status_text(const SweepSpec& spec, const TaskSet& outer, co
   out += "\n";
   if (!pending_lines.empty())
     out += "pending runs (" + b.axis + " of the current round, per point):\n" + pending_lines;
+  if (plan.joint) out += joint_status_text(spec, outer, plan);
   if (searching == 0) {
     out += "budget left: none, every point's search has stopped\n";
   } else {

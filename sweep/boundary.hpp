@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "sweep/boundary_stats.hpp"
+#include "sweep/joint_search.hpp"
 #include "sweep/spec.hpp"
 #include "sweep/tasks.hpp"
 
@@ -44,6 +45,11 @@ struct PointSearch {
 struct BoundaryPlan {
   std::vector<PointSearch> points;  // by outer grid point
   std::size_t foreign = 0;          // journal records of no planned run (another model version, ...)
+  // The joint strategy only: its model after the last complete round (the one the current
+  // round's values came from) and what each point reports from it or from its own posterior
+  // (the points' assessments stay their own posteriors).
+  std::optional<JointSummary> joint;
+  std::vector<ReportedInterval> reported;
   std::vector<const BoundaryRun*> pending() const;
   bool complete() const;
   std::size_t recorded() const;
@@ -58,7 +64,8 @@ json boundary_run_config(const SweepSpec& spec, const TaskSet& outer, std::size_
 void check_boundary_range(const SweepSpec& spec, const TaskSet& outer);
 
 // Pure: the search state of every outer point given the journal's task records (any order,
-// duplicates allowed: the first record of an id counts).
+// duplicates allowed: the first record of an id counts). The joint strategy replays global
+// rounds: round k at every point follows from rounds 0 .. k-1 at all points.
 BoundaryPlan plan_boundary(const SweepSpec& spec, const TaskSet& outer, const std::vector<json>& journal_records);
 
 // log10(critical) = intercept + slope log10(g / G) through the outer points' critical values,

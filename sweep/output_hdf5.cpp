@@ -491,6 +491,58 @@ std::string file_image(const SweepData& d) {
 }
 
 
+// The joint strategy's model (sweep/joint_search.hpp), beside /boundary's per-point posteriors.
+void joint_group(Writer& w, hid_t root, const BoundaryData& d, const std::string& axis_units) {
+  const JointSummary& j = *d.plan.joint;
+  const BoundarySpec& b = *d.spec.boundary;
+  const bool log = b.settings.scale == AxisScale::log;
+  const std::string u = log ? "ln(" + b.axis + " / (" + axis_units + "))" : b.axis + " [" + axis_units + "]";
+  const std::string along = d.spec.grid[0].path;
+  const hid_t g = w.group(root, "boundary_joint");
+  string_attribute(g, "model",
+                   "P(clog) = 1 / (1 + exp(-(sign (u - c(v)) / w(v) + logit(probability)))), u = " + u +
+                       ", v = (ln(" + along + ") - v_mid) / v_half, c(v) = a0 + a1 v + a2 v^2, ln w(v) = b0 + b1 v; "
+                       "penalised maximum likelihood over every run of the search (docs/boundary.md)");
+  string_attribute(g, "critical",
+                   "c(v) at each outer point and its 95% interval c +- 1.96 sqrt(var c + discrepancy_variance), in " +
+                       axis_units + "; an end beyond the searched range is NaN");
+  string_attribute(g, "lack_of_fit",
+                   "2 (ln L of every point fitted alone (its own centre and width) - ln L of the joint model), "
+                   "chi-square with lack_of_fit_dof degrees of freedom; accepted when fitted and p >= 0.05");
+  std::vector<double> critical, lo, hi, width;
+  std::vector<std::uint64_t> from_joint;
+  for (std::size_t p = 0; p < d.plan.points.size(); ++p) {
+    critical.push_back(or_missing(j.critical[p]));
+    lo.push_back(or_missing(j.critical_lo[p]));
+    hi.push_back(or_missing(j.critical_hi[p]));
+    width.push_back(j.width[p]);
+    from_joint.push_back(d.plan.reported[p].from_joint ? 1 : 0);
+  }
+  w.doubles(g, "critical", critical, axis_units);
+  w.doubles(g, "critical_lo", lo, axis_units);
+  w.doubles(g, "critical_hi", hi, axis_units);
+  w.doubles(g, "width", width, log ? "1 (in ln of the axis)" : axis_units);
+  w.uints(g, "reports_joint", from_joint, "1 (1: the point reports this interval, 0: its own posterior's)");
+  w.uints(g, "fitted", {j.fitted ? 1u : 0u}, "1");
+  w.uints(g, "accepted", {j.accepted ? 1u : 0u}, "1");
+  w.doubles(g, "lack_of_fit_statistic", {j.lack_of_fit_statistic}, "1");
+  w.doubles(g, "lack_of_fit_dof", {j.lack_of_fit_dof}, "1");
+  w.doubles(g, "lack_of_fit_p", {j.lack_of_fit_p}, "1");
+  w.doubles(g, "discrepancy_variance", {j.discrepancy_variance}, log ? "1 (ln of the axis, squared)" : axis_units + "^2");
+  w.doubles(g, "v_mid", {j.v_mid}, "1 (ln of " + along + ")");
+  w.doubles(g, "v_half", {j.v_half}, "1 (ln of " + along + ")");
+  std::vector<double> coefficients, covariance;
+  if (j.fitted) {
+    for (Eigen::Index k = 0; k < j.fit.coefficients.size(); ++k) coefficients.push_back(j.fit.coefficients[k]);
+    for (Eigen::Index r = 0; r < j.fit.covariance.rows(); ++r)
+      for (Eigen::Index c = 0; c < j.fit.covariance.cols(); ++c) covariance.push_back(j.fit.covariance(r, c));
+  }
+  w.doubles(g, "coefficients", coefficients, "a0, a1, a2 in u; b0, b1 in ln(u units)");
+  w.doubles(g, "covariance", covariance, "over the coefficients (rows and columns in their order), their units' products",
+            j.fitted ? static_cast<hsize_t>(j.fit.coefficients.size()) : 0);
+  w.doubles(g, "sign", {static_cast<double>(j.fit.shape.sign)}, "1 (+1: clogs above the centre)");
+}
+
 // A boundary search: /grid (outer axes), /tasks (every run), /boundary (per outer point, per
 // run, and the fitted law).
 std::string boundary_image(const BoundaryData& d) {
@@ -585,6 +637,7 @@ std::string boundary_image(const BoundaryData& d) {
   fits.write(w, law);
   w.doubles(law, "reduced_chi2", chi2, "1");
   w.uints(law, "points", n, "1");
+  if (d.plan.joint) joint_group(w, root, d, axis_units);
   return w.image();
 }
 }  // namespace

@@ -1,5 +1,6 @@
 #include "sweep/spec.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <cmath>
@@ -169,18 +170,41 @@ void check_boundary_axis(const std::string& axis, const json& defaults, const Sw
     throw InputError("base." + axis, "has no effect: boundary.axis sets it in every run; remove it from base");
 }
 
+// The joint model runs along one outer axis in its logarithm, through a quadratic centre.
+BoundaryStrategy parse_strategy(const json& value, const SweepSpec& spec) {
+  const std::string text = value.is_string() ? value.get<std::string>() : "";
+  if (text == "independent") return BoundaryStrategy::independent;
+  if (text != "joint")
+    throw InputError("boundary.strategy", std::string("expected \"independent\" or \"joint\", got ") +
+                                              (value.is_string() ? "\"" + text + "\"" : type_name(value)));
+  if (spec.grid.size() != 1)
+    throw InputError("boundary.strategy", "joint needs exactly one grid axis (the model runs along it), got " +
+                                              std::to_string(spec.grid.size()));
+  const Axis& axis = spec.grid[0];
+  std::vector<double> seen;
+  for (const json& v : axis.values) {
+    if (!v.is_number() || !(v.get<double>() > 0))
+      throw InputError("boundary.strategy", "joint needs grid." + axis.path + " to hold numbers > 0 (the model runs along its logarithm)");
+    if (std::find(seen.begin(), seen.end(), v.get<double>()) == seen.end()) seen.push_back(v.get<double>());
+  }
+  if (seen.size() < 3)
+    throw InputError("boundary.strategy", "joint needs >= 3 distinct values of grid." + axis.path +
+                                              " (its centre is quadratic along the axis), got " + std::to_string(seen.size()));
+  return BoundaryStrategy::joint;
+}
+
 // Parses the block into spec.boundary and returns its canonical form (defaults filled in).
 json parse_boundary(const json& block, const json& defaults, SweepSpec& spec) {
   if (!block.is_object()) throw InputError("boundary", std::string("expected an object, got ") + type_name(block));
   static const char* const kBoundaryKeys[] = {"axis",  "range", "scale", "probability", "relative_precision",
-                                              "batch", "max_runs_per_point"};
+                                              "batch", "max_runs_per_point", "strategy"};
   for (const auto& [key, value] : block.items()) {
     bool known = false;
     for (const char* k : kBoundaryKeys) known = known || key == k;
     if (!known)
       throw InputError("boundary." + key,
                        "unknown key (expected axis, range, scale, probability, relative_precision, batch, "
-                       "max_runs_per_point)");
+                       "max_runs_per_point, strategy)");
   }
   BoundarySpec b;
   if (!block.contains("axis")) throw InputError("boundary.axis", "required (the run-config key to search)");
@@ -219,14 +243,19 @@ json parse_boundary(const json& block, const json& defaults, SweepSpec& spec) {
   s.max_runs = boundary_count(block, "max_runs_per_point", 64, kMaxRepetitions);
   if (s.max_runs < s.batch)
     throw InputError("boundary.max_runs_per_point", "must be >= batch (" + std::to_string(s.batch) + ")");
+  if (block.contains("strategy")) b.strategy = parse_strategy(block["strategy"], spec);
   spec.boundary = b;
-  return {{"axis", b.axis},
+  json canonical = {{"axis", b.axis},
           {"range", {s.range_lo, s.range_hi}},
           {"scale", scale},
           {"probability", s.probability},
           {"relative_precision", s.relative_precision},
           {"batch", s.batch},
           {"max_runs_per_point", s.max_runs}};
+  // Only a spec that names the joint strategy carries the key: the default leaves the
+  // canonical text, and so the hash of every existing spec, as it was.
+  if (b.strategy == BoundaryStrategy::joint) canonical["strategy"] = "joint";
+  return canonical;
 }
 
 }  // namespace

@@ -29,9 +29,15 @@ struct Axis {
 
 // The optional `boundary` block: instead of a grid over the axis, an adaptive search at every
 // point of the outer grid for the axis value where the clog probability equals `probability`.
+// independent: each outer point searched alone (sweep/boundary_stats.hpp); joint: rounds
+// planned from every point's runs with one smooth model across the outer axis
+// (sweep/joint_search.hpp).
+enum class BoundaryStrategy { independent, joint };
+
 struct BoundarySpec {
   std::string axis;         // dotted run-config key with a continuous value
   SearchSettings settings;  // range, scale, probability, precision, batch, budget
+  BoundaryStrategy strategy = BoundaryStrategy::independent;
 };
 
 struct SweepSpec {
