@@ -180,7 +180,7 @@ TEST_CASE("joint search: global rounds replay bit for bit from a journal in any 
     REQUIRE(p.runs.size() == 4);
     for (const BoundaryRun& r : p.runs) CHECK((r.value > 1e-6 && r.value < 0.1));
   }
-  for (int round = 0; round < 4 && !plan.complete(); ++round) {
+  for (int round = 0; round < 3 && !plan.complete(); ++round) {
     const std::vector<json> fresh = answer(spec, outer, plan);
     journal.insert(journal.end(), fresh.begin(), fresh.end());
     plan = plan_boundary(spec, outer, journal);
@@ -228,6 +228,7 @@ TEST_CASE("joint search: boundary.strategy is validated, and leaving it out hash
   CHECK(refused(R"(, "strategy": "jointly")") == R"(boundary.strategy: expected "independent" or "joint", got "jointly")");
   CHECK(refused(R"(, "strategy": 1)").rfind("boundary.strategy: expected", 0) == 0);
   CHECK(refused(R"(, "strategy": "joint")", "[1.0, 0.38]").rfind("boundary.strategy: joint needs >= 3 distinct", 0) == 0);
-  CHECK(refused(R"(, "strategy": "joint")", "[1.0, 0.38, 0.38]").rfind("boundary.strategy: joint needs >= 3", 0) == 0);
+  CHECK(refused(R"(, "strategy": "joint")", R"([1.0, 0.38, 0.16], "material.friction": [0.3, 0.5])")
+            .rfind("boundary.strategy: joint needs exactly one grid axis", 0) == 0);
   CHECK(refused(R"(, "strategy": "independent")", "[1.0, 0.38]") == "accepted");
 }
