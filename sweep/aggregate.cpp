@@ -4,6 +4,8 @@
 #include <cmath>
 #include <map>
 
+#include "sweep/task_status.hpp"
+
 namespace clogmap::sweep {
 namespace {
 
@@ -75,10 +77,6 @@ void CostLedger::add(const CostLedger& other) {
   fill += other.fill;
   discharge += other.discharge;
   tail += other.tail;
-}
-
-bool counts_for_clogging(const std::string& status) {
-  return status == "drained" || status == "clogged" || status == "timeout" || status == "wall_stuck";
 }
 
 Interval wilson_interval(std::size_t k, std::size_t n, double z) {
@@ -179,19 +177,15 @@ Aggregate aggregate(const SweepSpec& spec, const TaskSet& tasks, const std::vect
     if (record.is_null()) continue;
     PointSummary& point = out.points[task.point];
     ++point.recorded;
-    const std::string status = record.value("status", std::string("failed"));
-    if (status == "drained")
-      ++point.drained;
-    else if (status == "clogged")
-      ++point.clogged;
-    else if (status == "timeout")
-      ++point.timeout;
-    else if (status == "wall_stuck")
-      ++point.wall_stuck;
-    else if (status == "unstable")
-      ++point.unstable;
-    else
-      ++point.failed;
+    const TaskStatus status = record_status(record);
+    switch (status) {
+      case TaskStatus::drained: ++point.drained; break;
+      case TaskStatus::clogged: ++point.clogged; break;
+      case TaskStatus::timeout: ++point.timeout; break;
+      case TaskStatus::wall_stuck: ++point.wall_stuck; break;
+      case TaskStatus::unstable: ++point.unstable; break;
+      case TaskStatus::failed: ++point.failed; break;
+    }
     static const json kNoResult;
     const json& result = record.contains("result") ? record["result"] : kNoResult;
     if (result.is_object()) {

@@ -66,9 +66,6 @@ CostLedger ledger_of(const json& result);
 // A journal record's own run wall time [s] (result.wall_time_s), absent when it has none.
 std::optional<double> wall_time_of(const json& record);
 
-// Whether a run of this status says if its point clogs (drained, clogged, timeout, wall_stuck),
-// and so counts in P(clog) and in the point's observables; unstable and failed runs do not.
-bool counts_for_clogging(const std::string& status);
 
 struct PointSummary {
   std::size_t recorded = 0;  // repetitions in the journal

@@ -10,6 +10,7 @@
 #include "sweep/aggregate.hpp"
 #include "sweep/cost.hpp"
 #include "sweep/hash.hpp"
+#include "sweep/task_status.hpp"
 
 namespace clogmap::sweep {
 namespace {
@@ -32,22 +33,16 @@ std::unordered_map<std::uint64_t, const json*> records_by_id(const std::vector<j
   return by_id;
 }
 
-void count(PointSearch& search, const std::string& status) {
-  if (status == "clogged")
-    ++search.clogged;
-  else if (status == "drained")
-    ++search.drained;
-  else if (status == "wall_stuck")
-    ++search.wall_stuck;
-  else {
-    ++search.other;
-    if (status == "timeout")
-      ++search.timeout;
-    else if (status == "unstable")
-      ++search.unstable;
-    else
-      ++search.failed;
+void count(PointSearch& search, TaskStatus status) {
+  switch (status) {
+    case TaskStatus::clogged: ++search.clogged; return;
+    case TaskStatus::drained: ++search.drained; return;
+    case TaskStatus::wall_stuck: ++search.wall_stuck; return;
+    case TaskStatus::timeout: ++search.timeout; break;
+    case TaskStatus::unstable: ++search.unstable; break;
+    case TaskStatus::failed: ++search.failed; break;
   }
+  ++search.other;
 }
 
 // Run `number` of outer point `point` at `value`, with its journal record when there is one.
@@ -82,10 +77,9 @@ std::vector<Observation> take_round(PointSearch& search, std::size_t first) {
   std::vector<Observation> seen;
   for (std::size_t i = first; i < search.runs.size(); ++i) {
     if (search.runs[i].record.is_null()) continue;
-    const std::string status = search.runs[i].record.value("status", std::string());
+    const TaskStatus status = record_status(search.runs[i].record);
     count(search, status);
-    if (status == "clogged" || status == "drained" || status == "wall_stuck")
-      seen.push_back({search.runs[i].value, status == "clogged"});
+    if (is_observation(status)) seen.push_back({search.runs[i].value, status == TaskStatus::clogged});
   }
   return seen;
 }

@@ -6,6 +6,7 @@
 #include "config/run_config_json.hpp"
 #include "sweep/boundary.hpp"
 #include "sweep/driver.hpp"
+#include "sweep/task_status.hpp"
 
 namespace clogmap::sweep {
 
@@ -124,8 +125,7 @@ ClusterProgress progress_of_records(const SweepSpec& spec, const TaskSet& tasks,
         continue;
       }
       ++s.done;
-      const std::string status = r.value("status", std::string("failed"));
-      s.failed += status == "failed" || status == "unstable" ? 1 : 0;
+      s.failed += is_failure(record_status(r)) ? 1 : 0;
       add_ratio(ratios, r, t.expected_cost_s);
     }
   }

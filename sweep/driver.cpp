@@ -18,6 +18,7 @@
 #include "sweep/checkpoint.hpp"
 #include "sweep/hash.hpp"
 #include "sweep/output.hpp"
+#include "sweep/task_status.hpp"
 
 namespace clogmap::sweep {
 namespace {
@@ -50,11 +51,6 @@ class DirectoryLock {
  private:
   int fd_;
 };
-
-bool is_failure(const json& record) {
-  const std::string status = record.value("status", std::string("failed"));
-  return status == "failed" || status == "unstable";
-}
 
 void add_report(SchedulerReport& into, const SchedulerReport& round) {
   into.finished += round.finished;
@@ -369,7 +365,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const TaskSet& tasks, const SweepO
     if (done[t.index].is_null())
       pending.push_back(&t);
     else
-      failed_before += is_failure(done[t.index]) ? 1 : 0;  // recorded failures are results: not retried
+      failed_before += is_failure(record_status(done[t.index])) ? 1 : 0;  // recorded failures are results: not retried
   }
   outcome.done_before = outcome.total - pending.size();
 
@@ -534,8 +530,8 @@ std::string status_text(const SweepSpec& spec, const TaskSet& tasks, const Journ
       continue;
     }
     ++done[t.point];  // a record counts wherever it came from: results are pure functions
-    failed[t.point] += is_failure(r) ? 1 : 0;
-    clogged[t.point] += r.value("status", std::string()) == "clogged" ? 1 : 0;
+    failed[t.point] += is_failure(record_status(r)) ? 1 : 0;
+    clogged[t.point] += record_status(r) == TaskStatus::clogged ? 1 : 0;
   }
   std::string out = "sweep " + spec.name + " (spec " + spec.hash + "), " + std::to_string(points) +
                     " grid points x " + std::to_string(spec.repetitions) + " repetitions";

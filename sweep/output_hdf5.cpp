@@ -17,6 +17,7 @@
 #include "sweep/hash.hpp"
 #include "sweep/journal.hpp"
 #include "sweep/output.hpp"
+#include "sweep/task_status.hpp"
 #include "source_revision.hpp"
 
 namespace clogmap::sweep {
@@ -229,7 +230,7 @@ void task_table(Writer& w, hid_t tasks, const std::vector<TaskRow>& rows) {
     repetition.push_back(static_cast<std::uint64_t>(t.repetition));
     seed.push_back(t.seed);
     id.push_back(hex64(t.id));
-    status.push_back(r.is_null() ? "pending" : r.value("status", std::string("failed")));
+    status.push_back(r.is_null() ? "pending" : to_string(record_status(r)));
     error.push_back(r.is_null() ? "" : r.value("error", std::string()));
     const json& result = r.is_null() ? r : r["result"];
     for (std::size_t o = 0; o < kObservables.size(); ++o)
@@ -309,8 +310,7 @@ std::vector<double> pooled_bond_mean(const SweepData& d, const char* when) {
   for (const Task& t : d.tasks.tasks) {
     const json& record = d.records[t.index];
     if (!record.is_object()) continue;
-    const std::string status = record.value("status", std::string("failed"));
-    if (!counts_for_clogging(status)) continue;
+    if (!counts_for_clogging(record_status(record))) continue;
     const json& result = result_of(record);
     if (!result.is_object() || !result.contains("bond_number") || !result["bond_number"].contains(when)) continue;
     const json& bond = result["bond_number"][when];
@@ -565,7 +565,7 @@ std::string boundary_image(const BoundaryData& d) {
       run_point.push_back(r.task.point);
       run_round.push_back(r.round);
       run_value.push_back(r.value);
-      run_status.push_back(r.record.is_null() ? "pending" : r.record.value("status", std::string("failed")));
+      run_status.push_back(r.record.is_null() ? "pending" : to_string(record_status(r.record)));
     }
   const hid_t tasks = w.group(root, "tasks");
   task_table(w, tasks, rows);

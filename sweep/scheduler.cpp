@@ -123,9 +123,9 @@ int default_threads() {
   return std::max(1, omp_get_num_procs());
 }
 
-json task_record(const Task& task, const json& result, const std::string& status, const std::string& error) {
-  json record = {{"id", hex64(task.id)}, {"index", task.index}, {"point", task.point}, {"repetition", task.repetition},
-                 {"seed", task.seed},    {"status", status},    {"result", result}};
+json task_record(const Task& task, const json& result, TaskStatus status, const std::string& error) {
+  json record = {{"id", hex64(task.id)}, {"index", task.index},         {"point", task.point}, {"repetition", task.repetition},
+                 {"seed", task.seed},    {"status", to_string(status)}, {"result", result}};
   if (!error.empty()) record["error"] = error;
   return record;
 }
@@ -175,7 +175,7 @@ json run_task(const Task& task, const json& run_config, const std::atomic<bool>*
       resume.clear();
       result = engine::run(config, hooks);
     }
-    const std::string status = engine::to_string(result.status);
+    const TaskStatus status = task_status(result.status);
     if (steps_this_call != nullptr) *steps_this_call = result.particle_steps - std::min(steps_before, result.particle_steps);
     json result_json = config::result_to_json(result, run_config);
     // Per-particle exit details and the config (the task id stands for it) would multiply the
@@ -187,9 +187,9 @@ json run_task(const Task& task, const json& run_config, const std::atomic<bool>*
   } catch (const engine::RunCancelled&) {
     throw;
   } catch (const std::exception& e) {
-    return task_record(task, nullptr, "failed", e.what());
+    return task_record(task, nullptr, TaskStatus::failed, e.what());
   } catch (...) {
-    return task_record(task, nullptr, "failed", "unknown exception");
+    return task_record(task, nullptr, TaskStatus::failed, "unknown exception");
   }
 }
 
@@ -236,7 +236,7 @@ SchedulerReport run_tasks(const TaskSet& tasks, std::vector<const Task*> pending
       continue;
     }
     const double busy_s = std::chrono::duration<double>(Clock::now() - run_start).count();
-    const bool failed = record["status"] == "failed" || record["status"] == "unstable";
+    const bool failed = is_failure(record_status(record));
     const auto t0 = Clock::now();
     try {
       journal.append(record);

@@ -10,6 +10,7 @@
 
 #include "sweep/checkpoint.hpp"
 #include "sweep/journal.hpp"
+#include "sweep/task_status.hpp"
 #include "sweep/tasks.hpp"
 
 namespace clogmap::sweep {
@@ -52,7 +53,7 @@ struct SchedulerReport {
 
 // The journal record of one task: identity, status ("failed" for exceptions), reason, and
 // config::result_to_json of the run when there is one.
-json task_record(const Task& task, const json& result, const std::string& status, const std::string& error);
+json task_record(const Task& task, const json& result, TaskStatus status, const std::string& error);
 
 // Runs one task and returns its record; on_steps (optional) sees the run's particle steps so
 // far. With `checkpoints`, goes on from the task's checkpoint when there is a usable one (else

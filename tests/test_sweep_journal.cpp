@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include "sweep/journal.hpp"
+#include "sweep/task_status.hpp"
 #include "tests/sweep_test_support.hpp"
 
 namespace {
@@ -124,4 +125,27 @@ TEST_CASE("sweep journal: an earlier hash of the same sweep opens it; renaming i
   CHECK(scan.discarded == 1);
   sw::rename_journal_spec(tmp / "none.log", "0123456789abcdef");
   CHECK_FALSE(std::filesystem::exists(tmp / "none.log"));
+}
+
+TEST_CASE("task status: one parser of the journal's status text") {
+  using clogmap::sweep::TaskStatus;
+  namespace sw = clogmap::sweep;
+  for (const TaskStatus s : {TaskStatus::drained, TaskStatus::clogged, TaskStatus::timeout, TaskStatus::unstable,
+                             TaskStatus::wall_stuck, TaskStatus::failed})
+    CHECK(sw::record_status(sw::json{{"status", sw::to_string(s)}}) == s);
+  for (const auto e : {clogmap::engine::RunStatus::drained, clogmap::engine::RunStatus::clogged,
+                       clogmap::engine::RunStatus::timeout, clogmap::engine::RunStatus::unstable,
+                       clogmap::engine::RunStatus::wall_stuck})
+    CHECK(std::string(sw::to_string(sw::task_status(e))) == clogmap::engine::to_string(e));
+  // What no version wrote, or no status at all, is a failure, never an outcome.
+  CHECK(sw::record_status(sw::json{{"status", "Clogged"}}) == TaskStatus::failed);
+  CHECK(sw::record_status(sw::json{{"status", 3}}) == TaskStatus::failed);
+  CHECK(sw::record_status(sw::json::object()) == TaskStatus::failed);
+  CHECK(sw::record_status(sw::json()) == TaskStatus::failed);
+  CHECK(sw::counts_for_clogging(TaskStatus::timeout));
+  CHECK_FALSE(sw::is_observation(TaskStatus::timeout));
+  CHECK(sw::is_observation(TaskStatus::wall_stuck));
+  CHECK_FALSE(sw::counts_for_clogging(TaskStatus::unstable));
+  CHECK(sw::is_failure(TaskStatus::unstable));
+  CHECK_FALSE(sw::is_failure(TaskStatus::timeout));
 }
