@@ -372,7 +372,8 @@ def dt_sweep(folder, clogged_of_32, runs=32):
                        {"point": np.repeat([0, 1], runs), "status": np.array(status)})
 
 
-@pytest.mark.parametrize("counts, verdict", [((16, 18), "pass"), ((4, 26), "FAIL")])
+# (4, 11): not significant (Fisher p = 0.075) but 0.22 apart, beyond the 0.2 margin.
+@pytest.mark.parametrize("counts, verdict", [((16, 18), "pass"), ((4, 26), "FAIL"), ((4, 11), "FAIL"), ((4, 10), "pass")])
 def test_dt_convergence_verdict(tmp_path, counts, verdict):
     rows = check.check_dt_convergence(dt_sweep(str(tmp_path / "dt"), counts), str(tmp_path / "dt.png"))
     assert rows[0][3].split()[0] == verdict

@@ -240,7 +240,8 @@ def fisher_exact_p(k1, n1, k2, n2):
 
 
 def check_dt_convergence(sweep, out):
-    """docs/model.md §3: halving dt leaves P(clog) unchanged within its error."""
+    """docs/model.md §3 and §9: halving dt leaves P(clog) near phi_c unchanged: not different
+    (Fisher p >= 0.05) and within 0.2, the margin §9 sets for any change to dt or the protocol."""
     dt = sweep.task_axis("dt_s")
     status = sweep.data["tasks/status"]
     counted = np.isin(status, COUNTED_STATUSES)
@@ -251,7 +252,8 @@ def check_dt_convergence(sweep, out):
     wanted = sweep.spec["repetitions"]
     detail = ", ".join(f"dt = {d:.4g} s: {kk}/{nn} clogged" for d, kk, nn in zip(arms, k, n))
     if len(arms) != 2 or min(n) < wanted:
-        return [("P(clog) unchanged when dt is halved", detail + f" (of {wanted} each)", "p >= 0.05", "in progress")]
+        return [("P(clog) unchanged when dt is halved", detail + f" (of {wanted} each)",
+                 "Fisher p >= 0.05 and |difference| < 0.2", "in progress")]
     p = fisher_exact_p(k[0], n[0], k[1], n[1])
     diff = k[1] / n[1] - k[0] / n[0]
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
@@ -263,8 +265,9 @@ def check_dt_convergence(sweep, out):
     ax.set_ylim(-0.02, 1.02)
     finish(fig, ax, sweep, out, "dt [s]", "clog probability (95 % Wilson interval)",
            f"dt convergence at phi_c(1 G): Fisher p = {p:.2f}")
-    return [("P(clog) unchanged when dt is halved", detail + f"; difference {diff:+.2f}", "Fisher p >= 0.05",
-             f"{'pass' if p >= 0.05 else 'FAIL'} (p = {p:.3f})")]
+    verdict = "pass" if p >= 0.05 and abs(diff) < 0.2 else "FAIL"
+    return [("P(clog) unchanged when dt is halved", detail + f"; difference {diff:+.2f}",
+             "Fisher p >= 0.05 and |difference| < 0.2", f"{verdict} (p = {p:.3f}, |difference| {abs(diff):.2f})")]
 
 
 def exponential_d_star(sizes):
