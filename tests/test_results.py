@@ -421,3 +421,14 @@ def test_summary_and_exit_status(tmp_path, capsys):
     assert (root / "beverloo_gravity.png").exists()
     gravity_sweep(str(root / "beverloo_gravity"), 0.8)
     assert check.main(str(root)) == 1
+
+
+def test_dt_convergence_judges_each_halving(tmp_path):
+    dt = [4e-7, 2e-7, 1e-7]
+    status = []
+    for k in (4, 11, 12):  # the first halving 0.22 apart, the second 0.03
+        status += ["clogged"] * k + ["drained"] * (32 - k)
+    sweep = write_sweep(str(tmp_path / "dt3"), {"dt_s": dt}, 32, {"point": np.repeat([0, 1, 2], 32), "status": np.array(status)})
+    rows = check.check_dt_convergence(sweep, str(tmp_path / "dt3.png"), "second sample")
+    assert [r[3].split()[0] for r in rows] == ["FAIL", "pass"]
+    assert rows[0][0] == "second sample: 4e-07 -> 2e-07 s"

@@ -239,9 +239,10 @@ def fisher_exact_p(k1, n1, k2, n2):
     return min(1.0, sum(q for q in prob if q <= observed * (1 + 1e-9)))
 
 
-def check_dt_convergence(sweep, out):
+def check_dt_convergence(sweep, out, label="P(clog) unchanged when dt is halved"):
     """docs/model.md §3 and §9: halving dt leaves P(clog) near phi_c unchanged: not different
-    (Fisher p >= 0.05) and within 0.2, the margin §9 sets for any change to dt or the protocol."""
+    (Fisher p >= 0.05) and within 0.2, the margin §9 sets for any change to dt or the protocol.
+    With more than two arms (dt, dt/2, dt/4, ...) each halving is judged on its own."""
     dt = sweep.task_axis("dt_s")
     status = sweep.data["tasks/status"]
     counted = np.isin(status, COUNTED_STATUSES)
@@ -251,11 +252,18 @@ def check_dt_convergence(sweep, out):
     n = [int((counted & (dt == d)).sum()) for d in arms]
     wanted = sweep.spec["repetitions"]
     detail = ", ".join(f"dt = {d:.4g} s: {kk}/{nn} clogged" for d, kk, nn in zip(arms, k, n))
-    if len(arms) != 2 or min(n) < wanted:
-        return [("P(clog) unchanged when dt is halved", detail + f" (of {wanted} each)",
-                 "Fisher p >= 0.05 and |difference| < 0.2", "in progress")]
-    p = fisher_exact_p(k[0], n[0], k[1], n[1])
-    diff = k[1] / n[1] - k[0] / n[0]
+    expected = "Fisher p >= 0.05 and |difference| < 0.2"
+    if len(arms) < 2 or min(n) < wanted:
+        return [(label, detail + f" (of {wanted} each)", expected, "in progress")]
+    rows, title = [], []
+    for i in range(len(arms) - 1):
+        p = fisher_exact_p(k[i], n[i], k[i + 1], n[i + 1])
+        diff = k[i + 1] / n[i + 1] - k[i] / n[i]
+        verdict = "pass" if p >= 0.05 and abs(diff) < 0.2 else "FAIL"
+        step = "" if len(arms) == 2 else f": {arms[i]:.4g} -> {arms[i + 1]:.4g} s"
+        rows.append((label + step, detail + f"; difference {diff:+.2f}", expected,
+                     f"{verdict} (p = {p:.3f}, |difference| {abs(diff):.2f})"))
+        title.append(f"p = {p:.2f}")
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
     for d, kk, nn in zip(arms, k, n):
         lo, hi = wilson(kk, nn)
@@ -264,10 +272,8 @@ def check_dt_convergence(sweep, out):
     ax.set_xscale("log")
     ax.set_ylim(-0.02, 1.02)
     finish(fig, ax, sweep, out, "dt [s]", "clog probability (95 % Wilson interval)",
-           f"dt convergence at phi_c(1 G): Fisher p = {p:.2f}")
-    verdict = "pass" if p >= 0.05 and abs(diff) < 0.2 else "FAIL"
-    return [("P(clog) unchanged when dt is halved", detail + f"; difference {diff:+.2f}",
-             "Fisher p >= 0.05 and |difference| < 0.2", f"{verdict} (p = {p:.3f}, |difference| {abs(diff):.2f})")]
+           f"dt convergence at phi_c(1 G): Fisher {', '.join(title)}")
+    return rows
 
 
 def exponential_d_star(sizes):
@@ -375,7 +381,7 @@ def main(root):
     rows = []
     sweeps = {name: load(root, name)
               for name in ["beverloo_gravity", "beverloo_orifice", "clog_noncohesive", "avalanche", "avalanche_first",
-                           "dt_convergence"]}
+                           "dt_convergence", "dt_convergence_quarter"]}
     checks = [
         ("beverloo_gravity", lambda s: check_beverloo_gravity(s, os.path.join(root, "beverloo_gravity.png"))),
         ("beverloo_orifice", lambda s: check_beverloo_orifice(s, os.path.join(root, "beverloo_orifice.png"),
@@ -384,6 +390,8 @@ def main(root):
         ("avalanche", lambda s: check_avalanche(s, os.path.join(root, "avalanche.png"))),
         ("avalanche_first", lambda s: check_avalanche_first(s, os.path.join(root, "avalanche_first.png"))),
         ("dt_convergence", lambda s: check_dt_convergence(s, os.path.join(root, "dt_convergence.png"))),
+        ("dt_convergence_quarter", lambda s: check_dt_convergence(s, os.path.join(root, "dt_convergence_quarter.png"),
+                                                                  "second sample: P(clog) unchanged when dt is halved")),
     ]
     for name, check in checks:
         if sweeps[name] is None:

@@ -9,6 +9,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${VALIDATION_OUT:-results/validation}
 names=("$@")
-[ ${#names[@]} -gt 0 ] || names=(beverloo_gravity beverloo_orifice clog_noncohesive avalanche avalanche_first dt_convergence)
+[ ${#names[@]} -gt 0 ] || names=(beverloo_gravity beverloo_orifice clog_noncohesive avalanche avalanche_first dt_convergence dt_convergence_quarter)
 RESULTS=$out SPECS=validate/specs science/run.sh "${names[@]}"
 /usr/bin/python3 validate/check.py "$out"
