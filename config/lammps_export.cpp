@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
+#include <stdexcept>
 
 #include "config/run_config_json.hpp"
 #include "engine/discharge.hpp"
@@ -85,6 +86,12 @@ LammpsPairStyle parse_lammps_pair_style(const std::string& text) {
   throw InputError("--pair-style", "must be auto, gran/hertz/history or granular, not '" + text + "'");
 }
 
+LammpsStop parse_lammps_stop(const std::string& text) {
+  if (text == "steps") return LammpsStop::steps;
+  if (text == "clog-rules") return LammpsStop::clog_rules;
+  throw InputError("--stop", "must be steps or clog-rules, not '" + text + "'");
+}
+
 LammpsWalls parse_lammps_walls(const std::string& text) {
   if (text == "intersect") return LammpsWalls::intersect;
   if (text == "per-segment") return LammpsWalls::per_segment;
@@ -132,14 +139,23 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
                        "gran/hertz/history has no cohesion: use --pair-style granular");
   }
 
+  const bool clog_rules = options.stop == LammpsStop::clog_rules;
+  if (clog_rules && config.unclog_taps > 0)
+    throw InputError("unclog_taps", "the LAMMPS stop rules end at the first clog: set unclog_taps=0 or use --stop steps");
+
+  const bool pour = options.fill_record != nullptr;
+  if (pour && !clog_rules) throw std::invalid_argument("export_lammps: a fill record needs LammpsStop::clog_rules");
+
   LammpsExport ex;
   ex.pair_style = style == LammpsPairStyle::hertz_history ? "gran/hertz/history" : "granular";
   ex.dt_s = setup.dt_s;
   const double g = config.gravity_G * engine::kStandardGravity;
   const std::size_t n = p.size();
-  // engine::run's cap after plug removal, from the disks present.
-  const double max_time =
-      n > 0 ? engine::estimate_drain(p, hopper, config.hopper.orifice_m, g, config.max_time_s).max_time_s : 0.0;
+  // engine::run's drain estimate and cap after plug removal, from the disks present.
+  const engine::DrainEstimate drain =
+      n > 0 ? engine::estimate_drain(p, hopper, config.hopper.orifice_m, g, config.max_time_s)
+            : engine::DrainEstimate{0.0, 0.0, 0.0};
+  const double max_time = drain.max_time_s;
   ex.steps = options.steps > 0 ? options.steps : std::max<std::int64_t>(1, std::llround(max_time / ex.dt_s));
   const std::int64_t thermo =
       options.thermo_every > 0 ? options.thermo_every : std::max<std::int64_t>(1, ex.steps / 100);
@@ -147,17 +163,40 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
   // ---- data file ----
   const double w = 0.5 * hopper.top_width_m, margin = 0.1 * hopper.top_width_m;
   const double x_lo = -w - 2 * margin, x_hi = w + 2 * margin;
-  const double y_lo = hopper.y_removal_m, y_hi = hopper.y_top_m + margin;
+  double y_hi = hopper.y_top_m + margin;
+  const double y_lo = hopper.y_removal_m;
+  if (pour) {
+    // Batches go in where clogmap placed them, raised when LAMMPS's pile stands higher: room above.
+    for (const engine::FillBatch& b : options.fill_record->batches)
+      for (std::size_t k = 0; k < b.y.size(); ++k) y_hi = std::max(y_hi, b.y[k] + b.radius[k] + margin);
+    y_hi += 0.25 * (hopper.y_top_m - hopper.y_exit_m);
+  }
   const double z_half = 0.5 * hopper.top_width_m;
-  {
+  const auto data_header = [&](std::size_t atoms, const std::string& what) {
     std::ostringstream d;
-    d << "LAMMPS data file: clogmap hopper state (atom_style sphere, 2D, SI units)"
+    d << "LAMMPS data file: " << what << " (atom_style sphere, 2D, SI units)"
       << (options.provenance.empty() ? "" : "; " + options.provenance) << "\n\n"
-      << n << " atoms\n1 atom types\n\n"
+      << atoms << " atoms\n1 atom types\n\n"
       << num(x_lo) << ' ' << num(x_hi) << " xlo xhi\n"
       << num(y_lo) << ' ' << num(y_hi) << " ylo yhi\n"
-      << num(-z_half) << ' ' << num(z_half) << " zlo zhi\n\n"
-      << "Atoms # sphere\n\n";
+      << num(-z_half) << ' ' << num(z_half) << " zlo zhi\n\n";
+    return d.str();
+  };
+  if (pour) {
+    ex.data_file = data_header(0, "the empty hopper; the batch_NN.data files hold clogmap's fill batches");
+    for (std::size_t b = 0; b < options.fill_record->batches.size(); ++b) {
+      const engine::FillBatch& batch = options.fill_record->batches[b];
+      std::ostringstream d;
+      d << data_header(batch.x.size(), "clogmap fill batch " + std::to_string(b + 1) + ", at rest where it went in")
+        << "Atoms # sphere\n\n";
+      for (std::size_t k = 0; k < batch.x.size(); ++k)
+        d << batch.id[k] + 1 << " 1 " << num(2.0 * batch.radius[k]) << ' '
+          << num(config.particles.density_kg_m3) << ' ' << num(batch.x[k]) << ' ' << num(batch.y[k]) << " 0\n";
+      ex.batch_files.push_back(d.str());
+    }
+  } else {
+    std::ostringstream d;
+    d << data_header(n, "clogmap hopper state") << "Atoms # sphere\n\n";
     for (std::size_t i = 0; i < n; ++i)
       d << p.id[i] + 1 << " 1 " << num(2.0 * p.radius[i]) << ' ' << num(config.particles.density_kg_m3) << ' '
         << num(p.x[i]) << ' ' << num(p.y[i]) << " 0\n";
@@ -222,8 +261,14 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
                      "oblique impact run twice gave two outcomes, one matching clogmap to 1e-3, the other not "
                      "(bench/lammps_contact_check.py part 4); gran/hertz/history is deterministic");
   }
-  approx.push_back("Tangential springs at plug removal are not exported (a data file has no contact history): "
-                   "LAMMPS starts every spring at zero");
+  if (pour)
+    approx.push_back("The fill: LAMMPS pours clogmap's batches (its sizes and places, each batch raised by as much "
+                     "as LAMMPS's pile stands higher than clogmap's did) by clogmap's batch and settle rules, "
+                     "tested every " + num(0.01) + " sqrt(<d>/g) instead of every 50 steps; the settled piles differ "
+                     "as two samples of the same pour");
+  else
+    approx.push_back("Tangential springs at plug removal are not exported (a data file has no contact history): "
+                     "LAMMPS starts every spring at zero");
   approx.push_back("Exits: clogmap removes disks below y = " + num(hopper.y_removal_m) +
                    " m every ~1 us; LAMMPS loses them at that box face at the next reneighbouring");
   if (options.walls == LammpsWalls::intersect)
@@ -241,10 +286,17 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
   s << "# in.clogmap: a clogmap hopper state run in LAMMPS (written by clogmap export-lammps)\n";
   if (!options.provenance.empty()) s << "# " << options.provenance << "\n";
   s << "#\n"
-       "# Run:  lmp -in in.clogmap [-var nsteps N]   (serial; OMP_NUM_THREADS=1 for one core)\n"
-       "# State: " << n << " disks of the filled hopper at plug removal, atom_style sphere (3D sphere mass\n"
-       "#   4/3 pi R^3 rho and inertia 2/5 m R^2, as clogmap), z = 0, fix enforce2d. The plug is not\n"
-       "#   exported: it is removed at t = 0.\n"
+    << (clog_rules ? "# Run:  lmp -in in.clogmap   (serial; OMP_NUM_THREADS=1 for one core; -in, not <: the\n"
+                     "#   stop rules loop with jump SELF)\n"
+                   : "# Run:  lmp -in in.clogmap [-var nsteps N]   (serial; OMP_NUM_THREADS=1 for one core)\n")
+    << (pour ? "# State: the empty hopper, plug in; LAMMPS pours clogmap's " +
+                   std::to_string(options.fill_record->batches.size()) +
+                   " fill batches (batch_NN.data) by clogmap's\n#   fill rules, removes the plug once the pile has "
+                   "settled (or at the fill's time cap) and discharges it.\n"
+             : "# State: " + std::to_string(n) + " disks of the filled hopper at plug removal. The plug is not exported: "
+                   "it is\n#   removed at t = 0.\n")
+    << "# Disks: atom_style sphere (3D sphere mass 4/3 pi R^3 rho and inertia 2/5 m R^2, as clogmap), z = 0,\n"
+       "#   fix enforce2d.\n"
        "#\n"
        "# Matches clogmap exactly (docs/model.md; checked with bench/lammps_contact_check.py):\n"
        "#   walls: the line segments of engine::make_hopper (reservoir, converging, throat), as solid\n"
@@ -289,8 +341,9 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
     for (const auto& name : solids.names) s << ' ' << name;
     s << "\nfix walls all wall/gran/region " << wall_law << " region hopper_walls\n\n";
   } else {
-    // One fix per solid the pile can reach: the reservoir's only when a disk is above the cone top.
-    double pile_top = hopper.y_exit_m;
+    // One fix per solid the pile can reach: the reservoir's only when a disk is above the cone top
+    // (always while LAMMPS pours: the batches go in high).
+    double pile_top = pour ? hopper.y_top_m : hopper.y_exit_m;
     for (std::size_t i = 0; i < n; ++i) pile_top = std::max(pile_top, p.y[i] + p.radius[i]);
     s << "# One wall fix per segment the pile can touch (as a LAMMPS user would write it).\n";
     for (const auto& name : solids.names)
@@ -302,12 +355,166 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
        "fix integrate all nve/sphere\n"
        "fix twod all enforce2d\n\n"
        "# Disks leaving through the bottom face (y = " << num(hopper.y_removal_m) << " m) are lost, as clogmap removes them.\n"
-       "thermo_style custom step time atoms ke\n"
-       "thermo_modify lost ignore norm no flush yes\n"
-       "thermo " << thermo << "\n"
-       "# dump snap all custom " << thermo << " dump.lammpstrj id type radius x y z vx vy vz\n"
-       "variable nsteps index " << ex.steps << "\n"
-       "run ${nsteps}\n";
+       "#   (thermo_modify after thermo_style: a thermo_style resets it)\n";
+  if (!clog_rules) {
+    s << "thermo_style custom step time atoms ke\n"
+         "thermo_modify lost ignore norm no flush yes\n"
+         "thermo " << thermo << "\n"
+         "# dump snap all custom " << thermo << " dump.lammpstrj id type radius x y z vx vy vz\n"
+         "variable nsteps index " << ex.steps << "\n"
+         "run ${nsteps}\n";
+  } else {
+    const double mean_d = drain.mean_diameter_m;
+    const double thick = 0.1 * hopper.top_width_m;
+    s << "variable t_plug equal 0\n";
+    if (pour) {
+      const engine::FillRecord& f = *options.fill_record;
+      const std::vector<engine::FillBatch>& batches = options.fill_record->batches;
+      // The fill's tests at this cadence in the model's own time: 45 us at 1 G with the fast
+      // preset, against 0.1 s for a batch to fall through the hopper.
+      const std::int64_t fill_chunk =
+          std::max<std::int64_t>(1, std::llround(0.01 * std::sqrt(mean_d / g) / ex.dt_s));
+      s << "\n# The fill (docs/model.md §4), poured by LAMMPS: clogmap's batches, each at rest where clogmap put it\n"
+           "# (raised by as much as LAMMPS's pile stands higher than clogmap's did then), the next one in once\n"
+           "# the last has left its band, or landed (mean speed below 0.5 sqrt(g <d>) once it has had the time to\n"
+           "# fall through its band), or T_fall after it went in; settled when all are in, the last has had that\n"
+           "# time, and the mean speed of all is below the settle speed; the fill's time cap ends it regardless.\n"
+           "# Tested every " << fill_chunk << " steps.\n"
+           "region plug_solid block " << num(-0.5 * config.hopper.orifice_m) << ' ' << num(0.5 * config.hopper.orifice_m)
+        << ' ' << num(hopper.y_exit_m - thick) << ' ' << num(hopper.y_exit_m) << ' ' << num(-thick) << ' ' << num(thick)
+        << " side out units box\n"
+           "fix plug all wall/gran/region " << wall_law << " region plug_solid\n"
+           "variable r_top atom y+radius\n"
+           "variable speed atom sqrt(vx*vx+vy*vy)\n"
+           "compute pile_top all reduce max v_r_top\n"
+           "compute speed_all all reduce ave v_speed\n"
+           "variable fall_time equal " << num(f.fall_time_s) << "\n"
+           "variable landed_speed equal " << num(f.landed_speed_m_s) << "\n"
+           "variable settle_speed equal " << num(f.settle_speed_m_s) << "\n"
+           "variable fill_cap equal " << num(f.time_cap_s) << "\n"
+           "variable past_fill_cap equal time>v_fill_cap\n"
+           "variable fill_end string time_cap\n";
+      for (std::size_t b = 0; b < batches.size(); ++b) {
+        const engine::FillBatch& batch = batches[b];
+        char tag[16];
+        std::snprintf(tag, sizeof tag, "%02zu", b + 1);
+        const double two_r_max = 2.0 * *std::max_element(batch.radius.begin(), batch.radius.end());
+        s << "# Batch " << tag << ": " << batch.x.size() << " disks, clogmap's band bottom " << num(batch.band_bottom_m)
+          << " m (2 r_max above its pile top), put in at t = " << num(batch.time_s) << " s\n";
+        if (b == 0)
+          s << "variable shift equal 0\n";
+        else
+          s << "variable shift equal $((c_pile_top+" << num(two_r_max - batch.band_bottom_m) << ">0)*(c_pile_top+"
+            << num(two_r_max - batch.band_bottom_m) << "))\n";
+        s << "read_data batch_" << tag << ".data add merge shift 0 ${shift} 0 group batch_" << tag << "\n"
+             "variable t_in equal $(time)\n"
+             "variable bottom equal $(" << num(batch.band_bottom_m) << "+v_shift)\n"
+             "compute top_" << tag << " batch_" << tag << " reduce max v_r_top\n"
+             "compute speed_" << tag << " batch_" << tag << " reduce ave v_speed\n"
+             "thermo_style custom step time atoms c_pile_top c_speed_all c_top_" << tag << " c_speed_" << tag << "\n"
+             "thermo_modify lost ignore norm no flush yes\n"
+             "thermo 0\n"
+             "run " << fill_chunk << "\n";
+        if (b + 1 < batches.size()) {
+          s << "variable next equal (c_top_" << tag << "<v_bottom)+(time-v_t_in>=" << num(batch.min_flight_s)
+            << ")*(c_speed_" << tag << "<v_landed_speed)+(time-v_t_in>v_fall_time)+v_past_fill_cap\n"
+               "label wait_" << tag << "\n"
+               "if \"${next} == 0\" then \"run " << fill_chunk << " pre no post no\" \"jump SELF wait_" << tag << "\"\n"
+               "if \"${past_fill_cap}\" then \"jump SELF plug_removal\"\n";
+        } else {
+          s << "variable settled equal (time-v_t_in>=" << num(batch.min_flight_s)
+            << ")*(c_speed_all<v_settle_speed)\n"
+               "label settle\n"
+               "if \"${settled}\" then \"variable fill_end string settled\" \"jump SELF plug_removal\"\n"
+               "if \"${past_fill_cap}\" then \"jump SELF plug_removal\"\n"
+               "run " << fill_chunk << " pre no post no\n"
+               "jump SELF settle\n";
+        }
+      }
+      s << "label plug_removal\n"
+           "unfix plug\n"
+           "variable t_plug equal $(time)\n"
+           "print \"\"\"fill_end ${fill_end}\nfill_time_s ${t_plug}\natoms $(atoms)\npile_top_m $(c_pile_top)\n"
+           "mean_speed_m_s $(c_speed_all)\"\"\" file fill.txt screen no\n"
+           "write_dump all custom plug_removal.dump id radius x y vx vy\n";
+    }
+    // Exits are checked at this cadence in the model's own time (docs/model.md §8), 100 of
+    // clogmap's exit checks: 90 us at 1 G with the fast preset, against ~200 us between exits in
+    // flow and tau >= 0.1 T_drain, while each `run` between checks costs LAMMPS well under 1 %.
+    const double check_s = 0.02 * std::sqrt(mean_d / g);
+    const std::int64_t chunk = std::max<std::int64_t>(1, std::llround(check_s / ex.dt_s));
+    const double chunk_s = static_cast<double>(chunk) * ex.dt_s;
+    const int n_total = config.particles.count;
+    s << "\n# Stop rules of clogmap's discharge (docs/model.md §4), tested every " << chunk
+      << " steps (" << num(chunk_s) << " s):\n"
+         "#   drained: at least ceil(0.95 N) disks below the removal line;\n"
+         "#   at rest: no exit for tau = max(0.1 T_drain, 20 mean inter-exit intervals) since the last exit\n"
+         "#     (or plug removal) and the mean speed of the disks above the exit below 0.01 sqrt(g <d>);\n"
+         "#     clogmap then calls it wall_stuck when an open gap >= d_min crosses the orifice, else\n"
+         "#     clogged when >= 5 % of N remain above the exit: the reader of final.dump decides;\n"
+         "#   timeout: t >= t_max.\n"
+         "# An exit counts at the first check that finds the disk below the removal line (LAMMPS loses\n"
+         "# it at that box face at a later reneighbouring), so exit times are known to one check.\n"
+         "variable n_total equal " << n_total << "\n"
+         "variable drained_count equal " << (19 * n_total + 19) / 20 << "\n"
+         "variable t_drain equal " << num(drain.t_drain_s) << "\n"
+      << (pour && config.max_time_s <= 0
+              ? "# The time cap from LAMMPS's own pile top (3 T_drain + the top disk's fall to the removal line).\n"
+                "variable t_max equal $(3*v_t_drain+sqrt(2*(c_pile_top-(" + num(hopper.y_removal_m) + "))/" + num(g) +
+                    "))\n"
+              : "variable t_max equal " + num(max_time) + "\n")
+      << 
+         "variable tau_min equal 0.1*v_t_drain\n"
+         "variable still_speed equal " << num(0.01 * std::sqrt(g * mean_d)) << "\n"
+         "variable d_min equal " << num(engine::smallest_diameter_m(config.particles.diameter)) << "\n"
+         "region above_removal block INF INF " << num(hopper.y_removal_m) << " INF INF INF units box\n"
+         "region above_exit block INF INF " << num(hopper.y_exit_m) << " INF INF INF units box\n"
+         "variable exits equal v_n_total-count(all,above_removal)\n"
+         "variable n_above_exit equal count(all,above_exit)\n"
+         "variable speed_above_exit atom sqrt(vx*vx+vy*vy)*(y>" << num(hopper.y_exit_m) << ")\n"
+         "compute speed_sum all reduce sum v_speed_above_exit\n"
+         "variable mean_speed equal c_speed_sum/(v_n_above_exit+(v_n_above_exit==0))\n"
+         "# Times from plug removal. Exit history: count at the last check with new exits, first and last exit\n"
+         "# times.\n"
+         "variable t equal time-v_t_plug\n"
+         "variable n_seen equal 0\n"
+         "variable t_first equal 0\n"
+         "variable t_last equal 0\n"
+         "variable tau_flow equal (v_n_seen>=2)*20*(v_t_last-v_t_first)/((v_n_seen-1)*(v_n_seen>=2)+(v_n_seen<2))\n"
+         "variable tau equal (v_tau_flow>v_tau_min)*v_tau_flow+(v_tau_flow<=v_tau_min)*v_tau_min\n"
+         "variable at_rest equal (v_t-v_t_last>=v_tau)*(v_mean_speed<v_still_speed)\n"
+         "variable past_cap equal v_t>=v_t_max\n"
+         "variable stop string timeout\n"
+         "# c_speed_sum in the thermo output keeps it current at the end of every run; thermo 0:\n"
+         "# only each run's first and last step.\n"
+         "thermo_style custom step time atoms v_exits c_speed_sum\n"
+         "thermo_modify lost ignore norm no flush yes\n"
+         "thermo 0\n"
+         "print \"# time_s exits (at each check with new exits)\" file exits.clogmap screen no\n"
+         "# One full setup (new computes and thermo; the plug's fix gone), then runs that skip it.\n"
+         "run 0 post no\n"
+         "# The loop's commands are not echoed: the log keeps each run's thermo lines.\n"
+         "echo none\n"
+         "label check\n"
+         "run " << chunk << " pre no post no\n"
+         "if \"${exits} > ${n_seen} && ${n_seen} == 0\" then \"variable t_first equal $(v_t)\"\n"
+         "if \"${exits} > ${n_seen}\" then \"variable t_last equal $(v_t)\" "
+         "\"variable n_seen equal ${exits}\" \"print '$(v_t) ${exits}' append exits.clogmap screen no\"\n"
+         "if \"${exits} >= ${drained_count}\" then \"variable stop string drained\" \"jump SELF done\"\n"
+         "if \"${at_rest}\" then \"variable stop string at_rest\" \"jump SELF done\"\n"
+         "if \"${past_cap}\" then \"jump SELF done\"\n"
+         "jump SELF check\n"
+         "label done\n"
+         "# One \"key value\" per line (print substitutes no variable inside quotes, so no JSON).\n"
+         "print \"\"\"stop ${stop}\n"
+         "time_s $(v_t)\nexits ${exits}\nn_total ${n_total}\nn_above_exit ${n_above_exit}\n"
+         "t_first_s ${t_first}\nt_last_s ${t_last}\ntau_s ${tau}\nmean_speed_m_s ${mean_speed}\n"
+         "still_speed_m_s ${still_speed}\nt_drain_s ${t_drain}\nt_max_s ${t_max}\nd_min_m ${d_min}\n"
+         "orifice_m " << num(config.hopper.orifice_m) << "\ny_exit_m " << num(hopper.y_exit_m) << "\ny_removal_m "
+      << num(hopper.y_removal_m) << "\ncheck_s " << num(chunk_s)
+      << "\"\"\" file outcome.txt screen no\n"
+         "write_dump all custom final.dump id radius x y vx vy\n";
+  }
   ex.input_script = s.str();
   return ex;
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/config.hpp"
+#include "engine/fill.hpp"
 #include "engine/hopper.hpp"
 #include "engine/simulation.hpp"
 
@@ -36,18 +37,38 @@ enum class LammpsWalls { intersect, per_segment };
 // Parses "intersect" | "per-segment"; throws InputError("--walls", ...).
 LammpsWalls parse_lammps_walls(const std::string& text);
 
+// How the script's run ends. `steps`: after `nsteps` steps (benchmarks, side-by-side checks).
+// `clog_rules`: by clogmap's discharge stop rules (docs/model.md §4), so that LAMMPS decides the
+// outcome itself: at least ceil(0.95 N) out, or no exit for tau with the pile at rest, or the
+// time cap. The rules are tested every few dozen microseconds of simulated time (between
+// short `run`s); the script logs the exits to exits.clogmap and writes outcome.txt and
+// final.dump at the end. Whether a stop with the pile at rest is `clogged` or `wall_stuck`
+// needs the open-gap test across the orifice, which LAMMPS's input language cannot express:
+// the reader of final.dump applies it (validate/lammps_clog.py).
+enum class LammpsStop { steps, clog_rules };
+
+// Parses "steps" | "clog-rules"; throws InputError("--stop", ...).
+LammpsStop parse_lammps_stop(const std::string& text);
+
 struct LammpsExportOptions {
   LammpsPairStyle pair_style = LammpsPairStyle::automatic;
   LammpsWalls walls = LammpsWalls::intersect;
+  LammpsStop stop = LammpsStop::steps;
   std::string data_file_name = "data.clogmap";  // as read_data sees it, relative to the run dir
   std::int64_t steps = 0;    // default of the script's `nsteps` variable; 0: max_time_s / dt
   int thermo_every = 0;      // thermo output interval [steps]; 0: about 100 lines per run
   std::string provenance;    // one line for the headers (command, seed, ...)
+  // With a fill record (clog_rules only): LAMMPS pours the record's batches itself by the fill's
+  // rules (docs/model.md §4), removes the plug and discharges; the data file is the empty
+  // hopper and LammpsExport::batch_files hold the batches. `particles` is still the filled
+  // state: it gives the drain estimate.
+  const engine::FillRecord* fill_record = nullptr;
 };
 
 struct LammpsExport {
   std::string data_file;     // atom_style sphere: id type diameter density x y z, + Velocities
   std::string input_script;  // in.clogmap
+  std::vector<std::string> batch_files;  // batch_01.data, ... (with a fill record)
   std::string pair_style;    // "gran/hertz/history" or "granular" (what `automatic` chose)
   double dt_s;
   std::int64_t steps;

@@ -114,6 +114,13 @@ HopperFill::HopperFill(Simulation& sim, const RunConfig& config, const Hopper& h
 
 double HopperFill::time_s() const { return sim_.time() - t_start_; }
 
+void HopperFill::record(FillRecord* record) {
+  record_ = record;
+  record_->fall_time_s = fall_time_;
+  record_->landed_speed_m_s = landed_speed_;
+  record_->time_cap_s = time_cap_;
+}
+
 bool HopperFill::advance() {
   constexpr int kCheckEvery = 50;
   const double t = time_s();
@@ -142,6 +149,21 @@ bool HopperFill::advance() {
       const double r_max = *std::max_element(radii_.begin(), radii_.end());
       min_flight_ = std::sqrt(2.0 * (band.top_m - band.bottom_m + 2.0 * r_max) / g_);
       inserted_ += static_cast<int>(radii_.size());
+      if (record_) {
+        FillBatch batch;
+        batch.band_bottom_m = band.bottom_m;
+        batch.min_flight_s = min_flight_;
+        batch.time_s = t;
+        for (std::size_t i = last_batch_begin_; i < p.size(); ++i) {
+          batch.id.push_back(p.id[i]);
+          batch.x.push_back(p.x[i]);
+          batch.y.push_back(p.y[i]);
+          batch.radius.push_back(p.radius[i]);
+        }
+        record_->batches.push_back(std::move(batch));
+        if (inserted_ == n_total_)
+          record_->settle_speed_m_s = config_.fill.settle_speed_factor * std::sqrt(g_ * diameter_sum_ / n_total_);
+      }
     }
   }
   sim_.step(kCheckEvery);
@@ -188,8 +210,10 @@ void HopperFill::load_state(StateReader& in) {
   in.get(settled_);
 }
 
-FillOutcome fill_hopper(Simulation& sim, const RunConfig& config, const Hopper& hopper, Rng& rng) {
+FillOutcome fill_hopper(Simulation& sim, const RunConfig& config, const Hopper& hopper, Rng& rng,
+                        FillRecord* record) {
   HopperFill fill(sim, config, hopper, rng);
+  if (record) fill.record(record);
   while (fill.advance()) {
   }
   return fill.outcome();

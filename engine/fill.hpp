@@ -24,6 +24,22 @@ double mean_speed(const Particles& p);
 // The simulation of a hopper run: its walls, derived material, dt, skin and capacity.
 SimulationSetup hopper_simulation_setup(const RunConfig& config, const Hopper& hopper);
 
+// One batch as the fill put it in: its disks (ids, places, radii) at rest where they were
+// placed, its band's bottom, the time it needs to fall through the band (the landing test waits
+// that long) and when it went in (since the fill began).
+struct FillBatch {
+  std::vector<std::uint32_t> id;
+  std::vector<double> x, y, radius;
+  double band_bottom_m = 0, min_flight_s = 0, time_s = 0;
+};
+
+// What another code needs to pour the same batches by the same rules (export-lammps --fill
+// lammps): the batches, T_fall, the landing and settle speeds and the time cap.
+struct FillRecord {
+  std::vector<FillBatch> batches;
+  double fall_time_s = 0, landed_speed_m_s = 0, settle_speed_m_s = 0, time_cap_s = 0;
+};
+
 // The fill as a process that advances a few steps at a time, so that a run can stop between
 // two advances and go on later (save_state / load_state) with the same bits.
 class HopperFill {
@@ -35,6 +51,9 @@ class HopperFill {
   bool advance();
   double time_s() const;  // since the fill began
   FillOutcome outcome() const;  // once advance() has returned false
+  // Keeps the rules and every batch put in from now on in `record` (the settle speed once the
+  // last batch is in).
+  void record(FillRecord* record);
 
   void save_state(StateWriter& out) const;
   void load_state(StateReader& in);
@@ -59,9 +78,12 @@ class HopperFill {
   std::int64_t steps_ = 0;
   bool settled_ = false;
   std::vector<double> radii_;  // scratch
+  FillRecord* record_ = nullptr;
 };
 
-// The whole fill at once (export-lammps, the benchmarks): HopperFill advanced to its end.
-FillOutcome fill_hopper(Simulation& sim, const RunConfig& config, const Hopper& hopper, Rng& rng);
+// The whole fill at once (export-lammps, the benchmarks): HopperFill advanced to its end,
+// recorded into `record` when given.
+FillOutcome fill_hopper(Simulation& sim, const RunConfig& config, const Hopper& hopper, Rng& rng,
+                        FillRecord* record = nullptr);
 
 }  // namespace clogmap::engine

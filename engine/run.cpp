@@ -62,10 +62,10 @@ FilledHopper empty_hopper(const RunConfig& config) {
 
 }  // namespace
 
-FilledHopper fill_only(const RunConfig& config) {
+FilledHopper fill_only(const RunConfig& config, FillRecord* record) {
   FilledHopper filled = empty_hopper(config);
   Rng rng(config.seed);
-  filled.fill = fill_hopper(*filled.simulation, config, filled.hopper, rng);
+  filled.fill = fill_hopper(*filled.simulation, config, filled.hopper, rng, record);
   return filled;
 }
 

@@ -55,7 +55,8 @@ struct FilledHopper {
   std::unique_ptr<Simulation> simulation;
   FillOutcome fill;
 };
-FilledHopper fill_only(const RunConfig& config);
+// With `record`: the fill's batches and rules too (export-lammps --fill lammps).
+FilledHopper fill_only(const RunConfig& config, engine::FillRecord* record = nullptr);
 
 // One run as a process that advances a check interval at a time and whose whole state can be
 // saved between two advances: a ResumableRun made from those bytes, with the same config and

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -14,6 +15,7 @@
 
 #include "config/lammps_export.hpp"
 #include "config/run_config_json.hpp"
+#include "engine/discharge.hpp"
 #include "engine/fill.hpp"
 #include "engine/material.hpp"
 #include "engine/run.hpp"
@@ -194,6 +196,11 @@ TEST_CASE("export-lammps: bad input exits 2 with one line naming the field, noth
       {{"particles.count=-5"}, "", "particles.count"},
       {{"no.such_key=1"}, "", "no.such_key"},
       {kSmall, "--steps -3", "--steps"},
+      {kSmall, "--stop never", "--stop"},
+      {kSmall, "--stop clog-rules --steps 100", "--steps"},
+      {kSmall, "--fill pour", "--fill"},
+      {kSmall, "--fill lammps", "--fill"},
+      {[] { auto s = kSmall; s.push_back("unclog_taps=2"); return s; }(), "--stop clog-rules", "unclog_taps"},
   };
   int k = 0;
   for (const Bad& bad : cases) {
@@ -223,4 +230,83 @@ TEST_CASE("export-lammps: the tsuji coefficient reproduces clogmap's exact alpha
   }
   // LAMMPS's polynomial at e = 0.5 is not clogmap's alpha(0.5) (docs/model.md §2: it realises e = 0.62).
   CHECK(clogmap::config::lammps_tsuji_alpha(0.5) == doctest::Approx(0.3407).epsilon(1e-3));
+}
+
+TEST_CASE("export-lammps: --stop clog-rules writes the discharge stop rules; LAMMPS runs them to an outcome") {
+  const std::string dir = clogmap::test::scratch_dir("export_clog") + "/out";
+  const auto r = run_command(export_cmd(dir, kSmall, "--stop clog-rules --walls per-segment"));
+  INFO(r.output);
+  REQUIRE(r.exit_status == 0);
+  const std::string script = read_text(dir + "/in.clogmap");
+  const clogmap::engine::RunConfig config = small_config(kSmall);
+  const clogmap::engine::FilledHopper filled = clogmap::engine::fill_only(config);
+  const clogmap::engine::DrainEstimate drain = clogmap::engine::estimate_drain(
+      filled.simulation->particles(), filled.hopper, config.hopper.orifice_m,
+      config.gravity_G * clogmap::engine::kStandardGravity, config.max_time_s);
+  std::map<std::string, double> constants;
+  std::istringstream lines(script);
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream words(line);
+    std::string command, name, style, value;
+    if (words >> command >> name >> style >> value && command == "variable" && style == "equal")
+      constants[name] = std::strtod(value.c_str(), nullptr);
+  }
+  CHECK(constants["n_total"] == 60);
+  CHECK(constants["drained_count"] == 57);  // ceil(0.95 N)
+  CHECK(constants["t_drain"] == drain.t_drain_s);
+  CHECK(constants["t_max"] == drain.max_time_s);
+  for (const char* needed : {"label check", "jump SELF check", "jump SELF done", "file outcome.txt", "write_dump all custom final.dump"})
+    CHECK_MESSAGE(script.find(needed) != std::string::npos, needed);
+  CHECK(script.find("run ${nsteps}") == std::string::npos);
+
+  const std::string lmp = lmp_path();
+  if (lmp.empty()) {
+    MESSAGE("lmp not on PATH: LAMMPS run of the stop rules skipped");
+    return;
+  }
+  const auto run = run_command("cd '" + dir + "' && OMP_NUM_THREADS=1 '" + lmp +
+                               "' -in in.clogmap -log log.lammps -screen none");
+  REQUIRE(run.exit_status == 0);
+  const std::string outcome = read_text(dir + "/outcome.txt");
+  INFO(outcome);
+  CHECK((outcome.rfind("stop drained\n", 0) == 0 || outcome.rfind("stop at_rest\n", 0) == 0 ||
+         outcome.rfind("stop timeout\n", 0) == 0));
+  CHECK(fs::exists(dir + "/final.dump"));
+  CHECK(fs::exists(dir + "/exits.clogmap"));
+}
+
+TEST_CASE("export-lammps: --fill lammps writes the empty hopper and clogmap's fill batches, at rest where they went in") {
+  const std::string dir = clogmap::test::scratch_dir("export_pour") + "/out";
+  const auto r = run_command(export_cmd(dir, kSmall, "--stop clog-rules --fill lammps"));
+  INFO(r.output);
+  REQUIRE(r.exit_status == 0);
+  long declared = 0;
+  CHECK(read_atoms(read_text(dir + "/data.clogmap"), declared).empty());
+  CHECK(declared == 0);
+  clogmap::engine::FillRecord record;
+  const clogmap::engine::RunConfig config = small_config(kSmall);
+  clogmap::engine::fill_only(config, &record);
+  REQUIRE(record.batches.size() == 10);  // fill.batch_fraction 0.1
+  CHECK(record.settle_speed_m_s > 0);
+  std::size_t disks = 0;
+  for (std::size_t b = 0; b < record.batches.size(); ++b) {
+    const clogmap::engine::FillBatch& batch = record.batches[b];
+    char name[32];
+    std::snprintf(name, sizeof name, "/batch_%02zu.data", b + 1);
+    const auto atoms = read_atoms(read_text(dir + name), declared);
+    REQUIRE(atoms.size() == batch.x.size());
+    for (std::size_t k = 0; k < batch.x.size(); ++k) {
+      const Atom& a = atoms.at(static_cast<long>(batch.id[k]) + 1);
+      CHECK(a.x == batch.x[k]);
+      CHECK(a.y == batch.y[k]);
+      CHECK(a.diameter == 2.0 * batch.radius[k]);
+      CHECK(a.y - batch.radius[k] >= batch.band_bottom_m);  // placed in its band
+    }
+    disks += atoms.size();
+  }
+  CHECK(disks == 60);
+  const std::string script = read_text(dir + "/in.clogmap");
+  for (const char* needed : {"fix plug all wall/gran/region", "read_data batch_01.data add merge", "label settle",
+                             "unfix plug", "label check"})
+    CHECK_MESSAGE(script.find(needed) != std::string::npos, needed);
 }

@@ -1,11 +1,13 @@
 #!/usr/bin/python3
-"""The law checks of docs/model.md §7.6-7.7, read off finished validation sweeps.
+"""The law checks of docs/model.md §7.6-7.8, read off finished validation sweeps and seed pairs.
 
 usage: /usr/bin/python3 validate/check.py [RESULTS_DIR]     (default results/validation)
 
-Each check reads one sweep folder's results.h5 (written by `clogmap sweep validate/specs/X.json
---out RESULTS_DIR/X`), prints the measured value beside the law's expectation with a verdict,
-and draws one figure RESULTS_DIR/X.png. A sweep that is missing or unfinished is reported as
+Each sweep check reads one sweep folder's results.h5 (written by `clogmap sweep
+validate/specs/X.json --out RESULTS_DIR/X`), prints the measured value beside the law's
+expectation with a verdict, and draws one figure RESULTS_DIR/X.png. LAMMPS against clogmap
+(§7.8) reads the seed pairs of RESULTS_DIR/lammps_clog/ (validate/lammps_clog.py) and redraws
+its figure there. A sweep that is missing or unfinished is reported as
 such and its check is skipped. The summary table goes to stdout and RESULTS_DIR/summary.md.
 Exit status: 0 when every finished check passes, 1 when one fails.
 """
@@ -397,6 +399,29 @@ def check_avalanche_first(sweep, out):
     return rows
 
 
+def check_lammps_clog(folder):
+    """docs/model.md §7.8: from the same filled hopper, LAMMPS's own stop rules give clogmap's P(clog)."""
+    import lammps_clog  # here, not at the top: it imports this file's statistics
+    pairs = lammps_clog.report(folder, echo=False)
+    rows = []
+    bad_state = [f"{p['phi_N_per_m']:g}/{p['seed']}" for p in pairs if not p["same_state"]]
+    if bad_state:
+        rows.append(("LAMMPS starts from clogmap's state at plug removal", f"differs for phi/seed {', '.join(bad_state)}",
+                     "the same disks to the bit", "FAIL"))
+    wanted = len(lammps_clog.SEEDS)
+    for phi, row in lammps_clog.per_phi(pairs).items():
+        (kc, nc), (kl, nl) = row["clogmap"], row["lammps"]
+        detail = (f"clogmap {kc}/{nc}, LAMMPS {kl}/{nl} clogged; seeds that disagree: "
+                  f"{', '.join(map(str, row['disagree'])) or 'none'}")
+        if row["pairs"] < wanted:
+            verdict = "in progress"
+        else:
+            verdict = f"{'pass' if row['fisher_p'] >= 0.05 else 'FAIL'} (p = {row['fisher_p']:.3f})"
+        rows.append((f"LAMMPS's P(clog) = clogmap's at phi = {phi:g} N/m, 1 G",
+                     detail + f" ({row['pairs']} of {wanted} pairs)", "Fisher p >= 0.05", verdict))
+    return rows
+
+
 def load(root, name):
     folder = os.path.join(root, name)
     if not os.path.exists(os.path.join(folder, "results.h5")):
@@ -423,6 +448,10 @@ def main(root):
             rows.append((name, "sweep not finished (no results.h5)", "", "not run"))
         else:
             rows.extend(check(sweeps[name]))
+    # Not a sweep: seed pairs run by validate/lammps_clog.py (LAMMPS needed, so never by run.sh).
+    lammps_rows = check_lammps_clog(os.path.join(root, "lammps_clog")) if os.path.isdir(
+        os.path.join(root, "lammps_clog")) else []
+    rows.extend(lammps_rows or [("lammps_clog", "no seed pair finished (validate/lammps_clog.py run)", "", "not run")])
     lines = ["| law | measured | expected | verdict |", "| --- | --- | --- | --- |"]
     lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in rows]
     text = "\n".join(lines) + "\n"
