@@ -264,7 +264,7 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
   if (pour)
     approx.push_back("The fill: LAMMPS pours clogmap's batches (its sizes and places, each batch raised by as much "
                      "as LAMMPS's pile stands higher than clogmap's did) by clogmap's batch and settle rules, "
-                     "tested every " + num(0.01) + " sqrt(<d>/g) instead of every 50 steps; the settled piles differ "
+                     "tested every 0.01 sqrt(<d>/g) instead of every 50 steps; the settled piles differ "
                      "as two samples of the same pour");
   else
     approx.push_back("Tangential springs at plug removal are not exported (a data file has no contact history): "
@@ -384,7 +384,9 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
         << ' ' << num(hopper.y_exit_m - thick) << ' ' << num(hopper.y_exit_m) << ' ' << num(-thick) << ' ' << num(thick)
         << " side out units box\n"
            "fix plug all wall/gran/region " << wall_law << " region plug_solid\n"
-           "variable r_top atom y+radius\n"
+           "# (atom-style variables have no radius in LAMMPS 29Sep2021: compute property/atom gives it)\n"
+           "compute radius all property/atom radius\n"
+           "variable r_top atom y+c_radius\n"
            "variable speed atom sqrt(vx*vx+vy*vy)\n"
            "compute pile_top all reduce max v_r_top\n"
            "compute speed_all all reduce ave v_speed\n"
@@ -393,7 +395,9 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
            "variable settle_speed equal " << num(f.settle_speed_m_s) << "\n"
            "variable fill_cap equal " << num(f.time_cap_s) << "\n"
            "variable past_fill_cap equal time>v_fill_cap\n"
-           "variable fill_end string time_cap\n";
+           "variable fill_end string time_cap\n"
+           "# The loops' commands are not echoed: the log keeps each run's thermo lines.\n"
+           "echo none\n";
       for (std::size_t b = 0; b < batches.size(); ++b) {
         const engine::FillBatch& batch = batches[b];
         char tag[16];
@@ -440,7 +444,8 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
     }
     // Exits are checked at this cadence in the model's own time (docs/model.md §8), 100 of
     // clogmap's exit checks: 90 us at 1 G with the fast preset, against ~200 us between exits in
-    // flow and tau >= 0.1 T_drain, while each `run` between checks costs LAMMPS well under 1 %.
+    // flow and tau >= 0.1 T_drain. Each check ends a LAMMPS `run` (pre no post no) and tests the
+    // rules in the input language, so checks as often as clogmap's would be all overhead.
     const double check_s = 0.02 * std::sqrt(mean_d / g);
     const std::int64_t chunk = std::max<std::int64_t>(1, std::llround(check_s / ex.dt_s));
     const double chunk_s = static_cast<double>(chunk) * ex.dt_s;

@@ -47,8 +47,10 @@ BASE = {"preset": "fast", "particles": {"count": 1500}, "material": {"friction":
         "hopper": {"orifice_m": 1.75e-3}, "gravity_G": 1.0}
 # The paper's Fig 10 at 1 G (docs/model.md §6, results/README.md §1): flow at these phi, a clog at 0.5.
 PAPER_FIG10_1G = {0.01: "flows", 0.05: "flows", 0.1: "flows", 0.5: "clogs"}
-COUNTED = ("drained", "clogged", "timeout", "wall_stuck")  # P(clog) = clogged / (runs of these)
+# P(clog) = clogged / (runs of these); `stalled` (LAMMPS only, see classify_lammps) is a timeout to be.
+COUNTED = ("drained", "clogged", "timeout", "wall_stuck", "stalled")
 DEFAULT_OUT = "results/validation/lammps_clog"
+NICENESS = 15
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 CLOGMAP = os.environ.get("CLOGMAP", os.path.join(ROOT, "build", "clogmap"))
@@ -75,10 +77,9 @@ def log_step(out, command, wall_s, cpu_s, status):
 
 
 def run_step(out, argv, cwd=None, env=None):
-    """Runs argv (niced), logs it, returns {wall_s, cpu_s}; exits on failure with its stderr's last line."""
+    """Runs argv (at this process's niceness, NICENESS), logs it, returns {wall_s, cpu_s}; exits on failure with its stderr's last line."""
     start, before = time.time(), resource.getrusage(resource.RUSAGE_CHILDREN)
-    proc = subprocess.run(["nice", "-n", "15"] + argv, cwd=cwd, env=env, stdout=subprocess.DEVNULL,
-                          stderr=subprocess.PIPE, text=True)
+    proc = subprocess.run(argv, cwd=cwd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cost = {"wall_s": time.time() - start,
             "cpu_s": after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime}
@@ -406,7 +407,7 @@ def report_text(pairs, whole):
                      f"{c['discharged']} | {fmt_time(c['clog_time_s'])} | {lm['status']} | {lm['discharged']} | "
                      f"{fmt_time(lm.get('clog_time_s'))} | {fmt_cpu(cost.get('clogmap_run'))} / "
                      f"{fmt_cpu(cost.get('lammps'))} |")
-    lines += ["", "Per phi: P(clog) = clogged / (drained + clogged + timeout + wall_stuck), 95 % Wilson interval;",
+    lines += ["", "Per phi: P(clog) = clogged / (drained + clogged + timeout + wall_stuck + stalled), 95 % Wilson interval;",
               "Fisher's exact test of the two proportions, exact McNemar on the paired seeds:", "",
               "| phi [N/m] | pairs | clogmap P(clog) | LAMMPS P(clog) | Fisher p | McNemar p | seeds that disagree |",
               "| --- | --- | --- | --- | --- | --- | --- |"]
@@ -452,7 +453,7 @@ def draw(pairs, whole, path):
         counts = [[sum(r["lammps"]["status"] == "clogged" for r in whole if r["phi_N_per_m"] == phi),
                    sum(r["lammps"]["status"] in COUNTED for r in whole if r["phi_N_per_m"] == phi)] for phi in phis]
         keep = [(phi, k / n) for phi, (k, n) in zip(phis, counts) if n > 0]
-        ax.plot([phi for phi, _ in keep], [prob for _, prob in keep], marker="D", linestyle="none", mfc="none",
+        ax.plot([phi * 1.12 for phi, _ in keep], [prob for _, prob in keep], marker="D", linestyle="none", mfc="none",
                 label="LAMMPS, whole protocol (its own pour; few seeds)")
     for phi, verdict in PAPER_FIG10_1G.items():
         ax.plot([phi], [1.0 if verdict == "clogs" else 0.0], marker="*", markersize=13, color="tab:red",
@@ -497,6 +498,9 @@ def main():
     parser.add_argument("--whole", action="store_true",
                         help="the whole protocol in LAMMPS (it pours and settles the pile itself) instead of the pairs")
     args = parser.parse_args()
+    # Long CPU-bound runs on a shared machine: every step at niceness NICENESS (not added to the
+    # caller's, as `nice -n` in front of each step would be).
+    os.nice(max(0, NICENESS - os.nice(0)))
     os.makedirs(args.out, exist_ok=True)
     if args.action == "run":
         if not os.path.exists(CLOGMAP):
