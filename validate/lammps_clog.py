@@ -397,16 +397,18 @@ def fmt_cpu(step):
 
 
 def report_text(pairs, whole):
-    lines = ["Per seed pair (same filled state; clog time = the last exit before the clog):", "",
-             "| phi [N/m] | seed | same state | clogmap | out | clog time | LAMMPS | out | clog time | CPU clogmap / LAMMPS |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    lines = ["Per seed pair (same filled state; clog time = the last exit before the clog; ended at = when the run",
+             "stopped, from plug removal):", "",
+             "| phi [N/m] | seed | same state | clogmap | out | clog time | ended at | LAMMPS | out | clog time | ended at "
+             "| CPU: clogmap run / export (a fill) / LAMMPS |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for p in pairs:
         c, lm = p["clogmap"], p["lammps"]
         cost = p.get("cost", {})
         lines.append(f"| {p['phi_N_per_m']:g} | {p['seed']} | {'yes' if p['same_state'] else 'NO'} | {c['status']} | "
-                     f"{c['discharged']} | {fmt_time(c['clog_time_s'])} | {lm['status']} | {lm['discharged']} | "
-                     f"{fmt_time(lm.get('clog_time_s'))} | {fmt_cpu(cost.get('clogmap_run'))} / "
-                     f"{fmt_cpu(cost.get('lammps'))} |")
+                     f"{c['discharged']} | {fmt_time(c['clog_time_s'])} | {fmt_time(c['sim_time_s'])} | {lm['status']} | "
+                     f"{lm['discharged']} | {fmt_time(lm.get('clog_time_s'))} | {fmt_time(lm['time_s'])} | "
+                     f"{fmt_cpu(cost.get('clogmap_run'))} / {fmt_cpu(cost.get('export'))} / {fmt_cpu(cost.get('lammps'))} |")
     lines += ["", "Per phi: P(clog) = clogged / (drained + clogged + timeout + wall_stuck + stalled), 95 % Wilson interval;",
               "Fisher's exact test of the two proportions, exact McNemar on the paired seeds:", "",
               "| phi [N/m] | pairs | clogmap P(clog) | LAMMPS P(clog) | Fisher p | McNemar p | seeds that disagree |",
@@ -470,7 +472,13 @@ def draw(pairs, whole, path):
                  f"e = {config['material']['restitution']:g}; pairs per φ: "
                  + ", ".join(f"{phi:g}: {row['pairs']}" for phi, row in table.items()), fontsize=9)
     ax.legend(fontsize=8, loc="center right")
-    fig.tight_layout()
+    # What ran: the CPU time of every step recorded with the runs, and the machine of the last step.
+    cpu = sum(step["cpu_s"] for r in pairs + whole for step in r.get("cost", {}).values())
+    log = os.path.join(os.path.dirname(path), "runs.log")
+    where = open(log).read().splitlines()[-1].split("\t")[3].split(", load")[0] if os.path.exists(log) else "?"
+    fig.text(0.01, 0.01, f"validate/lammps_clog.py: {len(pairs)} seed pairs, {len(whole)} whole-protocol runs, "
+             f"{cpu / 3600:.2f} CPU-hours recorded, on {where}", fontsize=6)
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
