@@ -400,7 +400,7 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
            "echo none\n";
       for (std::size_t b = 0; b < batches.size(); ++b) {
         const engine::FillBatch& batch = batches[b];
-        char tag[16];
+        char tag[24];
         std::snprintf(tag, sizeof tag, "%02zu", b + 1);
         const double two_r_max = 2.0 * *std::max_element(batch.radius.begin(), batch.radius.end());
         s << "# Batch " << tag << ": " << batch.x.size() << " disks, clogmap's band bottom " << num(batch.band_bottom_m)

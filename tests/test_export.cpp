@@ -291,7 +291,7 @@ TEST_CASE("export-lammps: --fill lammps writes the empty hopper and clogmap's fi
   std::size_t disks = 0;
   for (std::size_t b = 0; b < record.batches.size(); ++b) {
     const clogmap::engine::FillBatch& batch = record.batches[b];
-    char name[32];
+    char name[40];
     std::snprintf(name, sizeof name, "/batch_%02zu.data", b + 1);
     const auto atoms = read_atoms(read_text(dir + name), declared);
     REQUIRE(atoms.size() == batch.x.size());
