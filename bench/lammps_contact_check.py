@@ -13,10 +13,17 @@ the docs/model.md §2 moduli (K_n = 43.556 MPa, K_t = 54.444 MPa from E = 60 MPa
      wall/gran granular needs E/(1+nu) (see config/lammps_export.cpp).
   3. DMT cohesion (phi = 0.005 N/m, LAMMPS dmt gamma = phi/2), disk-disk and disk-wall.
   4. Oblique disk-disk impacts (tangential law and Coulomb cap), each LAMMPS case run 5 times.
+  5. JKR (material.cohesion_model=jkr, phi = 0.05 N/m; LAMMPS pair granular jkr, gamma = phi/2):
+     two disks pulled apart from the zero-load overlap, quasi-statically, no damping: the
+     strongest pull (3 pi gamma R_eff) and the separation beyond 2 R where the contact breaks
+     (the pull-off distance). clogmap's side is build/bench_contact_probe pull-off.
+  6. Rolling resistance (material.rolling_resistance=sds; LAMMPS rolling sds): a disk rolling on
+     a floor under gravity, its deceleration once the rolling cap binds ((5/7) mu_roll g).
+     clogmap's side is build/bench_contact_probe rolling.
 
 Both sides integrate at the same dt (clogmap's, t_c/200). Contact times are counted in steps.
 
-usage: bench/lammps_contact_check.py [--clogmap PATH] [--lmp PATH] [--keep DIR]
+usage: bench/lammps_contact_check.py [--clogmap PATH] [--probe PATH] [--lmp PATH] [--keep DIR]
 """
 import argparse
 import json
@@ -170,10 +177,107 @@ print "RESULT $((vy[1]-vy[2]):%.15g) $((vx[1]-vx[2]+v_w1*{R!r}+v_w2*{R!r}):%.15g
     raise RuntimeError(f"no RESULT in {log} ({run.stderr.strip()})")
 
 
+LAMMPS_HEADER = """units si
+dimension 2
+atom_style sphere
+atom_modify map array
+boundary f f p
+newton off
+comm_modify vel yes
+region box block -0.001 0.001 -0.001 0.001 -0.5 0.5
+create_box 1 box
+"""
+
+
+def run_lammps(lmp, workdir, name, script):
+    path = os.path.join(workdir, f"in.{name}")
+    with open(path, "w") as f:
+        f.write(script)
+    log = os.path.join(workdir, f"log.{name}")
+    run = subprocess.run([lmp, "-in", path, "-log", log, "-screen", "none"], cwd=workdir,
+                         capture_output=True, text=True)
+    if run.returncode != 0:
+        raise RuntimeError(f"LAMMPS failed on {path} ({run.stderr.strip()})")
+    return log
+
+
+def lammps_pull_off(lmp, workdir, phi, speed, dt, start_overlap, travel):
+    """Two disks, JKR without damping: disk 2 moved along +x at `speed` (fix move) from overlap
+    `start_overlap` over `travel`. Returns (strongest pull on disk 1, gap at the break)."""
+    steps = int(math.ceil(travel / speed / dt))
+    every = max(1, steps // 20000)
+    table = os.path.join(workdir, "pull_off.txt")
+    script = LAMMPS_HEADER + f"""create_atoms 1 single 0 0 0
+create_atoms 1 single {2 * R - start_overlap!r} 0 0
+set atom * diameter {2 * R!r} density {RHO!r}
+group a id 1
+group b id 2
+pair_style granular
+pair_coeff * * jkr {E!r} 0 {NU!r} {phi / 2!r} tangential mindlin {K_T!r} 0.5 {MU!r} damping viscoelastic
+neighbor 1e-5 bin
+neigh_modify delay 0 every 1 check yes
+fix hold a move linear 0 0 0
+fix pull b move linear {speed!r} 0 0
+fix twod all enforce2d
+timestep {dt!r}
+variable gap equal x[2]-x[1]-{2 * R!r}
+variable pull equal fx[1]
+fix out all print {every} "${{gap}} ${{pull}}" file {table} screen no
+run {steps}
+"""
+    run_lammps(lmp, workdir, "pull_off", script)
+    strongest, broke = 0.0, None
+    with open(table) as f:
+        for line in f:
+            if line.startswith("#"):
+                continue
+            gap, pull = (float(x) for x in line.split())
+            if pull == 0.0 and gap > 0 and strongest > 0:
+                broke = gap
+                break
+            strongest = max(strongest, pull)
+    return strongest, broke
+
+
+def lammps_rolling(lmp, workdir, v0, dt, overlap, steps1, steps2, k_roll, gamma_roll, mu_roll, coeff):
+    """A disk on a floor (y = 0) under 9.8 m/s^2, rolling at v0 from its static overlap; pair
+    granular dmt (phi = 0: the cap K_n a delta) + mindlin + tsuji, rolling sds. Returns the
+    speed after steps1 and after steps1 + steps2 steps."""
+    wall = (f"granular dmt {E / (1 + NU)!r} {coeff!r} {NU!r} 0 tangential mindlin {K_T!r} 0.5 {MU!r} "
+            f"damping tsuji rolling sds {k_roll!r} {gamma_roll!r} {mu_roll!r}")
+    script = LAMMPS_HEADER + f"""create_atoms 1 single 0 {R - overlap!r} 0
+set atom * diameter {2 * R!r} density {RHO!r}
+velocity all set {v0!r} 0 0
+set atom 1 omega 0 0 {-v0 / R!r}
+pair_style granular
+pair_coeff * * dmt {E!r} {coeff!r} {NU!r} 0 tangential mindlin {K_T!r} 0.5 {MU!r} damping tsuji rolling sds {k_roll!r} {gamma_roll!r} {mu_roll!r}
+neighbor 1e-5 bin
+neigh_modify delay 0 every 1 check yes
+region floor block -0.001 0.001 -0.001 0 -0.01 0.01 side out units box
+fix wall all wall/gran/region {wall} region floor
+fix integrate all nve/sphere
+fix twod all enforce2d
+fix gravity all gravity 9.8 vector 0 -1 0
+timestep {dt!r}
+run {steps1}
+print "V1 $(vx[1]:%.15g)"
+run {steps2}
+print "V2 $(vx[1]:%.15g)"
+"""
+    log = run_lammps(lmp, workdir, "rolling", script)
+    out = {}
+    with open(log) as f:
+        for line in f:
+            if line.startswith("V1 ") or line.startswith("V2 "):
+                out[line[:2]] = float(line.split()[1])
+    return out["V1"], out["V2"]
+
+
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--clogmap", default=os.path.join(here, "..", "build", "clogmap"))
+    ap.add_argument("--probe", default=os.path.join(here, "..", "build", "bench_contact_probe"))
     ap.add_argument("--lmp", default=shutil.which("lmp"))
     ap.add_argument("--keep", help="keep the LAMMPS inputs and logs here")
     args = ap.parse_args()
@@ -284,7 +388,47 @@ def main():
     print(f"# closest LAMMPS outcome vs clogmap (exact mappings only): largest |tangential ratio difference| = "
           f"{worst_t:.2g}")
 
-    print(f"\n# largest |e_clogmap - e_lammps| = {worst:.2g}; LAMMPS files in {workdir}")
+    # 5. JKR pull-off: strongest pull and break distance, quasi-static, no damping on either side.
+    phi_jkr = 0.05
+    jkr_sets = ["material.cohesion_model=jkr", f"material.cohesion_N_per_m={phi_jkr!r}"]
+    probe = json.loads(subprocess.run([args.probe, "pull-off", repr(R)] + sum((["--set", x] for x in jkr_sets), []),
+                                      check=True, capture_output=True, text=True).stdout)
+    travel = probe["zero_load_overlap_m"] + 2.0 * probe["analytic_pull_off_distance_m"]
+    f_l, d_l = lammps_pull_off(args.lmp, workdir, phi_jkr, 1e-4, 1e-9, probe["zero_load_overlap_m"], travel)
+    print()
+    print(f"# 5. JKR pull-off, two R = 0.05 mm disks, phi = {phi_jkr} N/m (LAMMPS jkr gamma = phi/2), "
+          "pulled apart quasi-statically, no damping")
+    print(f"{'quantity':>22} {'clogmap':>12} {'lammps':>12} {'analytic':>12} {'clog/lmp-1':>11}")
+    jkr_worst = 0.0
+    for label, c_value, l_value, exact in (
+            ("pull-off force N", probe["pull_off_force_N"], f_l, probe["analytic_pull_off_force_N"]),
+            ("pull-off distance m", probe["pull_off_distance_m"], d_l, probe["analytic_pull_off_distance_m"])):
+        rel = c_value / l_value - 1 if l_value else float("nan")
+        jkr_worst = max(jkr_worst, abs(rel))
+        print(f"{label:>22} {c_value:>12.5g} {(l_value if l_value is not None else float('nan')):>12.5g} "
+              f"{exact:>12.5g} {rel:>11.2g}")
+
+    # 6. Rolling resistance: deceleration of a disk rolling on a floor.
+    k_roll, gamma_roll, mu_roll, v0 = 1.0, 0.0, 0.1, 0.01
+    roll_sets = ["material.rolling_resistance=sds", f"material.rolling_stiffness_N_per_m={k_roll!r}",
+                 f"material.rolling_damping_N_s_per_m={gamma_roll!r}", f"material.rolling_friction={mu_roll!r}"]
+    steps1, steps2 = 5000, 40000
+    probe = json.loads(subprocess.run([args.probe, "rolling", repr(R), repr(v0), str(steps1), str(steps2)] +
+                                      sum((["--set", x] for x in roll_sets), []),
+                                      check=True, capture_output=True, text=True).stdout)
+    v1, v2 = lammps_rolling(args.lmp, workdir, v0, probe["dt_s"], probe["static_overlap_m"], steps1, steps2,
+                            k_roll, gamma_roll, mu_roll, coeff)
+    decel_l = (v1 - v2) / (steps2 * probe["dt_s"])
+    print()
+    print(f"# 6. rolling sds (k_roll = {k_roll} N/m, gamma_roll = {gamma_roll}, mu_roll = {mu_roll}): a R = 0.05 mm "
+          f"disk rolling at {v0} m/s on a floor, 9.8 m/s^2, restitution/tsuji damping")
+    print(f"{'quantity':>22} {'clogmap':>12} {'lammps':>12} {'analytic':>12} {'clog/lmp-1':>11}")
+    print(f"{'deceleration m/s^2':>22} {probe['deceleration_m_per_s2']:>12.5g} {decel_l:>12.5g} "
+          f"{probe['analytic_deceleration_m_per_s2']:>12.5g} {probe['deceleration_m_per_s2'] / decel_l - 1:>11.2g}")
+    print(f"{'speed after m/s':>22} {probe['v2_m_per_s']:>12.6g} {v2:>12.6g}")
+
+    print(f"\n# largest |e_clogmap - e_lammps| = {worst:.2g}; JKR largest relative difference {jkr_worst:.2g}; "
+          f"LAMMPS files in {workdir}")
     return 0
 
 

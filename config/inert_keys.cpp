@@ -7,7 +7,7 @@ namespace clogmap::config {
 
 bool is_mode_key(const std::string& dotted) {
   for (const char* key : {"preset", "particles.diameter.distribution", "damping.mode", "damping.gamma_n_from",
-                          "damping.gamma_n_per_m_s", "dt_s"})
+                          "damping.gamma_n_per_m_s", "dt_s", "material.rolling_resistance"})
     if (dotted == key) return true;
   return false;
 }
@@ -49,6 +49,12 @@ std::vector<InertKey> inert_keys(const engine::RunConfig& c, const json& resolve
   } else if (c.damping.gamma_n_from == engine::GammaSource::paper_formula) {
     add("damping.reference_speed_m_per_s", mode_of("damping.gamma_n_from"));
   }
+
+  // Without rolling resistance its constants have nothing to act on.
+  if (c.material.rolling_resistance == engine::RollingModel::none)
+    for (const char* key : {"material.rolling_stiffness_N_per_m", "material.rolling_damping_N_s_per_m",
+                            "material.rolling_friction"})
+      add(key, "material.rolling_resistance=\"none\"");
 
   // force_dt only lets a given dt_s exceed the stable bound.
   if (!(c.dt_s > 0)) add("force_dt", mode_of("dt_s"));

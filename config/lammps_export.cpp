@@ -127,6 +127,11 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
                                        "damping.mode=lammps_hertz_history or use --pair-style granular");
     if (mat.cohesion_N_per_m > 0)
       throw InputError("material.cohesion_N_per_m", "gran/hertz/history has no cohesion: use --pair-style granular");
+    if (m.cohesion_model == engine::CohesionModel::jkr)
+      throw InputError("material.cohesion_model", "gran/hertz/history has no JKR: use --pair-style granular");
+    if (m.rolling_resistance != engine::RollingModel::none)
+      throw InputError("material.rolling_resistance",
+                       "gran/hertz/history has no rolling resistance: use --pair-style granular");
     if (mat.wall_cohesion_N_per_m > 0)
       throw InputError("material.wall_cohesion_N_per_m",
                        "gran/hertz/history has no cohesion: use --pair-style granular");
@@ -188,7 +193,8 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
   } else {
     // Normal: dmt gives the Coulomb cap mu (K_n a delta + F_c) of clogmap's default cap exactly
     // (also at phi = 0); hertz/material gives mu |F_n total| = friction_cap total_normal.
-    const bool use_hertz_material = total_cap && !cohesive;
+    const bool jkr = m.cohesion_model == engine::CohesionModel::jkr;
+    const bool use_hertz_material = total_cap && !cohesive && !jkr;
     if (total_cap && cohesive)
       approx.push_back("Coulomb cap: friction_cap=total_normal (mu |F_n|) has no pair granular equivalent with "
                        "cohesion; dmt caps at mu (K_n a delta + F_c)");
@@ -209,9 +215,15 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
     // 4/3 E/(2(1-nu^2)) = K_n and 8 G_eff = K_t for like particles (pair granular's mixing).
     const auto normal = [&](double e_mod, double phi) {
       return use_hertz_material ? "hertz/material " + num(e_mod) + ' ' + eta + ' ' + num(nu)
-                                : "dmt " + num(e_mod) + ' ' + eta + ' ' + num(nu) + ' ' + num(0.5 * phi);
+                                : (jkr ? "jkr " : "dmt ") + num(e_mod) + ' ' + eta + ' ' + num(nu) + ' ' + num(0.5 * phi);
     };
-    const std::string tangential = " tangential mindlin " + num(kt) + " 0.5 " + num(mu) + " damping " + damping;
+    // rolling sds k_roll gamma_roll mu_roll: the same law (contact.hpp).
+    const std::string rolling = m.rolling_resistance == engine::RollingModel::sds
+                                    ? " rolling sds " + num(m.rolling_stiffness_N_per_m) + ' ' +
+                                          num(m.rolling_damping_N_s_per_m) + ' ' + num(m.rolling_friction)
+                                    : "";
+    const std::string tangential =
+        " tangential mindlin " + num(kt) + " 0.5 " + num(mu) + " damping " + damping + rolling;
     pair_lines = "pair_style granular\npair_coeff * * " + normal(youngs, mat.cohesion_N_per_m) + tangential + "\n";
     // fix wall/gran granular (29Sep2021) mixes a wall's modulus as E/(2(1-nu)), not E/(2(1-nu^2)):
     // measured, a 1+nu stiffer wall. E/(1+nu) restores K_n = clogmap's wall stiffness exactly.
@@ -261,7 +273,9 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
                      : "#   damping alpha(e) sqrt(m_eff K_n a) v_n with clogmap's exact alpha(e) = " + num(mat.tsuji_alpha) +
                            " (damping tsuji: its\n#     coefficient is chosen so that LAMMPS's alpha polynomial gives this "
                            "alpha, not e itself)\n")
-      << "#   DMT cohesion F_c = 2 pi phi R_eff = 4 pi gamma R_eff with gamma = phi/2 (phi = "
+      << (m.cohesion_model == engine::CohesionModel::jkr
+              ? "#   JKR cohesion held to the pull-off distance, F_c = 1.5 pi phi R_eff = 3 pi gamma R_eff with gamma = phi/2 (phi = "
+              : "#   DMT cohesion F_c = 2 pi phi R_eff = 4 pi gamma R_eff with gamma = phi/2 (phi = ")
       << num(mat.cohesion_N_per_m) << " N/m, walls " << num(mat.wall_cohesion_N_per_m) << " N/m)\n"
          "#   tangential mindlin: K_t a s (K_t = " << num(kt) << " Pa) with history kept at full length,\n"
          "#     dashpot eta_n/2, Coulomb mu = " << num(mu) << " with the cap and spring rescale of clogmap\n"

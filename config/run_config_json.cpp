@@ -49,6 +49,13 @@ constexpr Names<GammaFrom, 4> kGammaFrom{{{"auto", GammaFrom::automatic},
                                           {"value", GammaFrom::value},
                                           {"restitution", GammaFrom::restitution},
                                           {"paper_formula", GammaFrom::paper_formula}}};
+constexpr Names<engine::CohesionModel, 2> kCohesionModels{
+    {{"dmt", engine::CohesionModel::dmt}, {"jkr", engine::CohesionModel::jkr}}};
+constexpr Names<engine::RollingModel, 2> kRollingModels{
+    {{"none", engine::RollingModel::none}, {"sds", engine::RollingModel::sds}}};
+// The rolling resistance's constants, null unless material.rolling_resistance is "sds".
+constexpr std::array<const char*, 3> kRollingKeys{"material.rolling_stiffness_N_per_m",
+                                                  "material.rolling_damping_N_s_per_m", "material.rolling_friction"};
 constexpr Names<bool, 2> kCohesionInputs{{{"work_of_adhesion", false}, {"lammps_surface_energy", true}}};
 constexpr Names<TableBasis, 2> kTableBases{{{"number", TableBasis::number}, {"mass", TableBasis::mass}}};
 
@@ -189,7 +196,12 @@ json default_run_json() {
         {"wall_cohesion_N_per_m", m.wall_cohesion_N_per_m < 0 ? json(nullptr) : json(m.wall_cohesion_N_per_m)},
         {"cohesion_input", name_of(kCohesionInputs, false)},
         {"tangential_stiffness", name_of(kTangentialStiffness, m.tangential_stiffness)},
-        {"friction_cap", name_of(kFrictionCaps, m.friction_cap)}}},
+        {"friction_cap", name_of(kFrictionCaps, m.friction_cap)},
+        {"cohesion_model", name_of(kCohesionModels, m.cohesion_model)},
+        {"rolling_resistance", name_of(kRollingModels, m.rolling_resistance)},
+        {"rolling_stiffness_N_per_m", nullptr},
+        {"rolling_damping_N_s_per_m", nullptr},
+        {"rolling_friction", nullptr}}},
       {"damping",
        {{"mode", name_of(kDampingModes, d.damping.mode)},
         {"gamma_n_from", name_of(kGammaFrom, GammaFrom::automatic)},
@@ -284,6 +296,18 @@ json resolve_run_json(const json& user, const std::vector<std::string>& sets, In
     json& sizes = tree["particles"]["diameter"];
     if (sizes["table_basis"].is_null()) sizes.erase("table_basis");
     if (sizes["table_cumulative"] == false) sizes.erase("table_cumulative");
+  }
+  // Likewise the contact law's later choices: DMT cohesion and no rolling resistance are the law
+  // every earlier result ran, and at those defaults the keys stay out of the resolved config.
+  json& material = tree["material"];
+  if (typed.material.cohesion_model == engine::CohesionModel::dmt) material.erase("cohesion_model");
+  if (typed.material.rolling_resistance == engine::RollingModel::none) {
+    bool constants_unset = true;
+    for (const char* key : kRollingKeys) constants_unset = constants_unset && find_path(tree, key)->is_null();
+    if (constants_unset) {
+      material.erase("rolling_resistance");
+      for (const char* key : kRollingKeys) material.erase(std::string(key).substr(9));
+    }
   }
   return tree;
 }
@@ -399,6 +423,20 @@ engine::RunConfig to_run_config(const json& resolved) {
                                 : cohesion_scale * r.non_negative("material.wall_cohesion_N_per_m");
   m.tangential_stiffness = r.choice("material.tangential_stiffness", kTangentialStiffness);
   m.friction_cap = r.choice("material.friction_cap", kFrictionCaps);
+  // Absent (a resolved config leaves them out at their defaults): DMT, no rolling resistance.
+  if (find_path(resolved, "material.cohesion_model") != nullptr)
+    m.cohesion_model = r.choice("material.cohesion_model", kCohesionModels);
+  if (find_path(resolved, "material.rolling_resistance") != nullptr)
+    m.rolling_resistance = r.choice("material.rolling_resistance", kRollingModels);
+  // Under rolling "none" the constants are inert, which refuse_inert_keys reports.
+  if (m.rolling_resistance == engine::RollingModel::sds) {
+    for (const char* key : kRollingKeys)
+      if (find_path(resolved, key) == nullptr || r.at(key).is_null())
+        throw InputError(key, "required when material.rolling_resistance is \"sds\"");
+    m.rolling_stiffness_N_per_m = r.positive(kRollingKeys[0]);
+    m.rolling_damping_N_s_per_m = r.non_negative(kRollingKeys[1]);
+    m.rolling_friction = r.in_range(kRollingKeys[2], 0.0, 10.0);
+  }
 
   DampingParams& dp = c.damping;
   dp.mode = r.choice("damping.mode", kDampingModes);

@@ -33,6 +33,11 @@ struct ParticleParams {
 
 enum class TangentialStiffness { lammps, paper };  // K_t = 4G/(2-nu) | K_t = 2G/(1-nu)
 enum class FrictionCap { elastic_plus_cohesive, total_normal };  // mu(K_n a delta + F_c) | mu|F_n|
+// DMT: Hertz plus a constant pull-off while touching | JKR: LAMMPS `pair granular ... jkr`, held
+// to the pull-off distance (docs/model.md §2).
+enum class CohesionModel { dmt, jkr };
+// none | LAMMPS `rolling sds`: spring-dashpot on the rolling displacement, Coulomb-capped.
+enum class RollingModel { none, sds };
 
 struct MaterialParams {
   double youngs_modulus_Pa = 60e6;
@@ -43,6 +48,11 @@ struct MaterialParams {
   double wall_cohesion_N_per_m = -1;  // phi for particle-wall contacts [N/m]; < 0: same as phi
   TangentialStiffness tangential_stiffness = TangentialStiffness::lammps;
   FrictionCap friction_cap = FrictionCap::elastic_plus_cohesive;
+  CohesionModel cohesion_model = CohesionModel::dmt;
+  RollingModel rolling_resistance = RollingModel::none;
+  double rolling_stiffness_N_per_m = 0;    // k_roll (sds)
+  double rolling_damping_N_s_per_m = 0;    // gamma_roll (sds)
+  double rolling_friction = 0;             // mu_roll [1] (sds)
 };
 
 enum class DampingMode { restitution, lammps_hertz_history };

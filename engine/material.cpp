@@ -26,6 +26,11 @@ DerivedMaterial derive_material(const RunConfig& config) {
   d.law.friction = m.friction;
   d.law.cap = m.friction_cap;
   d.law.damping = config.damping.mode;
+  d.law.cohesion = m.cohesion_model;
+  d.law.rolling = m.rolling_resistance;
+  d.law.rolling_stiffness_N_per_m = m.rolling_stiffness_N_per_m;
+  d.law.rolling_damping_N_s_per_m = m.rolling_damping_N_s_per_m;
+  d.law.rolling_friction = m.rolling_friction;
   d.density_kg_m3 = config.particles.density_kg_m3;
   d.cohesion_N_per_m = m.cohesion_N_per_m;
   d.wall_cohesion_N_per_m = m.wall_cohesion_N_per_m < 0 ? m.cohesion_N_per_m : m.wall_cohesion_N_per_m;

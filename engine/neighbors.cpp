@@ -6,7 +6,7 @@
 namespace clogmap::engine {
 
 void NeighborFinder::find_pairs(const double* x, const double* y, const double* radius, std::size_t n,
-                                double skin_m, double cell_size_m, std::vector<PairIndex>& out) {
+                                const ContactLaw& law, double skin_m, double cell_size_m, std::vector<PairIndex>& out) {
   out.clear();
   if (n < 2) return;
   double xmin = x[0], xmax = x[0], ymin = y[0], ymax = y[0];
@@ -45,7 +45,9 @@ void NeighborFinder::find_pairs(const double* x, const double* y, const double* 
   keys_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     const double ri = radius[i];
-    const double reach = 2.0 * ri + skin_m;  // farthest partner no larger than i
+    // The farthest partner no larger than i: radius sum up to 2 R_i, R_eff up to R_i / 2 (the
+    // reach grows with both).
+    const double reach = contact_reach_m(law, 2.0 * ri, 0.5 * ri) + skin_m;
     const auto cx0 = static_cast<long>(std::floor((x[i] - reach - xmin) * inv_cell));
     const auto cx1 = static_cast<long>(std::floor((x[i] + reach - xmin) * inv_cell));
     const auto cy0 = static_cast<long>(std::floor((y[i] - reach - ymin) * inv_cell));
@@ -58,7 +60,7 @@ void NeighborFinder::find_pairs(const double* x, const double* y, const double* 
           const double rj = radius[j];
           if (rj > ri || (rj == ri && j <= i)) continue;  // the larger one (or lower index) searches
           const double dx = x[i] - x[j], dy = y[i] - y[j];
-          const double cut = ri + rj + skin_m;
+          const double cut = contact_reach_m(law, ri + rj, ri * rj / (ri + rj)) + skin_m;
           if (dx * dx + dy * dy < cut * cut) {
             const std::uint64_t lo = std::min<std::uint64_t>(i, j), hi = std::max<std::uint64_t>(i, j);
             keys_.push_back(lo << 32 | hi);
@@ -74,11 +76,12 @@ void NeighborFinder::find_pairs(const double* x, const double* y, const double* 
 }
 
 std::vector<PairIndex> brute_force_pairs(const double* x, const double* y, const double* radius, std::size_t n,
-                                         double skin_m) {
+                                         const ContactLaw& law, double skin_m) {
   std::vector<PairIndex> pairs;
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j) {
-      const double dx = x[i] - x[j], dy = y[i] - y[j], cut = radius[i] + radius[j] + skin_m;
+      const double rs = radius[i] + radius[j];
+      const double dx = x[i] - x[j], dy = y[i] - y[j], cut = contact_reach_m(law, rs, radius[i] * radius[j] / rs) + skin_m;
       if (dx * dx + dy * dy < cut * cut) pairs.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)});
     }
   return pairs;

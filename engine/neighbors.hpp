@@ -1,11 +1,13 @@
 // Broad phase for strongly polydisperse disks: every pair (i < j) with
-// |r_i - r_j| < R_i + R_j + skin, found through a cell grid sized for the mean particle and
+// |r_i - r_j| < reach + skin (the law's contact_reach_m: R_i + R_j, or beyond), found through a cell grid sized for the mean particle and
 // searched from the larger disk of each pair, so a 100:1 size ratio costs no more than its
 // few large disks' wider searches. Reuses its buffers: no allocation once warmed up.
 #pragma once
 
 #include <cstdint>
 #include <vector>
+
+#include "engine/contact.hpp"
 
 namespace clogmap::engine {
 
@@ -17,8 +19,8 @@ struct PairIndex {
 class NeighborFinder {
  public:
   // `cell_size_m` ~ mean diameter + skin. Output sorted by (i, j).
-  void find_pairs(const double* x, const double* y, const double* radius, std::size_t n, double skin_m,
-                  double cell_size_m, std::vector<PairIndex>& out);
+  void find_pairs(const double* x, const double* y, const double* radius, std::size_t n, const ContactLaw& law,
+                  double skin_m, double cell_size_m, std::vector<PairIndex>& out);
 
  private:
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
@@ -27,6 +29,6 @@ class NeighborFinder {
 
 // O(n^2) reference, for tests.
 std::vector<PairIndex> brute_force_pairs(const double* x, const double* y, const double* radius, std::size_t n,
-                                         double skin_m);
+                                         const ContactLaw& law, double skin_m);
 
 }  // namespace clogmap::engine

@@ -12,8 +12,8 @@ constexpr int kSpeedBins = 100;
 constexpr int kVyBins = 4000;
 }  // namespace
 
-DischargeObserver::DischargeObserver(const Hopper& hopper, int n, double g, double cohesion, double density)
-    : hopper_(hopper), gravity_(g), cohesion_(cohesion), density_(density) {
+DischargeObserver::DischargeObserver(const Hopper& hopper, int n, double g, const ContactLaw& law, double density)
+    : hopper_(hopper), gravity_(g), law_(law), density_(density) {
   last_y_.assign(static_cast<std::size_t>(n), 1e300);
   exits_.reserve(static_cast<std::size_t>(n));
   exit_mass_.reserve(static_cast<std::size_t>(n));
@@ -112,7 +112,8 @@ void DischargeObserver::sample_bond(const Simulation& sim, BondHistogram& into) 
   const Particles& p = sim.particles();
   std::fill(bond_sum_.begin(), bond_sum_.begin() + static_cast<std::ptrdiff_t>(p.size()), 0.0);
   std::fill(touching_.begin(), touching_.begin() + static_cast<std::ptrdiff_t>(p.size()), 0);
-  // Bo_i = sum_j 3 phi R_eff / (2 rho R_i^3 g): the numerator is shared, R_i^3 applied below.
+  // Bo_i = sum_j F_c(R_eff) / (m_i g), F_c linear in R_eff: the R_eff are summed, the law's
+  // bond_number applies the rest.
   sim.for_each_touching_pair([&](std::uint32_t i, std::uint32_t j, double r_eff) {
     bond_sum_[i] += r_eff;
     bond_sum_[j] += r_eff;
@@ -121,8 +122,7 @@ void DischargeObserver::sample_bond(const Simulation& sim, BondHistogram& into) 
   const double neck_top = hopper_.y_orifice_m + 2.0 * hopper_.orifice_m;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (!touching_[i] || p.y[i] < hopper_.y_exit_m || p.y[i] > neck_top) continue;
-    const double r = p.radius[i];
-    into.add(3.0 * cohesion_ * bond_sum_[i] / (2.0 * density_ * r * r * r * gravity_));
+    into.add(bond_number(law_, bond_sum_[i], p.radius[i], density_, gravity_));
   }
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "engine/hopper.hpp"
+#include "engine/contact.hpp"
 #include "engine/result.hpp"
 #include "engine/simulation.hpp"
 
@@ -17,7 +18,8 @@ struct Crossing {
 
 class DischargeObserver {
  public:
-  DischargeObserver(const Hopper& hopper, int n_particles, double gravity_m_per_s2, double cohesion_N_per_m,
+  // `law`: the disk-disk contact law, whose pull-off force the Bond numbers weigh.
+  DischargeObserver(const Hopper& hopper, int n_particles, double gravity_m_per_s2, const ContactLaw& law,
                     double density_kg_m3);
 
   // At plug removal: remember where every disk is, so only later crossings count.
@@ -40,7 +42,9 @@ class DischargeObserver {
 
  private:
   const Hopper& hopper_;
-  double gravity_, cohesion_, density_;
+  double gravity_;
+  ContactLaw law_;
+  double density_;
   std::vector<double> last_y_;  // by particle id
   std::vector<ExitEvent> exits_;
   std::vector<double> exit_mass_;

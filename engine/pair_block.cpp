@@ -2,6 +2,7 @@
 
 #include <bit>
 #include <cmath>
+#include <utility>
 
 #include <immintrin.h>
 
@@ -10,20 +11,22 @@ namespace clogmap::engine {
 
 namespace {
 
-// Lane l: its inputs through contact.hpp's law, its outputs and spring written back; 1 if the
+// Lane l: its inputs through contact.hpp's law, its outputs and state written back; 1 if the
 // friction cap binds (its spring rescale then waits for the second pass), else 0. A function of
 // its own so that the lane's structs are locals of an inlined body, not per-lane arrays of the
 // `omp simd` loop (which would keep it from vectorising).
-template <DampingMode kDamping, FrictionCap kCap>
+template <typename Kind>
 [[gnu::always_inline]] inline double evaluate_lane(const ContactLaw& law, double dt_s, PairBlock& b, std::size_t l) {
+  constexpr unsigned kStored = kStoredFields<Kind::kCohesion, Kind::kRolling>;
   const ContactKinematics k = contact_kinematics({b.dx[l], b.dy[l], b.dist_sq[l], b.radius_sum[l], b.radius_i[l],
                                                   b.radius_j[l], b.rvx[l], b.rvy[l], b.omega_i[l], b.omega_j[l]});
   // The column holds the mode's damping constant; the law reads only that one.
   const PairConstants constants{b.effective_radius[l], b.damping[l], b.damping[l]};
-  ContactState state{b.spring[l]};
+  ContactState state;
+  for_each_stored_field<kStored>([&](auto field) { state.*kStateFields[field].member = b.state[field][l]; });
   SpringRescale rescale;
-  const ContactForce f = contact_force_before_rescale<kDamping, kCap>(law, constants, k, state, dt_s, rescale);
-  b.spring[l] = state.tangential_spring_m;
+  const ContactForce f = contact_force_before_rescale<Kind>(law, constants, k, state, dt_s, rescale);
+  for_each_stored_field<kStored>([&](auto field) { b.state[field][l] = state.*kStateFields[field].member; });
   // Flags as doubles: a byte array would set the loop's vector length to 64 lanes.
   b.capped[l] = rescale.capped ? 1.0 : 0.0;
   b.rescale_numerator[l] = rescale.numerator_N;
@@ -37,53 +40,43 @@ template <DampingMode kDamping, FrictionCap kCap>
   return b.capped[l];
 }
 
-template <DampingMode kDamping, FrictionCap kCap>
+template <typename Kind>
 [[gnu::always_inline]] inline void evaluate(const ContactLaw& law, double dt_s, PairBlock& b) {
   const std::size_t count = b.count;
   double capped_lanes = 0;
 #pragma omp simd reduction(+ : capped_lanes)
-  for (std::size_t l = 0; l < count; ++l) capped_lanes += evaluate_lane<kDamping, kCap>(law, dt_s, b, l);
+  for (std::size_t l = 0; l < count; ++l) capped_lanes += evaluate_lane<Kind>(law, dt_s, b, l);
   if (capped_lanes == 0) return;
+  double* spring = b.state[0];  // kStateFields[0], the tangential spring
 #pragma omp simd
   for (std::size_t l = 0; l < count; ++l)
-    b.spring[l] = b.capped[l] != 0 ? capped_spring({true, b.rescale_numerator[l], b.rescale_stiffness[l]}) : b.spring[l];
+    spring[l] = b.capped[l] != 0 ? capped_spring({true, b.rescale_numerator[l], b.rescale_stiffness[l]}) : spring[l];
 }
 
 // One instance per instruction set: 8 lanes with AVX-512, 4 with AVX2, 2 with the baseline SSE2.
-template <DampingMode kDamping, FrictionCap kCap>
+template <typename Kind>
 [[gnu::target("avx512f")]] void evaluate_avx512(const ContactLaw& law, double dt_s, PairBlock& b) {
-  evaluate<kDamping, kCap>(law, dt_s, b);
+  evaluate<Kind>(law, dt_s, b);
 }
-template <DampingMode kDamping, FrictionCap kCap>
+template <typename Kind>
 [[gnu::target("avx2")]] void evaluate_avx2(const ContactLaw& law, double dt_s, PairBlock& b) {
-  evaluate<kDamping, kCap>(law, dt_s, b);
+  evaluate<Kind>(law, dt_s, b);
 }
-template <DampingMode kDamping, FrictionCap kCap>
+template <typename Kind>
 void evaluate_baseline(const ContactLaw& law, double dt_s, PairBlock& b) {
-  evaluate<kDamping, kCap>(law, dt_s, b);
-}
-
-template <DampingMode kDamping, FrictionCap kCap>
-void evaluate_on(InstructionSet set, const ContactLaw& law, double dt_s, PairBlock& b) {
-  switch (set) {
-    case InstructionSet::avx512: return evaluate_avx512<kDamping, kCap>(law, dt_s, b);
-    case InstructionSet::avx2: return evaluate_avx2<kDamping, kCap>(law, dt_s, b);
-    case InstructionSet::scalar: return evaluate_baseline<kDamping, kCap>(law, dt_s, b);
-  }
+  evaluate<Kind>(law, dt_s, b);
 }
 
 }  // namespace
 
 void evaluate_pair_block(InstructionSet set, const ContactLaw& law, double dt_s, PairBlock& block) {
-  using enum DampingMode;
-  using enum FrictionCap;
-  if (law.damping == restitution) {
-    law.cap == elastic_plus_cohesive ? evaluate_on<restitution, elastic_plus_cohesive>(set, law, dt_s, block)
-                                     : evaluate_on<restitution, total_normal>(set, law, dt_s, block);
-  } else {
-    law.cap == elastic_plus_cohesive ? evaluate_on<lammps_hertz_history, elastic_plus_cohesive>(set, law, dt_s, block)
-                                     : evaluate_on<lammps_hertz_history, total_normal>(set, law, dt_s, block);
-  }
+  with_law_kind(law, [&]<typename Kind>() {
+    switch (set) {
+      case InstructionSet::avx512: return evaluate_avx512<Kind>(law, dt_s, block);
+      case InstructionSet::avx2: return evaluate_avx2<Kind>(law, dt_s, block);
+      case InstructionSet::scalar: return evaluate_baseline<Kind>(law, dt_s, block);
+    }
+  });
 }
 
 namespace {
@@ -91,21 +84,35 @@ namespace {
 // The filters' shared steps. Scalar: lane m takes list entry k (disks i, j) with its
 // constants and state; it stays (m moves on) only if touching, and an open entry's state is
 // forgotten.
+template <unsigned kStored>
 inline void append_lane(PairBlock& b, std::size_t& m, bool touching, std::size_t k, std::uint32_t i, std::uint32_t j,
                         double dx, double dy, double dist_sq, double radius_sum, ConstantsView constants,
-                        double* spring) {
+                        const StateView& state) {
   b.dx[m] = dx;
   b.dy[m] = dy;
   b.dist_sq[m] = dist_sq;
   b.radius_sum[m] = radius_sum;
   b.effective_radius[m] = constants.effective_radius[k];
   b.damping[m] = constants.damping[k];
-  b.spring[m] = spring[k];
+  for_each_stored_field<kStored>([&](auto field) { b.state[field][m] = state.field[field][k]; });
   b.pair[m] = static_cast<std::uint32_t>(k);
   b.disk_i[m] = i;
   b.disk_j[m] = j;
-  spring[k] = state_after_touch_test(touching, spring[k]);
+  for_each_stored_field<kStored>(
+      [&](auto field) { state.field[field][k] = state_after_touch_test(touching, state.field[field][k]); });
   m += touching;
+}
+
+// The `closed` field of entry k, which the JKR touch test reads (zero under DMT: no such column).
+template <CohesionModel kCohesion>
+inline double closed_of(const StateView& state, std::size_t k) {
+  if constexpr (kCohesion == CohesionModel::jkr) return state.field[kClosedField][k];
+  else return 0.0;
+}
+template <CohesionModel kCohesion>
+inline double reach_of(ConstantsView constants, std::size_t k) {
+  if constexpr (kCohesion == CohesionModel::jkr) return constants.reach[k];
+  else return 0.0;
 }
 
 // AVX-512: the first `count` of 8 lanes.
@@ -118,22 +125,57 @@ inline void append_lane(PairBlock& b, std::size_t& m, bool touching, std::size_t
   _mm512_storeu_pd(to, _mm512_maskz_compress_pd(touching, v));
 }
 
+// The distance below which eight entries from k touch (pairs_touch, disk_touches_wall): the
+// radius sum, or a closed JKR contact's reach.
+template <CohesionModel kCohesion>
+[[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline __m512d touch_limit(__mmask8 valid, __m512d radius_sum,
+                                                                                 ConstantsView constants,
+                                                                                 const StateView& state, std::size_t k) {
+  if constexpr (kCohesion == CohesionModel::dmt) {
+    return radius_sum;
+  } else {
+    const __m512d closed = _mm512_maskz_loadu_pd(valid, state.field[kClosedField] + k);
+    const __mmask8 held = _mm512_cmp_pd_mask(closed, _mm512_setzero_pd(), _CMP_NEQ_UQ);
+    return _mm512_mask_mov_pd(radius_sum, held, _mm512_maskz_loadu_pd(valid, constants.reach + k));
+  }
+}
+
+// State field kField of eight entries from k, if stored: the touching ones' packed at lane m,
+// the open valid ones' forgotten. (A function, not a lambda: a lambda would not inherit the
+// target.)
+template <std::size_t kField, unsigned kStored>
+[[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline void append_field(PairBlock& b, std::size_t m,
+                                                                               __mmask8 valid, __mmask8 touching,
+                                                                               std::size_t k, const StateView& state) {
+  if constexpr ((kStored >> kField & 1u) != 0) {
+    pack(b.state[kField] + m, touching, _mm512_maskz_loadu_pd(touching, state.field[kField] + k));
+    _mm512_mask_storeu_pd(state.field[kField] + k, valid & static_cast<__mmask8>(~touching), _mm512_setzero_pd());
+  }
+}
+template <unsigned kStored, std::size_t... kField>
+[[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline void append_state(PairBlock& b, std::size_t m,
+                                                                               __mmask8 valid, __mmask8 touching,
+                                                                               std::size_t k, const StateView& state,
+                                                                               std::index_sequence<kField...>) {
+  (append_field<kField, kStored>(b, m, valid, touching, k, state), ...);
+}
+
 // Eight entries from k on (disks i, j): the touching ones packed at lane m (m + 8 <= kCapacity,
 // since m counts touching entries of the earlier groups only), with their constants and state
 // loaded as they lie; the open valid ones' state forgotten (state_after_touch_test). A touching
 // pair's constants are packed rather than gathered: a quarter to a half of the entries are
 // open, and a gather costs several times a compress.
+template <unsigned kStored>
 [[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline void append_lanes(
     PairBlock& b, std::size_t& m, __mmask8 valid, __mmask8 touching, std::size_t k, __m256i i, __m256i j,
-    __m512d dx, __m512d dy, __m512d dist_sq, __m512d radius_sum, ConstantsView constants, double* spring) {
+    __m512d dx, __m512d dy, __m512d dist_sq, __m512d radius_sum, ConstantsView constants, const StateView& state) {
   pack(b.dx + m, touching, dx);
   pack(b.dy + m, touching, dy);
   pack(b.dist_sq + m, touching, dist_sq);
   pack(b.radius_sum + m, touching, radius_sum);
   pack(b.effective_radius + m, touching, _mm512_maskz_loadu_pd(touching, constants.effective_radius + k));
   pack(b.damping + m, touching, _mm512_maskz_loadu_pd(touching, constants.damping + k));
-  pack(b.spring + m, touching, _mm512_maskz_loadu_pd(touching, spring + k));
-  _mm512_mask_storeu_pd(spring + k, valid & static_cast<__mmask8>(~touching), _mm512_setzero_pd());
+  append_state<kStored>(b, m, valid, touching, k, state, std::make_index_sequence<kStateFieldCount>{});
   const __m256i entry = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.pair + m), _mm256_maskz_compress_epi32(touching, entry));
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.disk_i + m), _mm256_maskz_compress_epi32(touching, i));
@@ -141,6 +183,7 @@ inline void append_lane(PairBlock& b, std::size_t& m, bool touching, std::size_t
   m += static_cast<std::size_t>(std::popcount(static_cast<unsigned>(touching)));
 }
 
+template <CohesionModel kCohesion, unsigned kStored>
 void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t end, PairBlock& b) {
   std::size_t m = 0;
   for (std::size_t k = begin; k < end; ++k) {
@@ -148,7 +191,9 @@ void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t
     const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
     const double dist_sq = dx * dx + dy * dy;
     const double radius_sum = s.radius_sum[k];
-    append_lane(b, m, pairs_touch(dist_sq, radius_sum), k, i, j, dx, dy, dist_sq, radius_sum, s.constants, s.spring);
+    const bool touching = pairs_touch<kCohesion>(dist_sq, radius_sum, reach_of<kCohesion>(s.constants, k),
+                                                 closed_of<kCohesion>(s.state, k));
+    append_lane<kStored>(b, m, touching, k, i, j, dx, dy, dist_sq, radius_sum, s.constants, s.state);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; ++l) {
@@ -165,6 +210,7 @@ void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t
 // The same operations eight pairs at a time: the disks' values by gathers, the touching pairs
 // packed by compress, pairs_touch transcribed. Indices are taken as signed 32-bit (the gathers' form): lists and disk
 // counts stay below 2^31.
+template <CohesionModel kCohesion, unsigned kStored>
 [[gnu::target("avx512f,avx512vl")]] void fill_pair_block_avx512(const PairSources& s, std::size_t begin,
                                                                   std::size_t end, PairBlock& b) {
   static_assert(PairBlock::kCapacity % 8 == 0);
@@ -181,9 +227,9 @@ void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t
                                      _mm512_mask_i32gather_pd(zero, valid, j, s.y, 8));
     const __m512d dist_sq = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
     const __m512d radius_sum = _mm512_maskz_loadu_pd(valid, s.radius_sum + k);
-    const __mmask8 touching =
-        _mm512_mask_cmp_pd_mask(valid, dist_sq, _mm512_mul_pd(radius_sum, radius_sum), _CMP_LT_OQ);
-    append_lanes(b, m, valid, touching, k, i, j, dx, dy, dist_sq, radius_sum, s.constants, s.spring);
+    const __m512d limit = touch_limit<kCohesion>(valid, radius_sum, s.constants, s.state, k);
+    const __mmask8 touching = _mm512_mask_cmp_pd_mask(valid, dist_sq, _mm512_mul_pd(limit, limit), _CMP_LT_OQ);
+    append_lanes<kStored>(b, m, valid, touching, k, i, j, dx, dy, dist_sq, radius_sum, s.constants, s.state);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; l += 8) {
@@ -201,6 +247,7 @@ void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t
   }
 }
 
+template <CohesionModel kCohesion, unsigned kStored>
 void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t end, PairBlock& b) {
   std::size_t m = 0;
   for (std::size_t k = begin; k < end; ++k) {
@@ -210,7 +257,9 @@ void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
     const double dx = offset.dx_m, dy = offset.dy_m;
     const double dist_sq = dx * dx + dy * dy;
     const double r = s.radius[i];
-    append_lane(b, m, disk_touches_wall(offset.counted, dist_sq, r), k, i, 0, dx, dy, dist_sq, r, s.constants, s.spring);
+    const bool touching = disk_touches_wall<kCohesion>(offset.counted, dist_sq, r, reach_of<kCohesion>(s.constants, k),
+                                                       closed_of<kCohesion>(s.state, k));
+    append_lane<kStored>(b, m, touching, k, i, 0, dx, dy, dist_sq, r, s.constants, s.state);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; ++l) {
@@ -225,6 +274,7 @@ void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
 }
 
 // wall_offset's and disk_touches_wall's operations eight entries at a time, transcribed.
+template <CohesionModel kCohesion, unsigned kStored>
 [[gnu::target("avx512f,avx512vl")]] void fill_wall_block_avx512(const WallSources& s, std::size_t begin,
                                                                   std::size_t end, PairBlock& b) {
   const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
@@ -251,8 +301,11 @@ void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
     const __m512d dx = _mm512_sub_pd(px, _mm512_add_pd(ax, _mm512_mul_pd(t, ex)));
     const __m512d dy = _mm512_sub_pd(py, _mm512_add_pd(ay, _mm512_mul_pd(t, ey)));
     const __m512d dist_sq = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
-    const __mmask8 touching = _mm512_mask_cmp_pd_mask(counted, _mm512_maskz_sqrt_pd(counted, dist_sq), r, _CMP_LT_OQ);
-    append_lanes(b, m, valid, touching, k, i, _mm256_setzero_si256(), dx, dy, dist_sq, r, s.constants, s.spring);
+    const __m512d limit = touch_limit<kCohesion>(valid, r, s.constants, s.state, k);
+    const __mmask8 touching =
+        _mm512_mask_cmp_pd_mask(counted, _mm512_maskz_sqrt_pd(counted, dist_sq), limit, _CMP_LT_OQ);
+    append_lanes<kStored>(b, m, valid, touching, k, i, _mm256_setzero_si256(), dx, dy, dist_sq, r, s.constants,
+                          s.state);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; l += 8) {
@@ -269,16 +322,22 @@ void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
 
 }  // namespace
 
-void fill_wall_block(InstructionSet set, const WallSources& sources, std::size_t begin, std::size_t end,
-                     PairBlock& block) {
-  set == InstructionSet::avx512 ? fill_wall_block_avx512(sources, begin, end, block)
-                                : fill_wall_block_scalar(sources, begin, end, block);
+void fill_wall_block(InstructionSet set, const ContactLaw& law, const WallSources& sources, std::size_t begin,
+                     std::size_t end, PairBlock& block) {
+  with_state_kind(law, [&]<CohesionModel kCohesion, RollingModel kRolling>() {
+    constexpr unsigned kStored = kStoredFields<kCohesion, kRolling>;
+    set == InstructionSet::avx512 ? fill_wall_block_avx512<kCohesion, kStored>(sources, begin, end, block)
+                                  : fill_wall_block_scalar<kCohesion, kStored>(sources, begin, end, block);
+  });
 }
 
-void fill_pair_block(InstructionSet set, const PairSources& sources, std::size_t begin, std::size_t end,
-                     PairBlock& block) {
-  set == InstructionSet::avx512 ? fill_pair_block_avx512(sources, begin, end, block)
-                                : fill_pair_block_scalar(sources, begin, end, block);
+void fill_pair_block(InstructionSet set, const ContactLaw& law, const PairSources& sources, std::size_t begin,
+                     std::size_t end, PairBlock& block) {
+  with_state_kind(law, [&]<CohesionModel kCohesion, RollingModel kRolling>() {
+    constexpr unsigned kStored = kStoredFields<kCohesion, kRolling>;
+    set == InstructionSet::avx512 ? fill_pair_block_avx512<kCohesion, kStored>(sources, begin, end, block)
+                                  : fill_pair_block_scalar<kCohesion, kStored>(sources, begin, end, block);
+  });
 }
 
 }  // namespace clogmap::engine

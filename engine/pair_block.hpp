@@ -6,6 +6,7 @@
 // scalar loop.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -20,12 +21,13 @@ struct PairBlock {
   std::size_t count = 0;
   // Inputs, one lane per touching pair: ContactGeometry (separation i - j, its square, the
   // radius sum, radii, relative velocity v_i - v_j, spins), the pair's constants (R_eff and the
-  // mode's damping constant, from the list's rebuild), its ContactState (the tangential spring).
+  // mode's damping constant, from the list's rebuild), its ContactState (state[f]: field f of
+  // kStateFields; only the law's stored fields are filled and advanced).
   alignas(64) double dx[kCapacity], dy[kCapacity], dist_sq[kCapacity], radius_sum[kCapacity];
   alignas(64) double radius_i[kCapacity], radius_j[kCapacity];
   alignas(64) double effective_radius[kCapacity], damping[kCapacity];
   alignas(64) double rvx[kCapacity], rvy[kCapacity], omega_i[kCapacity], omega_j[kCapacity];
-  alignas(64) double spring[kCapacity];
+  alignas(64) double state[kStateFieldCount][kCapacity];
   // Outputs: force on i, torque lost by i and by j (arm x tangential force), overlap.
   alignas(64) double force_x[kCapacity], force_y[kCapacity], torque_i[kCapacity], torque_j[kCapacity];
   alignas(64) double overlap[kCapacity];
@@ -37,28 +39,71 @@ struct PairBlock {
 
 // A list's per-entry constants (PairConstants) as one array each, so that the fills load eight
 // entries' at a time with the entries' other arrays rather than gather them. `damping` holds
-// the run's mode's damping constant (PairConstants::tsuji_damping or hertz_damping).
+// the run's mode's damping constant (PairConstants::tsuji_damping or hertz_damping); `reach`
+// (JKR only, else empty) where a closed contact breaks (contact_reach_m).
 struct ConstantColumns {
-  HugePageVector<double> effective_radius, damping;
-  void push_back(const PairConstants& c, DampingMode mode) {
+  HugePageVector<double> effective_radius, damping, reach;
+  // An entry of radius sum R_i + R_j (wall: R_i) under `law`.
+  void push_back(const ContactLaw& law, const PairConstants& c, double radius_sum_m) {
     effective_radius.push_back(c.effective_radius_m);
-    damping.push_back(mode == DampingMode::restitution ? c.tsuji_damping : c.hertz_damping);
+    damping.push_back(law.damping == DampingMode::restitution ? c.tsuji_damping : c.hertz_damping);
+    if (law.cohesion == CohesionModel::jkr) reach.push_back(contact_reach_m(law, radius_sum_m, c.effective_radius_m));
   }
   void clear() {
     effective_radius.clear();
     damping.clear();
+    reach.clear();
   }
   void reserve(std::size_t n) {
     effective_radius.reserve(n);
     damping.reserve(n);
+    reach.reserve(n);
   }
 };
 
 struct ConstantsView {
-  const double *effective_radius, *damping;
+  const double *effective_radius, *damping, *reach;
   ConstantsView(const ConstantColumns& c)  // NOLINT: a view converts implicitly
-      : effective_radius(c.effective_radius.data()), damping(c.damping.data()) {}
+      : effective_radius(c.effective_radius.data()), damping(c.damping.data()), reach(c.reach.data()) {}
 };
+
+// A list's per-entry ContactState, one column per field of kStateFields; the fields the law
+// does not store (stored_fields) stay empty. Everything that stores, carries, checkpoints or
+// scatters contact state goes through this list of columns.
+struct StateColumns {
+  std::array<HugePageVector<double>, kStateFieldCount> field;
+  unsigned stored = 1;
+  void push_back(const ContactState& s) {
+    for (std::size_t f = 0; f < kStateFieldCount; ++f)
+      if ((stored >> f & 1u) != 0) field[f].push_back(s.*kStateFields[f].member);
+  }
+  ContactState at(std::size_t k) const {
+    ContactState s;
+    for (std::size_t f = 0; f < kStateFieldCount; ++f)
+      if ((stored >> f & 1u) != 0) s.*kStateFields[f].member = field[f][k];
+    return s;
+  }
+  bool zero(std::size_t k) const {
+    for (std::size_t f = 0; f < kStateFieldCount; ++f)
+      if ((stored >> f & 1u) != 0 && field[f][k] != 0.0) return false;
+    return true;
+  }
+  void clear() {
+    for (auto& column : field) column.clear();
+  }
+  void reserve(std::size_t n) {
+    for (std::size_t f = 0; f < kStateFieldCount; ++f)
+      if ((stored >> f & 1u) != 0) field[f].reserve(n);
+  }
+};
+
+struct StateView {
+  std::array<double*, kStateFieldCount> field;
+  StateView(StateColumns& c)  // NOLINT: a view converts implicitly
+      : field{c.field[0].data(), c.field[1].data(), c.field[2].data()} {}
+  explicit StateView(const std::array<double*, kStateFieldCount>& columns) : field(columns) {}
+};
+static_assert(kStateFieldCount == 3, "StateView lists every column");
 
 // Where a block's inputs come from: the disks' arrays and the pair list.
 struct PairSources {
@@ -66,13 +111,14 @@ struct PairSources {
   const std::uint32_t *pair_i, *pair_j;
   const double* radius_sum;  // per pair, R_i + R_j
   ConstantsView constants;
-  double* spring;  // ContactState per entry; the filter forgets the open entries'
+  StateView state;  // ContactState per entry; the filter forgets the open entries'
 };
 
-// Fills the block with the touching pairs among list entries [begin, end), at most kCapacity:
-// every lane's inputs, in list order; the open ones' state forgotten (state_after_touch_test).
-void fill_pair_block(InstructionSet set, const PairSources& sources, std::size_t begin, std::size_t end,
-                     PairBlock& block);
+// Fills the block with the touching pairs among list entries [begin, end), at most kCapacity,
+// by `law`'s touch test: every lane's inputs, in list order; the open ones' state forgotten
+// (state_after_touch_test).
+void fill_pair_block(InstructionSet set, const ContactLaw& law, const PairSources& sources, std::size_t begin,
+                     std::size_t end, PairBlock& block);
 
 // Where a block of wall contacts comes from: the disks' arrays and the wall list, whose entries
 // carry their segment (a, b - a, |b - a|^2, and which end vertices it owns: bit 0 a, bit 1 b).
@@ -84,14 +130,21 @@ struct WallSources {
   const double *ax, *ay, *ex, *ey, *length_sq;
   const std::uint32_t* owns;
   ConstantsView constants;
-  double* spring;
+  StateView state;
 };
 
 // As fill_pair_block, for wall entries [begin, end).
-void fill_wall_block(InstructionSet set, const WallSources& sources, std::size_t begin, std::size_t end,
-                     PairBlock& block);
+void fill_wall_block(InstructionSet set, const ContactLaw& law, const WallSources& sources, std::size_t begin,
+                     std::size_t end, PairBlock& block);
 
-// Evaluates lanes [0, block.count) with `law`: outputs written, `spring` advanced.
+// Evaluates lanes [0, block.count) with `law`: outputs written, `state` advanced.
 void evaluate_pair_block(InstructionSet set, const ContactLaw& law, double dt_s, PairBlock& block);
+
+// Writes lane l's stored state fields back to entry k of `to` (the scatter, in its loop over the lanes).
+template <unsigned kStored>
+[[gnu::always_inline]] inline void store_lane_state(const PairBlock& b, std::size_t l, const StateView& to,
+                                                    std::size_t k) {
+  for_each_stored_field<kStored>([&](auto field) { to.field[field][k] = b.state[field][l]; });
+}
 
 }  // namespace clogmap::engine

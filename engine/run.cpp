@@ -73,7 +73,7 @@ namespace {
 
 // Bump the number when a state_fields / save_state list changes; the sizes below catch a
 // changed struct among those saved whole.
-constexpr char kStateMagic[] = "clogmap run state 1";
+constexpr char kStateMagic[] = "clogmap run state 2";
 
 std::int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
@@ -172,7 +172,7 @@ DischargeSetup ResumableRun::discharge_setup() const {
 
 void ResumableRun::make_observer() {
   observer_ = std::make_unique<DischargeObserver>(hopper_, config_.particles.count, config_.gravity_G * kStandardGravity,
-                                                  derive_material(config_).cohesion_N_per_m,
+                                                  derive_material(config_).law,
                                                   config_.particles.density_kg_m3);
 }
 

@@ -7,11 +7,6 @@
 
 namespace clogmap::engine {
 
-// The per-contact state is one column per field (pair_spring_, wall_spring_, PairBlock::spring,
-// the sources' spring, Carried); a new ContactState field needs its own in each
-// (docs/contact_law.md), and in state_fields (checkpoints).
-static_assert(sizeof(ContactState) == sizeof(double), "a new ContactState field needs its columns");
-
 SimulationSetup default_simulation_setup(const RunConfig& config) {
   const double d_min = smallest_diameter_m(config.particles.diameter);
   const double d_mean = mean_diameter_m(config.particles.diameter);
@@ -38,6 +33,8 @@ Simulation::Simulation(SimulationSetup setup)
     : setup_(std::move(setup)),
       wall_active_(setup_.walls.size(), true),
       skin_m_(setup_.skin_m) {
+  pair_state_.stored = stored_fields(setup_.material.law);
+  wall_state_.stored = stored_fields(setup_.material.wall_law);
   const std::size_t n = setup_.capacity;
   p_.reserve(n);
   removed_.reserve(n);
@@ -45,11 +42,11 @@ Simulation::Simulation(SimulationSetup setup)
   for (auto* v : {&pair_i_, &pair_j_}) v->reserve(8 * n);
   pair_radius_sum_.reserve(8 * n);
   pair_const_.reserve(8 * n);
-  pair_spring_.reserve(8 * n);
+  pair_state_.reserve(8 * n);
   found_.reserve(8 * n);
   for (auto* v : {&wall_i_, &wall_w_}) v->reserve(n);
   wall_const_.reserve(n);
-  wall_spring_.reserve(n);
+  wall_state_.reserve(n);
   for (auto* v : {&wall_ax_, &wall_ay_, &wall_ex_, &wall_ey_, &wall_length_sq_}) v->reserve(n);
   wall_owns_.reserve(n);
   remap_.reserve(n);
@@ -170,7 +167,7 @@ void Simulation::bin_walls() {
   // few walls near it, not against every wall.
   double r_max = 0;
   for (const double r : p_.radius) r_max = std::max(r_max, r);
-  const double reach = r_max + skin_m_;
+  const double reach = contact_reach_m(setup_.material.wall_law, r_max, r_max) + skin_m_;
   double lo = 1e300, hi = -1e300;
   std::size_t active = 0;
   for (std::size_t w = 0; w < setup_.walls.size(); ++w) {
@@ -226,21 +223,27 @@ void Simulation::rebuild() {
   // --- particle pairs ---
   carry_.clear();
   for (std::size_t k = 0; k < pair_i_.size(); ++k) {
-    if (pair_spring_[k] == 0.0) continue;  // nothing to carry
+    if (pair_state_.zero(k)) continue;  // nothing to carry
     std::int64_t i = remap(pair_i_[k]), j = remap(pair_j_[k]);
     if (i < 0 || j < 0) continue;
+    ContactState state = pair_state_.at(k);
     // Swapping i and j reverses n, t and v_i - v_j alike, so the scalar spring along t (and
     // the force it gives on each disk) is the same in either order: it carries over as it is.
-    if (i > j) std::swap(i, j);
-    carry_.push_back({static_cast<std::uint64_t>(i) << 32 | static_cast<std::uint64_t>(j), pair_spring_[k]});
+    // A field that follows omega_i - omega_j (the rolling spring) changes sign.
+    if (i > j) {
+      std::swap(i, j);
+      for (const StateField& field : kStateFields)
+        if (field.odd_under_exchange) state.*field.member = -(state.*field.member);
+    }
+    carry_.push_back({static_cast<std::uint64_t>(i) << 32 | static_cast<std::uint64_t>(j), state});
   }
   if (resort) std::sort(carry_.begin(), carry_.end(), [](const Carried& a, const Carried& b) { return a.key < b.key; });
-  finder_.find_pairs(p_.x.data(), p_.y.data(), p_.radius.data(), n, skin_m_, setup_.cell_size_m, found_);
+  finder_.find_pairs(p_.x.data(), p_.y.data(), p_.radius.data(), n, mat.law, skin_m_, setup_.cell_size_m, found_);
   pair_i_.clear();
   pair_j_.clear();
   pair_radius_sum_.clear();
   pair_const_.clear();
-  pair_spring_.clear();
+  pair_state_.clear();
   std::size_t cursor = 0;
   for (const PairIndex& pair : found_) {
     const std::uint64_t key = static_cast<std::uint64_t>(pair.i) << 32 | pair.j;
@@ -248,25 +251,27 @@ void Simulation::rebuild() {
     const bool carried = cursor < carry_.size() && carry_[cursor].key == key;
     pair_i_.push_back(pair.i);
     pair_j_.push_back(pair.j);
-    pair_radius_sum_.push_back(p_.radius[pair.i] + p_.radius[pair.j]);
-    pair_const_.push_back(pair_constants(mat, p_.radius[pair.i], p_.radius[pair.j], p_.mass[pair.i], p_.mass[pair.j]),
-                          mat.law.damping);
-    pair_spring_.push_back(carried ? carry_[cursor].spring_m : 0.0);
+    const double radius_sum = p_.radius[pair.i] + p_.radius[pair.j];
+    pair_radius_sum_.push_back(radius_sum);
+    pair_const_.push_back(mat.law,
+                          pair_constants(mat, p_.radius[pair.i], p_.radius[pair.j], p_.mass[pair.i], p_.mass[pair.j]),
+                          radius_sum);
+    pair_state_.push_back(carried ? carry_[cursor].state : ContactState{});
   }
 
   // --- particle-wall contacts ---
   carry_.clear();
   for (std::size_t k = 0; k < wall_i_.size(); ++k) {
-    if (wall_spring_[k] == 0.0) continue;
+    if (wall_state_.zero(k)) continue;
     const std::int64_t i = remap(wall_i_[k]);
     if (i < 0) continue;
-    carry_.push_back({static_cast<std::uint64_t>(i) << 32 | wall_w_[k], wall_spring_[k]});
+    carry_.push_back({static_cast<std::uint64_t>(i) << 32 | wall_w_[k], wall_state_.at(k)});
   }
   if (resort) std::sort(carry_.begin(), carry_.end(), [](const Carried& a, const Carried& b) { return a.key < b.key; });
   wall_i_.clear();
   wall_w_.clear();
   wall_const_.clear();
-  wall_spring_.clear();
+  wall_state_.clear();
   for (auto* v : {&wall_ax_, &wall_ay_, &wall_ex_, &wall_ey_, &wall_length_sq_}) v->clear();
   wall_owns_.clear();
   cursor = 0;
@@ -278,15 +283,15 @@ void Simulation::rebuild() {
     for (std::uint32_t k = wall_bin_start_[bin]; k < wall_bin_start_[bin + 1]; ++k) {
       const std::uint32_t w = wall_bin_items_[k];
       const WallProximity prox = wall_proximity(setup_.walls[w], p_.x[i], p_.y[i]);
-      if (prox.distance_m >= p_.radius[i] + skin_m_) continue;
+      if (prox.distance_m >= contact_reach_m(mat.wall_law, p_.radius[i], p_.radius[i]) + skin_m_) continue;
       const std::uint64_t key = static_cast<std::uint64_t>(i) << 32 | w;
       while (cursor < carry_.size() && carry_[cursor].key < key) ++cursor;
       const bool carried = cursor < carry_.size() && carry_[cursor].key == key;
       const double r = p_.radius[i];
       wall_i_.push_back(i);
       wall_w_.push_back(w);
-      wall_const_.push_back(contact_constants(mat, r, p_.mass[i]), mat.law.damping);
-      wall_spring_.push_back(carried ? carry_[cursor].spring_m : 0.0);
+      wall_const_.push_back(mat.wall_law, contact_constants(mat, r, p_.mass[i]), r);
+      wall_state_.push_back(carried ? carry_[cursor].state : ContactState{});
       const Segment& segment = setup_.walls[w];
       const double ex = segment.bx - segment.ax, ey = segment.by - segment.ay;
       wall_ax_.push_back(segment.ax);
@@ -308,28 +313,37 @@ std::size_t Simulation::pair_chunks() const {
 
 void Simulation::pair_chunk(std::size_t chunk, StepFlags& flags) {
   // Three passes over the chunk: find and pack the touching pairs with their constants and
-  // springs (branch-free compaction), gather their disks' inputs, evaluate the law in vector
+  // state (branch-free compaction), gather their disks' inputs, evaluate the law in vector
   // lanes; then scatter the forces in list order, so the sums are those of a plain loop over
   // the pairs. R_eff and the damping constant come from the rebuild: formed in the lanes
   // they cost three of the nine square roots and divisions there, and the divider is what the
   // lanes wait on.
-  double* __restrict fx = p_.fx.data();
-  double* __restrict fy = p_.fy.data();
-  double* __restrict tq = p_.torque.data();
-  double* __restrict spring = pair_spring_.data();
   PairBlock& b = *block_;
   const std::size_t begin = chunk * PairBlock::kCapacity;
   const std::size_t end = std::min(pair_i_.size(), begin + PairBlock::kCapacity);
   const PairSources sources{p_.x.data(),     p_.y.data(),      p_.vx.data(),   p_.vy.data(),
                             p_.omega.data(), p_.radius.data(), pair_i_.data(), pair_j_.data(),
-                            pair_radius_sum_.data(), pair_const_, spring};
-  fill_pair_block(setup_.instruction_set, sources, begin, end, b);
-  evaluate_pair_block(setup_.instruction_set, setup_.material.law, setup_.dt_s, b);
+                            pair_radius_sum_.data(), pair_const_, pair_state_};
+  const ContactLaw& law = setup_.material.law;
+  fill_pair_block(setup_.instruction_set, law, sources, begin, end, b);
+  evaluate_pair_block(setup_.instruction_set, law, setup_.dt_s, b);
+  with_state_kind(law, [&]<CohesionModel kCohesion, RollingModel kRolling>() {
+    scatter_pairs<kStoredFields<kCohesion, kRolling>>(flags);
+  });
+}
+
+template <unsigned kStored>
+void Simulation::scatter_pairs(StepFlags& flags) {
+  double* __restrict fx = p_.fx.data();
+  double* __restrict fy = p_.fy.data();
+  double* __restrict tq = p_.torque.data();
+  const StateView state(pair_state_);
+  const PairBlock& b = *block_;
   // Below the running maximum no ratio is needed: neither a flag nor a new maximum.
   const double limit = std::min(setup_.max_overlap_ratio, max_overlap_ratio_seen_);
   for (std::size_t l = 0; l < b.count; ++l) {
     const std::uint32_t k = b.pair[l], i = b.disk_i[l], j = b.disk_j[l];
-    spring[k] = b.spring[l];
+    store_lane_state<kStored>(b, l, state, k);
     fx[i] += b.force_x[l];
     fy[i] += b.force_y[l];
     fx[j] -= b.force_x[l];
@@ -355,25 +369,35 @@ void Simulation::wall_contacts(std::size_t begin, std::size_t end, StepFlags& fl
   const WallSources sources{p_.x.data(),      p_.y.data(),      p_.vx.data(),    p_.vy.data(),
                             p_.omega.data(),  p_.radius.data(), wall_i_.data(),  wall_ax_.data(),
                             wall_ay_.data(),  wall_ex_.data(),  wall_ey_.data(), wall_length_sq_.data(),
-                            wall_owns_.data(), wall_const_,     wall_spring_.data()};
+                            wall_owns_.data(), wall_const_,     wall_state_};
   PairBlock& b = *block_;
-  const double wall_limit = std::min(setup_.max_overlap_ratio, max_overlap_ratio_seen_);
+  const ContactLaw& law = setup_.material.wall_law;
   for (std::size_t first = begin; first < end; first += PairBlock::kCapacity) {
-    fill_wall_block(setup_.instruction_set, sources, first, std::min(end, first + PairBlock::kCapacity), b);
-    evaluate_pair_block(setup_.instruction_set, setup_.material.wall_law, setup_.dt_s, b);
-    for (std::size_t l = 0; l < b.count; ++l) {
-      const std::uint32_t entry = b.pair[l], i = b.disk_i[l];
-      wall_spring_[entry] = b.spring[l];
-      p_.fx[i] += b.force_x[l];
-      p_.fy[i] += b.force_y[l];
-      p_.torque[i] -= b.torque_i[l];
-      if (b.overlap[l] > wall_limit * b.radius_i[l])
-        flags.wall_worst_ratio = std::max(flags.wall_worst_ratio, b.overlap[l] / b.radius_i[l]);
-      if (b.overlap[l] > setup_.max_overlap_ratio * b.radius_i[l] && !flags.wall_flagged) {
-        flags.wall_flagged = true;
-        flags.wall_flag_particle = i;
-        flags.wall_flag_ratio = b.overlap[l] / b.radius_i[l];
-      }
+    fill_wall_block(setup_.instruction_set, law, sources, first, std::min(end, first + PairBlock::kCapacity), b);
+    evaluate_pair_block(setup_.instruction_set, law, setup_.dt_s, b);
+    with_state_kind(law, [&]<CohesionModel kCohesion, RollingModel kRolling>() {
+      scatter_walls<kStoredFields<kCohesion, kRolling>>(flags);
+    });
+  }
+}
+
+template <unsigned kStored>
+void Simulation::scatter_walls(StepFlags& flags) {
+  const StateView state(wall_state_);
+  const PairBlock& b = *block_;
+  const double wall_limit = std::min(setup_.max_overlap_ratio, max_overlap_ratio_seen_);
+  for (std::size_t l = 0; l < b.count; ++l) {
+    const std::uint32_t entry = b.pair[l], i = b.disk_i[l];
+    store_lane_state<kStored>(b, l, state, entry);
+    p_.fx[i] += b.force_x[l];
+    p_.fy[i] += b.force_y[l];
+    p_.torque[i] -= b.torque_i[l];
+    if (b.overlap[l] > wall_limit * b.radius_i[l])
+      flags.wall_worst_ratio = std::max(flags.wall_worst_ratio, b.overlap[l] / b.radius_i[l]);
+    if (b.overlap[l] > setup_.max_overlap_ratio * b.radius_i[l] && !flags.wall_flagged) {
+      flags.wall_flagged = true;
+      flags.wall_flag_particle = i;
+      flags.wall_flag_ratio = b.overlap[l] / b.radius_i[l];
     }
   }
 }
@@ -543,12 +567,14 @@ void Simulation::state_fields(Self& s, F&& field) {
   field(s.steps_at_rebuild_);
   field(s.pair_i_);
   field(s.pair_j_);
-  for (auto* v : {&s.pair_radius_sum_, &s.pair_const_.effective_radius, &s.pair_const_.damping, &s.pair_spring_,
-                  &s.wall_const_.effective_radius, &s.wall_const_.damping})
+  for (auto* v : {&s.pair_radius_sum_, &s.pair_const_.effective_radius, &s.pair_const_.damping, &s.pair_const_.reach,
+                  &s.wall_const_.effective_radius, &s.wall_const_.damping, &s.wall_const_.reach})
     field(*v);
+  for (auto& column : s.pair_state_.field) field(column);
+  for (auto& column : s.wall_state_.field) field(column);
   field(s.wall_i_);
   field(s.wall_w_);
-  for (auto* v : {&s.wall_spring_, &s.wall_ax_, &s.wall_ay_, &s.wall_ex_, &s.wall_ey_, &s.wall_length_sq_}) field(*v);
+  for (auto* v : {&s.wall_ax_, &s.wall_ay_, &s.wall_ex_, &s.wall_ey_, &s.wall_length_sq_}) field(*v);
   field(s.wall_owns_);
   field(s.wall_bin_start_);
   field(s.wall_bin_items_);

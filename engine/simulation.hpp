@@ -77,14 +77,19 @@ class Simulation {
   // Largest overlap / R_eff (wall: / R) of any completed step.
   double max_overlap_ratio_seen() const { return max_overlap_ratio_seen_; }
 
-  // Pair contacts currently touching: (i, j, effective radius), for observers.
+  // Pair contacts currently touching by the law's touch test (a closed JKR contact up to its
+  // pull-off distance): (i, j, effective radius), for observers.
   template <typename F>
   void for_each_touching_pair(F&& f) const {
+    const ContactLaw& law = setup_.material.law;
+    const bool jkr = law.cohesion == CohesionModel::jkr;
     for (std::size_t k = 0; k < pair_i_.size(); ++k) {
       const std::uint32_t i = pair_i_[k], j = pair_j_[k];
       const double ri = p_.radius[i], rj = p_.radius[j];
       const double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j], rs = ri + rj;
-      if (dx * dx + dy * dy < rs * rs) f(i, j, ri * rj / rs);
+      if (pairs_touch(law, dx * dx + dy * dy, rs, jkr ? pair_const_.reach[k] : 0.0,
+                      jkr ? pair_state_.field[kClosedField][k] : 0.0))
+        f(i, j, ri * rj / rs);
     }
   }
   std::size_t pair_count() const { return pair_i_.size(); }
@@ -114,7 +119,11 @@ class Simulation {
   void adapt_skin();
   std::size_t pair_chunks() const;
   void pair_chunk(std::size_t chunk, StepFlags& flags);
+  template <unsigned kStored>
+  void scatter_pairs(StepFlags& flags);
   void wall_contacts(std::size_t begin, std::size_t end, StepFlags& flags);
+  template <unsigned kStored>
+  void scatter_walls(StepFlags& flags);
   double forces_and_kick(Kick kind);
   // Kicks (and drifts) disks [begin, end); returns the fastest |v|^2 after the drift (0: none).
   double kick(Kick kind, std::size_t begin, std::size_t end);
@@ -140,26 +149,26 @@ class Simulation {
 
   NeighborFinder finder_;
   std::vector<PairIndex> found_;
-  // Pair list (sorted by i, j) with the pairs' constants and tangential springs.
+  // Pair list (sorted by i, j) with the pairs' constants and contact state.
   HugePageVector<std::uint32_t> pair_i_, pair_j_;
   HugePageVector<double> pair_radius_sum_;  // R_i + R_j, the filter's touching test
   ConstantColumns pair_const_;
-  HugePageVector<double> pair_spring_;  // ContactState::tangential_spring_m per pair
+  StateColumns pair_state_;
   std::unique_ptr<PairBlock> block_ = std::make_unique<PairBlock>();  // scratch of pair_chunk
   // Particle-wall contacts (sorted by particle, wall).
   std::vector<std::uint32_t> wall_i_, wall_w_;
   ConstantColumns wall_const_;
-  std::vector<double> wall_spring_;
+  StateColumns wall_state_;
   // Each entry's segment (WallSources): a, b - a, |b - a|^2, owned end vertices (bit 0 a, bit 1 b).
   std::vector<double> wall_ax_, wall_ay_, wall_ex_, wall_ey_, wall_length_sq_;
   std::vector<std::uint32_t> wall_owns_;
   // Active walls binned by x (bin_walls), rebuilt with the lists.
   std::vector<std::uint32_t> wall_bin_start_, wall_bin_items_, wall_bin_fill_;
   double wall_bins_x0_m_ = 0, wall_bins_inv_width_ = 0;
-  // Springs of the previous lists, keyed (i << 32 | j or wall), carried across a rebuild.
+  // State of the previous lists, keyed (i << 32 | j or wall), carried across a rebuild.
   struct Carried {
     std::uint64_t key;
-    double spring_m;
+    ContactState state;
   };
   std::vector<Carried> carry_;
   // Reordering: survivors of removals, every kSortEveryRebuilds-th time sorted by grid cell

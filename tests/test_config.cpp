@@ -203,6 +203,9 @@ TEST_CASE("no key silently ignored: a key without effect under the chosen mode i
         "damping.reference_speed_m_per_s=1"},
        "damping.reference_speed_m_per_s", "damping.gamma_n_from=paper_formula"},
       {{"force_dt=true"}, "force_dt", "dt_s=auto"},
+      {{"material.rolling_friction=0.1"}, "material.rolling_friction", "material.rolling_resistance=\"none\""},
+      {{"material.rolling_stiffness_N_per_m=10"}, "material.rolling_stiffness_N_per_m",
+       "material.rolling_resistance=\"none\""},
   };
   for (const Case& c : cases) {
     CAPTURE(c.key);
@@ -259,4 +262,38 @@ TEST_CASE("a result's config holds the dt_s and max_time_s used and reruns the s
     r->erase("particle_steps_per_s");
   }
   CHECK(config::canonical_dump(a) == config::canonical_dump(b));
+}
+
+TEST_CASE("the contact law's choices: JKR and rolling sds read, checked, and left out of a resolved config at their defaults") {
+  // At their defaults (DMT, no rolling resistance) the keys stay out: every earlier config
+  // resolves to the same text, so task ids and the golden run's result do not move.
+  const config::json plain = config::resolve_run_json(config::json::object());
+  CHECK_FALSE(plain["material"].contains("cohesion_model"));
+  CHECK_FALSE(plain["material"].contains("rolling_resistance"));
+  CHECK_FALSE(plain["material"].contains("rolling_friction"));
+  CHECK(config::resolve_run_json(config::json::object(), {"material.cohesion_model=dmt", "material.rolling_resistance=none"}) ==
+        plain);
+  CHECK(config::to_run_config(plain).material.cohesion_model == engine::CohesionModel::dmt);
+  // JKR and rolling sds stay in, and reach the engine's law.
+  const config::json jkr = config::resolve_run_json(
+      config::json::object(), {"material.cohesion_model=jkr", "material.rolling_resistance=sds",
+                               "material.rolling_stiffness_N_per_m=20", "material.rolling_damping_N_s_per_m=1e-5",
+                               "material.rolling_friction=0.3"});
+  CHECK(jkr["material"]["cohesion_model"] == "jkr");
+  const engine::ContactLaw law = engine::derive_material(config::to_run_config(jkr)).law;
+  CHECK(law.cohesion == engine::CohesionModel::jkr);
+  CHECK(law.rolling == engine::RollingModel::sds);
+  CHECK(law.rolling_stiffness_N_per_m == 20);
+  CHECK(law.rolling_damping_N_s_per_m == 1e-5);
+  CHECK(law.rolling_friction == 0.3);
+  CHECK(config::resolve_run_json(jkr) == jkr);  // a resolved config resolves to itself
+  // Bad values name the key, on one line.
+  CHECK(resolve_error(config::json::object(), {"material.cohesion_model=hertz"}) ==
+        "material.cohesion_model: expected one of dmt|jkr, got \"hertz\"");
+  CHECK(resolve_error(config::json::object(), {"material.rolling_resistance=sds", "material.rolling_stiffness_N_per_m=20",
+                                               "material.rolling_friction=0.3"}) ==
+        "material.rolling_damping_N_s_per_m: required when material.rolling_resistance is \"sds\"");
+  CHECK(resolve_error(config::json::object(), {"material.rolling_resistance=sds", "material.rolling_stiffness_N_per_m=0",
+                                               "material.rolling_damping_N_s_per_m=0", "material.rolling_friction=0.3"})
+            .rfind("material.rolling_stiffness_N_per_m: must be > 0", 0) == 0);
 }

@@ -351,3 +351,148 @@ TEST_CASE("a wall is a disk of infinite radius and mass") {
   CHECK(a.fx[0] == doctest::Approx(b.fx[0]).epsilon(1e-3));
   CHECK(a.torque[0] == doctest::Approx(b.torque[0]).epsilon(1e-3));
 }
+
+namespace {
+
+// A JKR law: the default moduli, phi = 0.05 N/m (gamma = 0.025 N/m).
+ContactLaw jkr_law(double phi = 0.05) {
+  RunConfig c = base_config();
+  c.material.cohesion_N_per_m = phi;
+  c.material.cohesion_model = CohesionModel::jkr;
+  return derive_material(c).law;
+}
+
+// JKR's overlap at contact radius a, delta = a^2/R - 2 sqrt(pi gamma a / E*) (3D, w = 2 gamma).
+double jkr_overlap(const ContactLaw& law, double r_eff, double a) {
+  const double gamma = 0.5 * law.work_of_adhesion_N_per_m, e = 0.75 * law.normal_stiffness_Pa;
+  return a * a / r_eff - 2.0 * std::sqrt(std::numbers::pi * gamma * a / e);
+}
+
+// JKR's force at contact radius a, 4 E* a^3 / (3 R) - sqrt(8 pi w E* a^3).
+double jkr_force(const ContactLaw& law, double r_eff, double a) {
+  const double e = 0.75 * law.normal_stiffness_Pa;
+  return 4.0 * e * a * a * a / (3.0 * r_eff) - std::sqrt(8.0 * std::numbers::pi * law.work_of_adhesion_N_per_m * e * a * a * a);
+}
+
+}  // namespace
+
+TEST_CASE("JKR: the contact radius solves delta = a^2/R - 2 sqrt(pi gamma a/E*) on the stable branch, to 1e-9") {
+  const ContactLaw law = jkr_law();
+  const double r_eff = 5e-5;
+  const double gamma = 0.025, e = 0.75 * law.normal_stiffness_Pa;
+  const double a_pull_off = std::cbrt(9.0 * std::numbers::pi * gamma * r_eff * r_eff / (4.0 * e));  // F = -F_c there
+  // From the pull-off radius up to ten times it: every overlap the law meets, stretched and pressed.
+  for (const double ratio : {1.0, 1.2, 1.5, 2.0, 3.0, 5.0, 10.0}) {
+    CAPTURE(ratio);
+    const double a = ratio * a_pull_off;
+    const double delta = jkr_overlap(law, r_eff, a);
+    CHECK(jkr_contact_radius_m(law, r_eff, delta) == doctest::Approx(a).epsilon(1e-9));
+  }
+  // Without cohesion it is Hertz's sqrt(R delta).
+  CHECK(jkr_contact_radius_m(jkr_law(0.0), r_eff, 1e-7) == doctest::Approx(std::sqrt(r_eff * 1e-7)).epsilon(1e-12));
+}
+
+TEST_CASE("JKR: the normal force is 4 E* a^3/(3R) - sqrt(8 pi phi E* a^3), zero at a0^2/(3R), -3 pi gamma R at pull-off") {
+  const ContactLaw law = jkr_law();
+  const double r_eff = 5e-5, gamma = 0.025, e = 0.75 * law.normal_stiffness_Pa;
+  const PairConstants pc{r_eff, 0, 0};  // no damping
+  const double f_c = 3.0 * std::numbers::pi * gamma * r_eff;
+  CHECK(pull_off_force(law, r_eff) == doctest::Approx(f_c).epsilon(1e-15));
+  for (const double a : {2e-6, 4e-6, 8e-6}) {
+    double spring = 0;
+    CAPTURE(a);
+    CHECK(force(law, pc, jkr_overlap(law, r_eff, a), 0, 0, spring, 1e-8).normal_N ==
+          doctest::Approx(jkr_force(law, r_eff, a)).epsilon(1e-8));
+  }
+  // Zero load at a0 = (9 pi gamma R^2 / E*)^(1/3), delta0 = a0^2/(3R) > 0.
+  const double a0 = std::cbrt(9.0 * std::numbers::pi * gamma * r_eff * r_eff / e);
+  double spring = 0;
+  CHECK(std::fabs(force(law, pc, a0 * a0 / (3.0 * r_eff), 0, 0, spring, 1e-8).normal_N) < 1e-8 * f_c);
+  // At the pull-off distance the force is -F_c, the strongest pull of any overlap.
+  const double delta_c = -jkr_pull_off_distance_m(law, r_eff);
+  CHECK(delta_c == doctest::Approx(-std::pow(3.0 * std::numbers::pi * std::numbers::pi * gamma * gamma * r_eff /
+                                                 (16.0 * e * e), 1.0 / 3.0)).epsilon(1e-12));
+  CHECK(force(law, pc, delta_c, 0, 0, spring, 1e-8).normal_N == doctest::Approx(-f_c).epsilon(1e-8));
+  double strongest = 0;
+  for (int k = 0; k <= 400; ++k) {
+    const double delta = delta_c + (a0 * a0 / r_eff - delta_c) * k / 400.0;
+    strongest = std::min(strongest, force(law, pc, delta, 0, 0, spring, 1e-8).normal_N);
+  }
+  CHECK(strongest >= -f_c * (1 + 1e-9));
+  CHECK(strongest <= -f_c * (1 - 1e-4));
+}
+
+TEST_CASE("JKR holds a contact to its pull-off distance (hysteresis); DMT touches only at overlap") {
+  const ContactLaw jkr = jkr_law(), dmt = derive_material(base_config()).law;
+  const double r1 = 1e-4, r2 = 6e-5, rs = r1 + r2, r_eff = r1 * r2 / rs;
+  const double reach = contact_reach_m(jkr, rs, r_eff);
+  CHECK(reach == doctest::Approx(rs + jkr_pull_off_distance_m(jkr, r_eff)).epsilon(1e-15));
+  CHECK(contact_reach_m(dmt, rs, r_eff) == rs);
+  CHECK(jkr_pull_off_distance_m(jkr, r_eff) > 1e-5 * rs);  // a reach the test below resolves
+  const double inside = rs + 0.99 * (reach - rs), beyond = rs + 1.01 * (reach - rs);
+  // An open contact forms only at touching, whichever the law.
+  CHECK_FALSE(pairs_touch(jkr, inside * inside, rs, reach, 0.0));
+  CHECK(pairs_touch(jkr, (0.999 * rs) * (0.999 * rs), rs, reach, 0.0));
+  // A closed one holds until its reach.
+  CHECK(pairs_touch(jkr, inside * inside, rs, reach, 1.0));
+  CHECK_FALSE(pairs_touch(jkr, beyond * beyond, rs, reach, 1.0));
+  CHECK_FALSE(pairs_touch(dmt, inside * inside, rs, reach, 1.0));
+  // The law closes the contact it evaluates.
+  ContactState state;
+  contact_force(jkr, PairConstants{r_eff, 0, 0}, head_on(1e-8, 0, 0), state, 1e-8);
+  CHECK(state.closed == 1.0);
+}
+
+TEST_CASE("the Bond number is the contacts' pull-off forces over the weight, in both cohesion models") {
+  for (const CohesionModel model : {CohesionModel::dmt, CohesionModel::jkr}) {
+    RunConfig c = base_config();
+    c.material.cohesion_N_per_m = 0.03;
+    c.material.cohesion_model = model;
+    const ContactLaw law = derive_material(c).law;
+    const double r = 8e-5, rho = 400, g = 9.8, sum = 1.3e-4;
+    CHECK(bond_number(law, sum, r, rho, g) == doctest::Approx(pull_off_force(law, sum) / (sphere_mass(r, rho) * g)).epsilon(1e-14));
+  }
+}
+
+TEST_CASE("rolling sds: torque -R_eff (k_roll s_r + gamma_roll R_eff (omega_i - omega_j)), capped at mu_roll F_cap") {
+  RunConfig c = base_config();
+  c.material.rolling_resistance = RollingModel::sds;
+  c.material.rolling_stiffness_N_per_m = 50.0;
+  c.material.rolling_damping_N_s_per_m = 2e-5;
+  c.material.rolling_friction = 0.2;
+  const DerivedMaterial m = derive_material(c);
+  const double r1 = 1e-4, r2 = 1e-4, r_eff = 5e-5, dt = 1e-7, overlap = 1e-7;
+  const PairConstants pc = pair_for(m, r1, r2);
+  const double cap = 0.2 * m.law.normal_stiffness_Pa * std::sqrt(r_eff * overlap) * overlap;  // mu_roll K_n a delta
+  // Two disks spinning the same way roll on each other at R_eff (omega_i - omega_j).
+  const auto geometry = [&](double omega_i, double omega_j) {
+    const double d = r1 + r2 - overlap;
+    return contact_kinematics({0.0, d, d * d, r1 + r2, r1, r2, 0.0, 0.0, omega_i, omega_j});
+  };
+  {
+    ContactState state{0.0, 1e-9, 0.0};
+    const ContactKinematics k = geometry(3.0, -1.0);
+    const ContactForce f = contact_force(m.law, pc, k, state, dt);
+    const double v_roll = r_eff * 4.0, s = 1e-9 + v_roll * dt;
+    CHECK(state.rolling_spring_m == doctest::Approx(s).epsilon(1e-12));
+    const double f_r = -(50.0 * s + 2e-5 * v_roll);
+    REQUIRE(std::fabs(f_r) < cap);
+    CHECK(f.rolling_torque_i_N_m == doctest::Approx(r_eff * f_r).epsilon(1e-12));
+    CHECK(f.rolling_torque_j_N_m == -f.rolling_torque_i_N_m);
+    const ContactOutcome out = contact_outcome(k, f);
+    CHECK(out.torque_i_N_m == doctest::Approx(k.arm_i_m * f.tangential_N - r_eff * f_r).epsilon(1e-12));
+    CHECK(out.torque_j_N_m == doctest::Approx(k.arm_j_m * f.tangential_N + r_eff * f_r).epsilon(1e-12));
+  }
+  {  // beyond the cap: the torque is R_eff mu_roll F_cap and the spring is rewritten to match it
+    ContactState state{0.0, -1e-6, 0.0};
+    const double v_roll = r_eff * 2.0;
+    const ContactForce f = contact_force(m.law, pc, geometry(1.0, -1.0), state, dt);
+    CHECK(f.rolling_torque_i_N_m == doctest::Approx(r_eff * cap).epsilon(1e-9));
+    CHECK(state.rolling_spring_m == doctest::Approx(-(cap + 2e-5 * v_roll) / 50.0).epsilon(1e-9));
+  }
+  // Off (the default), spins meet no rolling torque and the rolling spring stays zero.
+  ContactState state;
+  const ContactForce f = contact_force(derive_material(base_config()).law, pc, geometry(3.0, -1.0), state, dt);
+  CHECK(f.rolling_torque_i_N_m == 0.0);
+  CHECK(state.rolling_spring_m == 0.0);
+}

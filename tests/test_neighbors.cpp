@@ -42,8 +42,8 @@ TEST_CASE("broad phase equals brute force for a 100:1 size ratio, also after mot
     for (int round = 0; round < 3; ++round) {
       CAPTURE(seed);
       CAPTURE(round);
-      finder.find_pairs(c.x.data(), c.y.data(), c.r.data(), c.x.size(), skin, cell, pairs);
-      const auto reference = brute_force_pairs(c.x.data(), c.y.data(), c.r.data(), c.x.size(), skin);
+      finder.find_pairs(c.x.data(), c.y.data(), c.r.data(), c.x.size(), ContactLaw{}, skin, cell, pairs);
+      const auto reference = brute_force_pairs(c.x.data(), c.y.data(), c.r.data(), c.x.size(), ContactLaw{}, skin);
       CHECK(pairs.size() == reference.size());
       CHECK(pairs == reference);
       CHECK(std::is_sorted(pairs.begin(), pairs.end(), [](const PairIndex& a, const PairIndex& b) {
@@ -58,6 +58,21 @@ TEST_CASE("broad phase equals brute force for a 100:1 size ratio, also after mot
   }
 }
 
+TEST_CASE("the broad phase reaches as far as the law: a JKR list holds pairs beyond R_i + R_j + skin") {
+  // A strongly cohesive, soft JKR law pulls its contacts' reach well past the radius sum; the
+  // list must then be the brute-force list at that reach, and longer than the DMT one.
+  Cloud c = random_cloud(3, 800, 2.5e-6, 2.5e-4, 4e-3);
+  ContactLaw jkr{.normal_stiffness_Pa = 1e5, .work_of_adhesion_N_per_m = 0.5, .cohesion = CohesionModel::jkr};
+  const double skin = 1e-7, cell = 2 * 2.5e-5 + skin;
+  CHECK(contact_reach_m(jkr, 2e-4, 5e-5) - 2e-4 > 10 * skin);
+  NeighborFinder finder;
+  std::vector<PairIndex> dmt_pairs, jkr_pairs;
+  finder.find_pairs(c.x.data(), c.y.data(), c.r.data(), c.x.size(), ContactLaw{}, skin, cell, dmt_pairs);
+  finder.find_pairs(c.x.data(), c.y.data(), c.r.data(), c.x.size(), jkr, skin, cell, jkr_pairs);
+  CHECK(jkr_pairs == brute_force_pairs(c.x.data(), c.y.data(), c.r.data(), c.x.size(), jkr, skin));
+  CHECK(jkr_pairs.size() > dmt_pairs.size());
+}
+
 TEST_CASE("broad phase copes with a far outlier (grid stays O(n))") {
   Cloud c = random_cloud(9, 300, 1e-5, 1e-4, 2e-3);
   c.x.push_back(10.0);  // one disk 10 m away
@@ -65,8 +80,8 @@ TEST_CASE("broad phase copes with a far outlier (grid stays O(n))") {
   c.r.push_back(1e-4);
   NeighborFinder finder;
   std::vector<PairIndex> pairs;
-  finder.find_pairs(c.x.data(), c.y.data(), c.r.data(), c.x.size(), 1e-6, 2e-4, pairs);
-  CHECK(pairs == brute_force_pairs(c.x.data(), c.y.data(), c.r.data(), c.x.size(), 1e-6));
+  finder.find_pairs(c.x.data(), c.y.data(), c.r.data(), c.x.size(), ContactLaw{}, 1e-6, 2e-4, pairs);
+  CHECK(pairs == brute_force_pairs(c.x.data(), c.y.data(), c.r.data(), c.x.size(), ContactLaw{}, 1e-6));
 }
 
 TEST_CASE("the re-sort puts a disk's partners within about one row across the pile's shorter side") {

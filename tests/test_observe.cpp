@@ -12,9 +12,17 @@ using namespace clogmap::engine;
 
 namespace {
 
+// The default law with work of adhesion phi and cohesion model `model`.
+ContactLaw law_with(double phi, CohesionModel model = CohesionModel::dmt) {
+  RunConfig c;
+  c.material.cohesion_N_per_m = phi;
+  c.material.cohesion_model = model;
+  return derive_material(c).law;
+}
+
 // No walls, no gravity: the observers see only where the test puts the disks.
-Simulation bare_simulation() {
-  SimulationSetup setup = default_simulation_setup();
+Simulation bare_simulation(const RunConfig& config = {}) {
+  SimulationSetup setup = default_simulation_setup(config);
   setup.dt_s = 1e-9;
   setup.gravity_m_per_s2 = 0.0;
   setup.skin_m = 1e-5;
@@ -39,7 +47,7 @@ TEST_CASE("throat profile: crossings in [t_first + T/4, t_first + 3T/4] only, bi
   const double d = hopper.orifice_m, above = hopper.y_mid_throat_m + 1e-4;
   // Tiny disks, so that none touches another wherever the events put them.
   for (int k = 0; k < 10; ++k) sim.add_particle(1e-4 * k, above, 1e-6);
-  DischargeObserver obs(hopper, 10, 9.8, 0.0, 400.0);
+  DischargeObserver obs(hopper, 10, 9.8, law_with(0.0), 400.0);
   obs.start(sim);
   // Event: particle `id` moved to (x, y) with downward speed v at time t, then one tiny step.
   auto event = [&](std::uint32_t id, double t, double x, double y, double v) {
@@ -88,7 +96,7 @@ TEST_CASE("speed statistics over disks above the exit: mean, std and v_y percent
   const int n = 200;
   for (int k = 0; k < n; ++k) sim.add_particle(1e-4 * k, 0.01, 1e-6, 0.0, -0.2 * (k + 0.5) / n);
   sim.add_particle(0.0, -1e-3, 1e-6, 0.0, -5.0);
-  DischargeObserver obs(hopper, n + 1, 9.8, 0.0, 400.0);
+  DischargeObserver obs(hopper, n + 1, 9.8, law_with(0.0), 400.0);
   obs.sample_speeds(sim);
   RunResult r;
   obs.finish(r);
@@ -110,7 +118,7 @@ TEST_CASE("granular Bond number of a touching pair in the neck: 3 phi R_eff / (2
   sim.add_particle(3e-3, y, r1, 0.0, 0.0);            // in the neck, alone: not counted
   sim.step(1);                                       // builds the list the observer reads
   const double phi = 0.01, rho = 400.0, g = 9.8;
-  DischargeObserver obs(hopper, 3, g, phi, rho);
+  DischargeObserver obs(hopper, 3, g, law_with(phi), rho);
   BondHistogram h;
   obs.sample_bond(sim, h);
   const double r_eff = r1 * r2 / (r1 + r2);
@@ -119,4 +127,40 @@ TEST_CASE("granular Bond number of a touching pair in the neck: 3 phi R_eff / (2
   CHECK(h.samples == 2);
   CHECK(h.sum == doctest::Approx(bo1 + bo2).epsilon(1e-9));
   CHECK(*h.mean() == doctest::Approx(0.5 * (bo1 + bo2)).epsilon(1e-9));
+}
+
+TEST_CASE("Bond number under JKR: 9 phi R_eff / (8 rho R_i^3 g), and a held contact counts until its pull-off distance") {
+  // The observer weighs the law's own pull-off (JKR 1.5 pi phi R_eff, not DMT's 2 pi phi R_eff)
+  // and asks the law whether a pair touches: a JKR pair pulled a little apart still holds.
+  const Hopper hopper = make_hopper(HopperParams{});
+  const double r1 = 1e-4, r2 = 1.5e-4, y = hopper.y_orifice_m + 0.5e-3, phi = 0.05, rho = 400.0, g = 9.8;
+  const double r_eff = r1 * r2 / (r1 + r2);
+  const double bo1 = 9.0 * phi * r_eff / (8.0 * rho * r1 * r1 * r1 * g);
+  const double bo2 = 9.0 * phi * r_eff / (8.0 * rho * r2 * r2 * r2 * g);
+  for (const CohesionModel model : {CohesionModel::jkr, CohesionModel::dmt}) {
+    CAPTURE(static_cast<int>(model));
+    RunConfig c;
+    c.material.cohesion_N_per_m = phi;
+    c.material.cohesion_model = model;
+    Simulation sim = bare_simulation(c);
+    sim.add_particle(0.0, y, r1, 0.0, 0.0);
+    sim.add_particle(r1 + r2 - 1e-7, y, r2, 0.0, 0.0);  // touching: the law closes the contact
+    sim.step(1);
+    DischargeObserver obs(hopper, 2, g, law_with(phi, model), rho);
+    BondHistogram touching;
+    obs.sample_bond(sim, touching);
+    // Apart by half the JKR pull-off distance: a closed JKR contact still holds, DMT's is open.
+    const double apart = 0.5 * jkr_pull_off_distance_m(law_with(phi, CohesionModel::jkr), r_eff);
+    sim.particles_mutable().x[1] = sim.particles().x[0] + r1 + r2 + apart;
+    BondHistogram stretched;
+    obs.sample_bond(sim, stretched);
+    if (model == CohesionModel::jkr) {
+      CHECK(touching.samples == 2);
+      CHECK(touching.sum == doctest::Approx(bo1 + bo2).epsilon(1e-9));
+      CHECK(stretched.samples == 2);
+    } else {
+      CHECK(touching.sum == doctest::Approx(4.0 / 3.0 * (bo1 + bo2)).epsilon(1e-9));
+      CHECK(stretched.samples == 0);
+    }
+  }
 }

@@ -281,3 +281,85 @@ TEST_CASE("§7.5 energy: e = 1, mu = 0, phi = 0 in a closed box drifts < 1e-4 ov
   CHECK(sim.steps() == 100000);
   CHECK(worst < 1e-4);
 }
+
+TEST_CASE("rolling sds: a disk rolling on a floor decelerates at (5/7) mu_roll g within 2%, and rolls on without it") {
+  // Once the rolling spring reaches its cap the resistance is the torque R mu_roll m g, so
+  // rolling without slipping loses speed at mu_roll g / (1 + 2/5) (I = 2/5 m R^2).
+  const double r = 1e-4, g = 9.8, mu_roll = 0.1, v0 = 0.01;
+  for (const bool rolling : {true, false}) {
+    CAPTURE(rolling);
+    RunConfig c = material(0.5);
+    if (rolling) {
+      c.material.rolling_resistance = RollingModel::sds;
+      c.material.rolling_stiffness_N_per_m = 1.0;
+      c.material.rolling_damping_N_s_per_m = 0.0;
+      c.material.rolling_friction = mu_roll;
+    }
+    const DerivedMaterial m = derive_material(c);
+    const double mass = sphere_mass(r, m.density_kg_m3);
+    const double overlap = std::pow(mass * g / (m.law.normal_stiffness_Pa * std::sqrt(r)), 2.0 / 3.0);
+    Simulation sim = disk_on_floor(c, r, overlap, g, hertz_dt(c, r));
+    Particles& p = sim.particles_mutable();
+    p.vx[0] = v0;
+    p.omega[0] = -v0 / r;  // rolling: the contact point at rest
+    for (int k = 0; k < 5000; ++k) sim.step();
+    const double v1 = p.vx[0], t1 = sim.time();
+    for (int k = 0; k < 40000; ++k) sim.step();
+    const double v2 = p.vx[0], t2 = sim.time();
+    const double deceleration = (v1 - v2) / (t2 - t1);
+    if (rolling) {
+      CHECK(deceleration == doctest::Approx(5.0 / 7.0 * mu_roll * g).epsilon(0.02));
+      CHECK(std::fabs(v2 + p.omega[0] * r) < 1e-3 * v2);  // still rolling, not sliding
+    } else {
+      CHECK(std::fabs(deceleration) < 1e-3 * 5.0 / 7.0 * mu_roll * g);
+    }
+  }
+}
+
+TEST_CASE("JKR: two disks pulled apart hold to the pull-off distance, pulling at most 3 pi gamma R_eff (1%); they close only at touching") {
+  const double r = 1e-4, phi = 0.05, r_eff = 0.5 * r;
+  RunConfig c = material(0.5, phi);
+  c.material.cohesion_model = CohesionModel::jkr;
+  const DerivedMaterial m = derive_material(c);
+  const double f_c = 1.5 * std::numbers::pi * phi * r_eff;
+  const double e = 0.75 * m.law.normal_stiffness_Pa, gamma = 0.5 * phi;
+  const double pull_off_distance =
+      std::cbrt(3.0 * std::numbers::pi * std::numbers::pi * gamma * gamma * r_eff / (16.0 * e * e));
+  const double a0 = std::cbrt(9.0 * std::numbers::pi * gamma * r_eff * r_eff / e);
+  SimulationSetup s = default_simulation_setup(c);
+  s.material = m;
+  s.dt_s = 1e-8;
+  s.gravity_m_per_s2 = 0.0;
+  s.skin_m = 0.5 * r;
+  s.cell_size_m = 4 * r;
+  s.capacity = 2;
+  Simulation sim(s);
+  // Disk 0 at the origin, disk 1 at +x from the zero-load overlap a0^2/(3 R_eff) on, moved
+  // quasi-statically (no velocity, so no damping) in steps of 1e-4 of the pull-off distance.
+  const double start = 2 * r - a0 * a0 / (3.0 * r_eff), step = 1e-4 * pull_off_distance;
+  sim.add_particle(0.0, 0.0, r);
+  sim.add_particle(start, 0.0, r);
+  Particles& p = sim.particles_mutable();
+  double strongest = 0, broke_at = 0;
+  for (double d = start; d < 2 * r + 2 * pull_off_distance; d += step) {
+    p.x[1] = d;
+    sim.compute_forces();
+    const double pull = p.fx[0];  // on disk 0 towards disk 1: attraction
+    if (pull == 0.0 && d > 2 * r) {
+      broke_at = d - 2 * r;
+      break;
+    }
+    strongest = std::max(strongest, pull);
+  }
+  CHECK(strongest == doctest::Approx(f_c).epsilon(0.01));
+  CHECK(broke_at == doctest::Approx(pull_off_distance).epsilon(0.01));
+  // Brought back from beyond the reach, the pair feels nothing until it touches.
+  bool early = false;
+  for (double d = 2 * r + 0.9 * pull_off_distance; d > 2 * r - 0.1 * pull_off_distance; d -= step) {
+    p.x[1] = d;
+    sim.compute_forces();
+    if (d > 2 * r) early = early || p.fx[0] != 0.0;
+    else CHECK(p.fx[0] != 0.0);
+  }
+  CHECK_FALSE(early);
+}
