@@ -40,6 +40,13 @@ struct ContactLaw {
   double rolling_friction = 0;           // mu_roll [1] (sds)
 };
 
+// The per-contact state fields a law stores (bit f: kStateFields[f], below): the tangential
+// spring always, the rolling spring with rolling resistance, `closed` for JKR's hysteresis.
+// The others stay zero and take no storage.
+constexpr unsigned stored_fields_of(CohesionModel cohesion, RollingModel rolling) noexcept {
+  return 1u | (rolling == RollingModel::sds ? 2u : 0u) | (cohesion == CohesionModel::jkr ? 4u : 0u);
+}
+
 // The law's choices the hot loops are compiled for, one instance each, so that they carry no
 // branch on them: the fills need the cohesion and rolling models (touch test, state fields), the
 // lanes all four.
@@ -49,6 +56,7 @@ struct LawKind {
   static constexpr FrictionCap kCap = kCap_;
   static constexpr CohesionModel kCohesion = kCohesion_;
   static constexpr RollingModel kRolling = kRolling_;
+  static constexpr unsigned kStored = stored_fields_of(kCohesion_, kRolling_);
 };
 
 // Calls f.template operator()<kCohesion, kRolling>() for the law's models.
@@ -185,13 +193,17 @@ inline constexpr std::size_t kStateFieldCount = kStateFields.size();
 inline constexpr std::size_t kClosedField = 2;  // the JKR touch test reads it
 static_assert(kStateFields[kClosedField].member == &ContactState::closed);
 
-// The fields a law stores (bit f: kStateFields[f]); the others stay zero and take no storage.
 template <CohesionModel kCohesion, RollingModel kRolling>
-inline constexpr unsigned kStoredFields =
-    1u | (kRolling == RollingModel::sds ? 2u : 0u) | (kCohesion == CohesionModel::jkr ? 4u : 0u);
+inline constexpr unsigned kStoredFields = stored_fields_of(kCohesion, kRolling);
+// Calls f.template operator()<kStored>() with the law's stored fields: what the fills and the
+// scatter are compiled for.
+template <typename F>
+inline void with_stored_fields(const ContactLaw& law, F&& f) {
+  with_state_kind(law, [&]<CohesionModel kC, RollingModel kR>() { f.template operator()<kStoredFields<kC, kR>>(); });
+}
 inline unsigned stored_fields(const ContactLaw& law) noexcept {
   unsigned stored = 0;
-  with_state_kind(law, [&]<CohesionModel kC, RollingModel kR>() { stored = kStoredFields<kC, kR>; });
+  with_stored_fields(law, [&]<unsigned kStored>() { stored = kStored; });
   return stored;
 }
 
@@ -212,11 +224,16 @@ template <unsigned kStored, typename F>
 // here must be made there too, and tests/test_pair_block.cpp fails until both agree bit for bit.
 
 // Two disks touch when |r_i - r_j| < R_i + R_j, from the squared distance (no square root
-// spent on the open pairs of the list). A closed JKR contact holds while |r_i - r_j| < its
-// reach (contact_reach_m: the pull-off distance beyond R_i + R_j).
-template <CohesionModel kCohesion>
+// spent on the open pairs of the list). A law that stores the `closed` field (kHolds) keeps a
+// closed contact while |r_i - r_j| < its reach (contact_reach_m: JKR's pull-off distance
+// beyond R_i + R_j): hysteresis.
+template <unsigned kStored>
+inline constexpr bool kHolds = (kStored >> kClosedField & 1u) != 0;
+inline bool holds_beyond_touching(const ContactLaw& law) noexcept { return (stored_fields(law) >> kClosedField & 1u) != 0; }
+
+template <bool kHold>
 inline bool pairs_touch(double dist_sq_m2, double radius_sum_m, double reach_m, double closed) noexcept {
-  if constexpr (kCohesion == CohesionModel::dmt) {
+  if constexpr (!kHold) {
     return dist_sq_m2 < radius_sum_m * radius_sum_m;
   } else {
     const double limit = closed != 0 ? reach_m : radius_sum_m;
@@ -225,16 +242,17 @@ inline bool pairs_touch(double dist_sq_m2, double radius_sum_m, double reach_m, 
 }
 inline bool pairs_touch(const ContactLaw& law, double dist_sq_m2, double radius_sum_m, double reach_m,
                         double closed) noexcept {
-  return law.cohesion == CohesionModel::dmt ? pairs_touch<CohesionModel::dmt>(dist_sq_m2, radius_sum_m, reach_m, closed)
-                                            : pairs_touch<CohesionModel::jkr>(dist_sq_m2, radius_sum_m, reach_m, closed);
+  return holds_beyond_touching(law) ? pairs_touch<true>(dist_sq_m2, radius_sum_m, reach_m, closed)
+                                    : pairs_touch<false>(dist_sq_m2, radius_sum_m, reach_m, closed);
 }
 
 // A disk touches a wall when the distance to the segment's closest point is below R (a closed
-// JKR contact: below its reach), and that point counts for the segment (`counted`: not an end
-// vertex it does not own). Written as the overlap R - dist > 0 that the law sees.
-template <CohesionModel kCohesion>
+// contact of a law that holds: below its reach), and that point counts for the segment
+// (`counted`: not an end vertex it does not own). Written as the overlap R - dist > 0 that the
+// law sees.
+template <bool kHold>
 inline bool disk_touches_wall(bool counted, double dist_sq_m2, double radius_m, double reach_m, double closed) noexcept {
-  if constexpr (kCohesion == CohesionModel::dmt)
+  if constexpr (!kHold)
     return counted && std::sqrt(dist_sq_m2) < radius_m;
   else
     return counted && std::sqrt(dist_sq_m2) < (closed != 0 ? reach_m : radius_m);

@@ -17,7 +17,7 @@ namespace {
 // `omp simd` loop (which would keep it from vectorising).
 template <typename Kind>
 [[gnu::always_inline]] inline double evaluate_lane(const ContactLaw& law, double dt_s, PairBlock& b, std::size_t l) {
-  constexpr unsigned kStored = kStoredFields<Kind::kCohesion, Kind::kRolling>;
+  constexpr unsigned kStored = Kind::kStored;
   const ContactKinematics k = contact_kinematics({b.dx[l], b.dy[l], b.dist_sq[l], b.radius_sum[l], b.radius_i[l],
                                                   b.radius_j[l], b.rvx[l], b.rvy[l], b.omega_i[l], b.omega_j[l]});
   // The column holds the mode's damping constant; the law reads only that one.
@@ -103,15 +103,16 @@ inline void append_lane(PairBlock& b, std::size_t& m, bool touching, std::size_t
   m += touching;
 }
 
-// The `closed` field of entry k, which the JKR touch test reads (zero under DMT: no such column).
-template <CohesionModel kCohesion>
+// The `closed` field and the reach of entry k, which the touch test of a law that holds its
+// contacts reads (zero otherwise: no such columns).
+template <unsigned kStored>
 inline double closed_of(const StateView& state, std::size_t k) {
-  if constexpr (kCohesion == CohesionModel::jkr) return state.field[kClosedField][k];
+  if constexpr (kHolds<kStored>) return state.field[kClosedField][k];
   else return 0.0;
 }
-template <CohesionModel kCohesion>
+template <unsigned kStored>
 inline double reach_of(ConstantsView constants, std::size_t k) {
-  if constexpr (kCohesion == CohesionModel::jkr) return constants.reach[k];
+  if constexpr (kHolds<kStored>) return constants.reach[k];
   else return 0.0;
 }
 
@@ -126,12 +127,12 @@ inline double reach_of(ConstantsView constants, std::size_t k) {
 }
 
 // The distance below which eight entries from k touch (pairs_touch, disk_touches_wall): the
-// radius sum, or a closed JKR contact's reach.
-template <CohesionModel kCohesion>
+// radius sum, or a closed contact's reach.
+template <unsigned kStored>
 [[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline __m512d touch_limit(__mmask8 valid, __m512d radius_sum,
                                                                                  ConstantsView constants,
                                                                                  const StateView& state, std::size_t k) {
-  if constexpr (kCohesion == CohesionModel::dmt) {
+  if constexpr (!kHolds<kStored>) {
     return radius_sum;
   } else {
     const __m512d closed = _mm512_maskz_loadu_pd(valid, state.field[kClosedField] + k);
@@ -183,7 +184,7 @@ template <unsigned kStored>
   m += static_cast<std::size_t>(std::popcount(static_cast<unsigned>(touching)));
 }
 
-template <CohesionModel kCohesion, unsigned kStored>
+template <unsigned kStored>
 void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t end, PairBlock& b) {
   std::size_t m = 0;
   for (std::size_t k = begin; k < end; ++k) {
@@ -191,8 +192,8 @@ void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t
     const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
     const double dist_sq = dx * dx + dy * dy;
     const double radius_sum = s.radius_sum[k];
-    const bool touching = pairs_touch<kCohesion>(dist_sq, radius_sum, reach_of<kCohesion>(s.constants, k),
-                                                 closed_of<kCohesion>(s.state, k));
+    const bool touching = pairs_touch<kHolds<kStored>>(dist_sq, radius_sum, reach_of<kStored>(s.constants, k),
+                                                     closed_of<kStored>(s.state, k));
     append_lane<kStored>(b, m, touching, k, i, j, dx, dy, dist_sq, radius_sum, s.constants, s.state);
   }
   b.count = m;
@@ -210,7 +211,7 @@ void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t
 // The same operations eight pairs at a time: the disks' values by gathers, the touching pairs
 // packed by compress, pairs_touch transcribed. Indices are taken as signed 32-bit (the gathers' form): lists and disk
 // counts stay below 2^31.
-template <CohesionModel kCohesion, unsigned kStored>
+template <unsigned kStored>
 [[gnu::target("avx512f,avx512vl")]] void fill_pair_block_avx512(const PairSources& s, std::size_t begin,
                                                                   std::size_t end, PairBlock& b) {
   static_assert(PairBlock::kCapacity % 8 == 0);
@@ -227,7 +228,7 @@ template <CohesionModel kCohesion, unsigned kStored>
                                      _mm512_mask_i32gather_pd(zero, valid, j, s.y, 8));
     const __m512d dist_sq = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
     const __m512d radius_sum = _mm512_maskz_loadu_pd(valid, s.radius_sum + k);
-    const __m512d limit = touch_limit<kCohesion>(valid, radius_sum, s.constants, s.state, k);
+    const __m512d limit = touch_limit<kStored>(valid, radius_sum, s.constants, s.state, k);
     const __mmask8 touching = _mm512_mask_cmp_pd_mask(valid, dist_sq, _mm512_mul_pd(limit, limit), _CMP_LT_OQ);
     append_lanes<kStored>(b, m, valid, touching, k, i, j, dx, dy, dist_sq, radius_sum, s.constants, s.state);
   }
@@ -247,7 +248,7 @@ template <CohesionModel kCohesion, unsigned kStored>
   }
 }
 
-template <CohesionModel kCohesion, unsigned kStored>
+template <unsigned kStored>
 void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t end, PairBlock& b) {
   std::size_t m = 0;
   for (std::size_t k = begin; k < end; ++k) {
@@ -257,8 +258,8 @@ void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
     const double dx = offset.dx_m, dy = offset.dy_m;
     const double dist_sq = dx * dx + dy * dy;
     const double r = s.radius[i];
-    const bool touching = disk_touches_wall<kCohesion>(offset.counted, dist_sq, r, reach_of<kCohesion>(s.constants, k),
-                                                       closed_of<kCohesion>(s.state, k));
+    const bool touching = disk_touches_wall<kHolds<kStored>>(offset.counted, dist_sq, r, reach_of<kStored>(s.constants, k),
+                                                           closed_of<kStored>(s.state, k));
     append_lane<kStored>(b, m, touching, k, i, 0, dx, dy, dist_sq, r, s.constants, s.state);
   }
   b.count = m;
@@ -274,7 +275,7 @@ void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
 }
 
 // wall_offset's and disk_touches_wall's operations eight entries at a time, transcribed.
-template <CohesionModel kCohesion, unsigned kStored>
+template <unsigned kStored>
 [[gnu::target("avx512f,avx512vl")]] void fill_wall_block_avx512(const WallSources& s, std::size_t begin,
                                                                   std::size_t end, PairBlock& b) {
   const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
@@ -301,7 +302,7 @@ template <CohesionModel kCohesion, unsigned kStored>
     const __m512d dx = _mm512_sub_pd(px, _mm512_add_pd(ax, _mm512_mul_pd(t, ex)));
     const __m512d dy = _mm512_sub_pd(py, _mm512_add_pd(ay, _mm512_mul_pd(t, ey)));
     const __m512d dist_sq = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
-    const __m512d limit = touch_limit<kCohesion>(valid, r, s.constants, s.state, k);
+    const __m512d limit = touch_limit<kStored>(valid, r, s.constants, s.state, k);
     const __mmask8 touching =
         _mm512_mask_cmp_pd_mask(counted, _mm512_maskz_sqrt_pd(counted, dist_sq), limit, _CMP_LT_OQ);
     append_lanes<kStored>(b, m, valid, touching, k, i, _mm256_setzero_si256(), dx, dy, dist_sq, r, s.constants,
@@ -324,19 +325,17 @@ template <CohesionModel kCohesion, unsigned kStored>
 
 void fill_wall_block(InstructionSet set, const ContactLaw& law, const WallSources& sources, std::size_t begin,
                      std::size_t end, PairBlock& block) {
-  with_state_kind(law, [&]<CohesionModel kCohesion, RollingModel kRolling>() {
-    constexpr unsigned kStored = kStoredFields<kCohesion, kRolling>;
-    set == InstructionSet::avx512 ? fill_wall_block_avx512<kCohesion, kStored>(sources, begin, end, block)
-                                  : fill_wall_block_scalar<kCohesion, kStored>(sources, begin, end, block);
+  with_stored_fields(law, [&]<unsigned kStored>() {
+    set == InstructionSet::avx512 ? fill_wall_block_avx512<kStored>(sources, begin, end, block)
+                                  : fill_wall_block_scalar<kStored>(sources, begin, end, block);
   });
 }
 
 void fill_pair_block(InstructionSet set, const ContactLaw& law, const PairSources& sources, std::size_t begin,
                      std::size_t end, PairBlock& block) {
-  with_state_kind(law, [&]<CohesionModel kCohesion, RollingModel kRolling>() {
-    constexpr unsigned kStored = kStoredFields<kCohesion, kRolling>;
-    set == InstructionSet::avx512 ? fill_pair_block_avx512<kCohesion, kStored>(sources, begin, end, block)
-                                  : fill_pair_block_scalar<kCohesion, kStored>(sources, begin, end, block);
+  with_stored_fields(law, [&]<unsigned kStored>() {
+    set == InstructionSet::avx512 ? fill_pair_block_avx512<kStored>(sources, begin, end, block)
+                                  : fill_pair_block_scalar<kStored>(sources, begin, end, block);
   });
 }
 

@@ -40,14 +40,15 @@ struct PairBlock {
 // A list's per-entry constants (PairConstants) as one array each, so that the fills load eight
 // entries' at a time with the entries' other arrays rather than gather them. `damping` holds
 // the run's mode's damping constant (PairConstants::tsuji_damping or hertz_damping); `reach`
-// (JKR only, else empty) where a closed contact breaks (contact_reach_m).
+// where a closed contact breaks (contact_reach_m), only for a law that holds its contacts
+// beyond touching (holds_beyond_touching; else empty).
 struct ConstantColumns {
   HugePageVector<double> effective_radius, damping, reach;
   // An entry of radius sum R_i + R_j (wall: R_i) under `law`.
   void push_back(const ContactLaw& law, const PairConstants& c, double radius_sum_m) {
     effective_radius.push_back(c.effective_radius_m);
     damping.push_back(law.damping == DampingMode::restitution ? c.tsuji_damping : c.hertz_damping);
-    if (law.cohesion == CohesionModel::jkr) reach.push_back(contact_reach_m(law, radius_sum_m, c.effective_radius_m));
+    if (holds_beyond_touching(law)) reach.push_back(contact_reach_m(law, radius_sum_m, c.effective_radius_m));
   }
   void clear() {
     effective_radius.clear();

@@ -327,9 +327,7 @@ void Simulation::pair_chunk(std::size_t chunk, StepFlags& flags) {
   const ContactLaw& law = setup_.material.law;
   fill_pair_block(setup_.instruction_set, law, sources, begin, end, b);
   evaluate_pair_block(setup_.instruction_set, law, setup_.dt_s, b);
-  with_state_kind(law, [&]<CohesionModel kCohesion, RollingModel kRolling>() {
-    scatter_pairs<kStoredFields<kCohesion, kRolling>>(flags);
-  });
+  with_stored_fields(law, [&]<unsigned kStored>() { scatter_pairs<kStored>(flags); });
 }
 
 template <unsigned kStored>
@@ -375,9 +373,7 @@ void Simulation::wall_contacts(std::size_t begin, std::size_t end, StepFlags& fl
   for (std::size_t first = begin; first < end; first += PairBlock::kCapacity) {
     fill_wall_block(setup_.instruction_set, law, sources, first, std::min(end, first + PairBlock::kCapacity), b);
     evaluate_pair_block(setup_.instruction_set, law, setup_.dt_s, b);
-    with_state_kind(law, [&]<CohesionModel kCohesion, RollingModel kRolling>() {
-      scatter_walls<kStoredFields<kCohesion, kRolling>>(flags);
-    });
+    with_stored_fields(law, [&]<unsigned kStored>() { scatter_walls<kStored>(flags); });
   }
 }
 

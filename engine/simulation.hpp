@@ -82,13 +82,13 @@ class Simulation {
   template <typename F>
   void for_each_touching_pair(F&& f) const {
     const ContactLaw& law = setup_.material.law;
-    const bool jkr = law.cohesion == CohesionModel::jkr;
+    const bool holds = holds_beyond_touching(law);
     for (std::size_t k = 0; k < pair_i_.size(); ++k) {
       const std::uint32_t i = pair_i_[k], j = pair_j_[k];
       const double ri = p_.radius[i], rj = p_.radius[j];
       const double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j], rs = ri + rj;
-      if (pairs_touch(law, dx * dx + dy * dy, rs, jkr ? pair_const_.reach[k] : 0.0,
-                      jkr ? pair_state_.field[kClosedField][k] : 0.0))
+      if (pairs_touch(law, dx * dx + dy * dy, rs, holds ? pair_const_.reach[k] : 0.0,
+                      holds ? pair_state_.field[kClosedField][k] : 0.0))
         f(i, j, ri * rj / rs);
     }
   }
