@@ -235,7 +235,7 @@ Flow build(const engine::RunConfig& cfg, const engine::Hopper& hopper, const Sta
   for (std::size_t i = 0; i < s.x.size(); ++i) f.sim->add_particle(s.x[i], s.y[i], s.r[i], s.vx[i], s.vy[i], s.w[i]);
   const int n = static_cast<int>(s.x.size());
   const double g = engine::gravity_m_per_s2(cfg);
-  f.observer = std::make_unique<engine::DischargeObserver>(hopper, n, g, engine::derive_material(cfg).cohesion_N_per_m,
+  f.observer = std::make_unique<engine::DischargeObserver>(hopper, n, g, engine::derive_material(cfg).law,
                                                            cfg.particles.density_kg_m3);
   f.observer->start(*f.sim);
   // The stop criteria run but do not stop the bench: it times a fixed number of steps.

@@ -63,8 +63,11 @@ TEST_CASE("a small fast-preset hopper clogs at 1 G with phi = 0.5 N/m") {
 TEST_CASE("Bond numbers of a frozen configuration scale exactly as phi / g") {
   engine::FilledHopper filled = engine::fill_only(small_hopper(0.01, 120));
   const int n = 120;
-  engine::DischargeObserver earth(filled.hopper, n, 9.8, 0.01, 400.0);
-  engine::DischargeObserver moon(filled.hopper, n, 9.8 * 0.16, 0.04, 400.0);
+  engine::ContactLaw earth_law, moon_law;  // the Bond number reads only the law's cohesion
+  earth_law.work_of_adhesion_N_per_m = 0.01;
+  moon_law.work_of_adhesion_N_per_m = 0.04;
+  engine::DischargeObserver earth(filled.hopper, n, 9.8, earth_law, 400.0);
+  engine::DischargeObserver moon(filled.hopper, n, 9.8 * 0.16, moon_law, 400.0);
   engine::BondHistogram a, b;
   earth.sample_bond(*filled.simulation, a);
   moon.sample_bond(*filled.simulation, b);
