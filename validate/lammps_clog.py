@@ -229,16 +229,22 @@ def classify_lammps(lammps_dir):
     return result
 
 
-def run_pair(out, phi, seed, sets):
-    folder = os.path.join(out, f"phi_{phi:g}", f"seed_{seed}")
-    os.makedirs(folder, exist_ok=True)
-    config = run_config(phi, seed, sets)
+def claim_folder(folder, config):
+    """The folder's run config: written on first use; a folder made with another is refused, so
+    that a resumed campaign never mixes two configs."""
     config_path = os.path.join(folder, "config.json")
     if os.path.exists(config_path):
         if read_json(config_path) != config:
             fail(f"{config_path}: made with another config (other --set?): use another --out")
     else:
         write_json(config_path, config)
+    return config
+
+
+def run_pair(out, phi, seed, sets):
+    folder = os.path.join(out, f"phi_{phi:g}", f"seed_{seed}")
+    os.makedirs(folder, exist_ok=True)
+    config = claim_folder(folder, run_config(phi, seed, sets))
     if os.path.exists(os.path.join(folder, "pair.json")):
         return read_json(os.path.join(folder, "pair.json"))
     rel = os.path.relpath(folder)
@@ -300,13 +306,7 @@ def run_whole(out, phi, seed, sets):
     DIR/whole/phi_<phi>/seed_<seed>/, steps skipped when their output is there, as run_pair."""
     folder = os.path.join(out, "whole", f"phi_{phi:g}", f"seed_{seed}")
     os.makedirs(folder, exist_ok=True)
-    config = run_config(phi, seed, sets)
-    config_path = os.path.join(folder, "config.json")
-    if os.path.exists(config_path):
-        if read_json(config_path) != config:
-            fail(f"{config_path}: made with another config (other --set?): use another --out")
-    else:
-        write_json(config_path, config)
+    config = claim_folder(folder, run_config(phi, seed, sets))
     if os.path.exists(os.path.join(folder, "whole.json")):
         return read_json(os.path.join(folder, "whole.json"))
     lammps_dir = os.path.join(folder, "lammps")
