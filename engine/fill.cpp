@@ -39,14 +39,28 @@ double band_height(const Hopper& hopper, double y_lo, double area) {
   return hi - y_lo;
 }
 
-struct Band {
-  double bottom_m, top_m;
-};
-
 // Places one batch in a band above everything already present.
-Band insert_batch(Simulation& sim, const Hopper& hopper, const std::vector<double>& radii, Rng& rng) {
+FillBand insert_batch(Simulation& sim, const Hopper& hopper, const std::vector<double>& radii, Rng& rng) {
   const double r_max = *std::max_element(radii.begin(), radii.end());
-  const double y_lo = pile_top(sim.particles(), hopper.y_exit_m) + 2.0 * r_max;
+  return place_batch(sim, hopper, radii, pile_top(sim.particles(), hopper.y_exit_m) + 2.0 * r_max, rng, false);
+}
+
+double packing_fraction(const Particles& p, const Hopper& hopper) {
+  const double top = pile_top(p, hopper.y_exit_m);
+  const double cut = hopper.y_exit_m + 0.5 * (top - hopper.y_exit_m);
+  double disks = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.y[i] < cut && p.y[i] > hopper.y_exit_m) disks += std::numbers::pi * p.radius[i] * p.radius[i];
+  const double channel = hopper.area_below(cut);
+  return channel > 0 ? disks / channel : 0.0;
+}
+
+}  // namespace
+
+FillBand place_batch(Simulation& sim, const Hopper& hopper, const std::vector<double>& radii, double band_bottom_m,
+                     Rng& rng, bool avoid_present) {
+  const double r_max = *std::max_element(radii.begin(), radii.end());
+  const double y_lo = band_bottom_m;
   double area = 0;
   for (const double r : radii) area += std::numbers::pi * r * r;
   const double loose_fraction = 0.3;  // sparse enough that random placement succeeds quickly
@@ -56,6 +70,8 @@ Band insert_batch(Simulation& sim, const Hopper& hopper, const std::vector<doubl
   std::vector<double> px, py;
   px.reserve(radii.size());
   py.reserve(radii.size());
+  const Particles& present = sim.particles();
+  const std::size_t n_present = present.size();
   // The band grows 1.2x every 200 tries, so a place that exists is found in a few thousand; a
   // disk no place can take (wider than the channel: config checks refuse that) must not spin.
   constexpr int kMaxAttempts = 20000;
@@ -74,6 +90,10 @@ Band insert_batch(Simulation& sim, const Hopper& hopper, const std::vector<doubl
         const double dx = x - px[k], dy = y - py[k], rs = r + radii[k];
         clear = dx * dx + dy * dy >= rs * rs;
       }
+      for (std::size_t k = 0; avoid_present && k < n_present && clear; ++k) {
+        const double dx = x - present.x[k], dy = y - present.y[k], rs = r + present.radius[k];
+        clear = dx * dx + dy * dy >= rs * rs;
+      }
       if (!clear) continue;
       px.push_back(x);
       py.push_back(y);
@@ -83,18 +103,6 @@ Band insert_batch(Simulation& sim, const Hopper& hopper, const std::vector<doubl
   }
   return {y_lo, y_lo + height};
 }
-
-double packing_fraction(const Particles& p, const Hopper& hopper) {
-  const double top = pile_top(p, hopper.y_exit_m);
-  const double cut = hopper.y_exit_m + 0.5 * (top - hopper.y_exit_m);
-  double disks = 0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.y[i] < cut && p.y[i] > hopper.y_exit_m) disks += std::numbers::pi * p.radius[i] * p.radius[i];
-  const double channel = hopper.area_below(cut);
-  return channel > 0 ? disks / channel : 0.0;
-}
-
-}  // namespace
 
 HopperFill::HopperFill(Simulation& sim, const RunConfig& config, const Hopper& hopper, Rng& rng)
     : sim_(sim),
@@ -143,7 +151,7 @@ bool HopperFill::advance() {
         diameter_sum_ += 2.0 * radii_.back();
       }
       last_batch_begin_ = p.size();
-      const Band band = insert_batch(sim_, hopper_, radii_, rng_);
+      const FillBand band = insert_batch(sim_, hopper_, radii_, rng_);
       last_band_bottom_m_ = band.bottom_m;
       last_insert_time_ = t;
       const double r_max = *std::max_element(radii_.begin(), radii_.end());

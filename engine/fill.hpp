@@ -24,6 +24,19 @@ double mean_speed(const Particles& p);
 // The simulation of a hopper run: its walls, derived material, dt, skin and capacity.
 SimulationSetup hopper_simulation_setup(const RunConfig& config, const Hopper& hopper);
 
+// Where a batch went in: its band, from bottom to top.
+struct FillBand {
+  double bottom_m, top_m;
+};
+
+// The fill's placement rule (docs/model.md §4, fill step 2) from a given band bottom: each disk
+// at rest at a uniform random height in a band that holds the disks' area at packing 0.3 (at
+// least 2 r_max high), at a uniform random x within the channel's half-width at y - R less
+// R / cos(alpha/2), rejected if it overlaps a disk placed before it (of the batch, and with
+// `avoid_present` every disk already present too); the band grows 1.2x every 200 rejections.
+FillBand place_batch(Simulation& sim, const Hopper& hopper, const std::vector<double>& radii, double band_bottom_m,
+                     Rng& rng, bool avoid_present);
+
 // One batch as the fill put it in: its disks (ids, places, radii) at rest where they were
 // placed, its band's bottom, the time it needs to fall through the band (the landing test waits
 // that long) and when it went in (since the fill began).
