@@ -96,6 +96,12 @@ struct RunConfig {
   // taps, recording every avalanche: the repeated-avalanche protocol of clogging experiments.
   // 0: the run stops at its first clog (docs/model.md §4).
   int unclog_taps = 0;
+  // Put every disk that leaves back at the top (docs/model.md §4, "Recirculation"), so that a
+  // hopper of N disks passes any number of grains: with unclog_taps, a long stationary sequence
+  // of avalanches and clogs. The run then ends after recirculate_grains exits (0: no such
+  // limit), at a clog with no taps left, or at its time cap.
+  bool recirculate = false;
+  std::int64_t recirculate_grains = 0;
   std::uint64_t seed = 1;
 };
 

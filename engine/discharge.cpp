@@ -80,6 +80,33 @@ double free_fall_time(const Simulation& sim, const DischargeSetup& setup) {
 int check_every_steps(const Simulation& sim, const DischargeSetup& setup) {
   return std::max(1, static_cast<int>(kCheckInterval * free_fall_time(sim, setup) / sim.dt()));
 }
+
+// Field by field, so that no padding byte of the struct reaches the state.
+void put_avalanches(StateWriter& out, const std::vector<Avalanche>& avalanches) {
+  out.put(static_cast<std::uint64_t>(avalanches.size()));
+  for (const Avalanche& a : avalanches) {
+    out.put(a.start_s);
+    out.put(a.last_exit_s);
+    out.put(a.end_s);
+    out.put(a.size);
+    out.put(a.clogged);
+  }
+}
+
+void get_avalanches(StateReader& in, std::vector<Avalanche>& avalanches) {
+  std::uint64_t n = 0;
+  in.get(n);
+  avalanches.clear();
+  for (std::uint64_t k = 0; k < n; ++k) {
+    Avalanche a;
+    in.get(a.start_s);
+    in.get(a.last_exit_s);
+    in.get(a.end_s);
+    in.get(a.size);
+    in.get(a.clogged);
+    avalanches.push_back(a);
+  }
+}
 }  // namespace
 
 Discharge::Discharge(Simulation& sim, const Hopper& hopper, DischargeObserver& observer, const DischargeSetup& setup,
@@ -98,6 +125,10 @@ Discharge::Discharge(Simulation& sim, const Hopper& hopper, DischargeObserver& o
       y_orifice_m_(hopper.y_orifice_m),
       taps_left_(setup.unclog_taps) {
   sim_.set_wall_active(static_cast<std::size_t>(hopper.plug_index), false);
+  if (setup_.recirculate) {
+    recirculation_ = std::make_unique<Recirculation>(hopper, setup_.seed, pile_top_m(sim_.particles(), hopper));
+    avalanches_.push_back({});  // the first, from plug removal
+  }
 }
 
 Discharge::Discharge(Simulation& sim, const Hopper& hopper, DischargeObserver& observer, const DischargeSetup& setup,
@@ -116,6 +147,11 @@ Discharge::Discharge(Simulation& sim, const Hopper& hopper, DischargeObserver& o
       y_orifice_m_(hopper.y_orifice_m),
       taps_left_(setup.unclog_taps) {
   state_fields(*this, [&](auto& value) { state.get(value); });
+  if (setup_.recirculate) {
+    recirculation_ = std::make_unique<Recirculation>(hopper, setup_.seed, 0.0);
+    recirculation_->load_state(state);
+    get_avalanches(state, avalanches_);
+  }
 }
 
 template <typename Self, typename F>
@@ -135,6 +171,13 @@ void Discharge::state_fields(Self& s, F&& field) {
 
 void Discharge::save_state(StateWriter& out) const {
   state_fields(*this, [&](const auto& value) { out.put(value); });
+  // Only a recirculating run has more to save: every other run's state is the bytes it was
+  // before recirculation existed (kStateMagic unchanged, their checkpoints still resume), and
+  // no build before it could have written a recirculating run's state.
+  if (recirculation_) {
+    recirculation_->save_state(out);
+    put_avalanches(out, avalanches_);
+  }
 }
 
 double Discharge::time_s() const { return sim_.time() - t0_; }
@@ -175,7 +218,10 @@ bool Discharge::advance(int steps) {
   sim_.step(steps > 0 ? steps : check_every_);
   const double t = time_s();
   auto stop = [&](RunStatus status) {
-    if (!stopped_) status_ = status;
+    if (!stopped_) {
+      status_ = status;
+      if (!avalanches_.empty()) avalanches_.back().end_s = t;
+    }
     stopped_ = true;
     return false;
   };
@@ -185,13 +231,23 @@ bool Discharge::advance(int steps) {
     const auto& exits = observer_.exits();
     for (std::size_t k = before; k < exits.size(); ++k) criteria_.on_exit(exits[k].time_s);
     steps_at_last_exit_ = sim_.particle_steps();
+    if (!avalanches_.empty()) {
+      avalanches_.back().size = criteria_.avalanche_exits();
+      avalanches_.back().last_exit_s = criteria_.last_exit_s();
+    }
   }
   if (t >= next_sample_) {
     next_sample_ += sample_interval_s_;
     observer_.sample_speeds(sim_);
     if (bond_) observer_.sample_bond(sim_, *bond_);
   }
-  if (criteria_.drained()) return stop(RunStatus::drained);
+  // Recirculating, the hopper never empties: the grain count takes the place of drained.
+  if (recirculation_) {
+    if (setup_.recirculate_grains > 0 && criteria_.exits() >= setup_.recirculate_grains)
+      return stop(RunStatus::drained);
+  } else if (criteria_.drained()) {
+    return stop(RunStatus::drained);
+  }
   if (t - criteria_.quiet_since_s() >= criteria_.tau_s()) {
     const bool still = observer_.mean_speed_above_exit(sim_) < still_speed_;
     // Stopped with the orifice open: what is left clings to the walls, and no tap would help.
@@ -205,13 +261,19 @@ bool Discharge::advance(int steps) {
         else
           ++failed_taps_;
       }
+      if (!avalanches_.empty()) {
+        avalanches_.back().clogged = true;
+        avalanches_.back().end_s = t;
+      }
       if (taps_left_ == 0) return stop(RunStatus::clogged);
       --taps_left_;
       tap();
       criteria_.start_avalanche(t);
+      if (recirculation_) avalanches_.push_back({.start_s = t, .end_s = t});
     }
   }
   if (t >= setup_.max_time_s) return stop(RunStatus::timeout);
+  if (recirculation_) recirculation_->reinsert(sim_, observer_, observer_.exits(), before);
   return !stopped_;
 }
 

@@ -6,10 +6,12 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "engine/hopper.hpp"
 #include "engine/observe.hpp"
+#include "engine/recirculation.hpp"
 #include "engine/result.hpp"
 #include "engine/simulation.hpp"
 
@@ -69,6 +71,9 @@ struct DischargeSetup {
   int unclog_taps = 0;     // taps allowed after clogs (RunConfig::unclog_taps)
   double orifice_m = 0;    // D, the reach of a tap and the width an arch must cover
   double smallest_diameter_m = 0;  // an open gap this wide across the orifice lets a disk through
+  bool recirculate = false;        // put every disk that leaves back at the top (RunConfig::recirculate)
+  std::int64_t recirculate_grains = 0;  // with recirculate: stop after this many exits (0: no limit)
+  std::uint64_t seed = 0;               // with recirculate: the run's seed, for the placements
 };
 
 // The widest stretch of the orifice |x| < D/2 that no disk present covers, whatever its height:
@@ -103,6 +108,8 @@ class Discharge {
   // from plug removal and may be 0), and the taps after which no disk left before the next clog.
   const std::vector<int>& avalanche_sizes() const { return avalanche_sizes_; }
   int failed_taps() const { return failed_taps_; }
+  // With recirculate: every avalanche, the last one open unless the run ended at a clog.
+  const std::vector<Avalanche>& avalanches() const { return avalanches_; }
 
   void save_state(StateWriter& out) const;
 
@@ -124,6 +131,9 @@ class Discharge {
   bool tapped_ = false;
   std::vector<int> avalanche_sizes_;
   int failed_taps_ = 0;
+  // With recirculate only (a run without it saves the state it always did).
+  std::unique_ptr<Recirculation> recirculation_;
+  std::vector<Avalanche> avalanches_;
 
   void tap();
   template <typename Self, typename F>

@@ -49,13 +49,27 @@ void DischargeObserver::load_state(StateReader& in) {
   in.get(speed_sum_);
   in.get(speed_sq_sum_);
   in.get(speed_samples_);
-  if (last_y_.size() != n || speed_hist_.size() != kSpeedBins || vy_hist_.size() != kVyBins)
+  // Recirculation adds disks with new ids: the table only grows.
+  if (last_y_.size() < n || speed_hist_.size() != kSpeedBins || vy_hist_.size() != kVyBins)
     throw std::runtime_error("run state: another run's observer");
 }
 
 void DischargeObserver::start(const Simulation& sim) {
   const Particles& p = sim.particles();
   for (std::size_t i = 0; i < p.size(); ++i) last_y_[p.id[i]] = p.y[i];
+}
+
+void DischargeObserver::track_added(const Simulation& sim, std::size_t first) {
+  const Particles& p = sim.particles();
+  for (std::size_t i = first; i < p.size(); ++i) {
+    if (p.id[i] >= last_y_.size()) last_y_.resize(static_cast<std::size_t>(p.id[i]) + 1, 1e300);
+    last_y_[p.id[i]] = p.y[i];
+  }
+  // Until the next step removes the disks that left, both are present.
+  if (p.size() > bond_sum_.size()) {
+    bond_sum_.resize(p.size(), 0.0);
+    touching_.resize(p.size(), 0);
+  }
 }
 
 int DischargeObserver::check(Simulation& sim, double t) {

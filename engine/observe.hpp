@@ -27,6 +27,9 @@ class DischargeObserver {
   // Every few steps: logs and removes disks past the removal line, records mid-throat
   // crossings. Returns the number of new exits.
   int check(Simulation& sim, double t);
+  // Disks added since plug removal (recirculation puts the ones that left back), from index
+  // `first` on: tracked from where they are now, so only their later crossings count.
+  void track_added(const Simulation& sim, std::size_t first);
   // Every 2 ms: speeds of the disks above the exit, Bond numbers in the neck.
   void sample_speeds(const Simulation& sim);
   void sample_bond(const Simulation& sim, BondHistogram& into);

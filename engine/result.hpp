@@ -85,6 +85,17 @@ struct Snapshot {
   std::vector<SnapshotParticle> particles;
 };
 
+// One avalanche of a recirculating run: the flow that began at plug removal (the first) or at a
+// tap, its exits, and whether it ended in a clog (false: the run ended while it flowed, or
+// stopped another way; its size is then a lower bound, a censored one).
+struct Avalanche {
+  double start_s = 0.0;      // plug removal (0) or the tap
+  double last_exit_s = 0.0;  // its last exit; meaningless when size == 0
+  double end_s = 0.0;        // when the clog was called, or the run's end
+  std::int64_t size = 0;     // exits
+  bool clogged = false;
+};
+
 struct RunResult {
   RunStatus status = RunStatus::timeout;
   std::string unstable_reason;  // step and particle, when status == unstable
@@ -100,6 +111,9 @@ struct RunResult {
   // the others from a tap), and the taps that freed no disk. avalanche_size is then the first.
   std::vector<int> avalanche_sizes;
   int failed_taps = 0;
+  // With recirculate: every avalanche in order, the last one open (censored) unless the run
+  // ended at a clog. A tap that freed no disk is an avalanche of size 0.
+  std::vector<Avalanche> avalanches;
   SpeedStats speed;
   ThroatProfile throat_profile;
   BondHistogram bond_at_plug_removal;

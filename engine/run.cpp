@@ -11,6 +11,7 @@
 #include "engine/hopper.hpp"
 #include "engine/material.hpp"
 #include "engine/observe.hpp"
+#include "engine/recirculation.hpp"
 #include "engine/rng.hpp"
 #include "engine/simulation.hpp"
 
@@ -167,7 +168,8 @@ std::string ResumableRun::save_state() const {
 DischargeSetup ResumableRun::discharge_setup() const {
   return {config_.particles.count,   drain_.t_drain_s,       drain_.max_time_s,
           drain_.mean_diameter_m,    config_.unclog_taps,    config_.hopper.orifice_m,
-          smallest_diameter_m(config_.particles.diameter)};
+          smallest_diameter_m(config_.particles.diameter), config_.recirculate,
+          config_.recirculate_grains, config_.seed};
 }
 
 void ResumableRun::make_observer() {
@@ -190,6 +192,8 @@ void ResumableRun::end_fill() {
   // Each tap adds a clog's wait (tau >= 0.1 T_drain) and a restart to the run: the automatic
   // cap leaves half a T_drain for each.
   if (config_.max_time_s <= 0) drain_.max_time_s += 0.5 * config_.unclog_taps * drain_.t_drain_s;
+  if (config_.max_time_s <= 0 && config_.recirculate)
+    drain_.max_time_s += recirculation_extra_time_s(config_.recirculate_grains, config_.particles.count, drain_.t_drain_s);
   result_.t_drain_estimate_s = drain_.t_drain_s;
   result_.max_time_s = drain_.max_time_s;
 
@@ -247,6 +251,7 @@ RunResult ResumableRun::finish() {
       result.avalanche_size.reset();
       if (!result.avalanche_sizes.empty()) result.avalanche_size = result.avalanche_sizes.front();
     }
+    if (config_.recirculate) result.avalanches = discharge.avalanches();
     result.sim_time_s = discharge.time_s();
     result.discharge_particle_steps = discharge.discharge_particle_steps();
     result.tail_particle_steps = discharge.tail_particle_steps();
@@ -257,6 +262,12 @@ RunResult ResumableRun::finish() {
   if (result.status == RunStatus::unstable) result.unstable_reason = sim.instability();
 
   observer_->finish(result);
+  if (config_.recirculate) {
+    // Clog pauses are no flow time: the rate over the avalanches only.
+    const FlowRate rate = flowing_flow_rate(result.exits, result.avalanches, config_.particles.density_kg_m3);
+    result.flow_rate_per_s = rate.per_s;
+    result.flow_rate_kg_per_s = rate.kg_per_s;
+  }
   result.discharged_fraction = static_cast<double>(result.discharged) / n;
   result.steps = sim.steps();
   result.particle_steps = sim.particle_steps();
