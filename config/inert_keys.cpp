@@ -7,7 +7,7 @@ namespace clogmap::config {
 
 bool is_mode_key(const std::string& dotted) {
   for (const char* key : {"preset", "particles.diameter.distribution", "damping.mode", "damping.gamma_n_from",
-                          "damping.gamma_n_per_m_s", "dt_s", "material.rolling_resistance"})
+                          "damping.gamma_n_per_m_s", "dt_s", "material.rolling_resistance", "recirculate"})
     if (dotted == key) return true;
   return false;
 }
@@ -55,6 +55,9 @@ std::vector<InertKey> inert_keys(const engine::RunConfig& c, const json& resolve
     for (const char* key : {"material.rolling_stiffness_N_per_m", "material.rolling_damping_N_s_per_m",
                             "material.rolling_friction"})
       add(key, "material.rolling_resistance=\"none\"");
+
+  // A grain count ends only a recirculating run (without it the run ends drained at 95 % of N).
+  if (!c.recirculate) add("recirculate_grains", "recirculate=false");
 
   // force_dt only lets a given dt_s exceed the stable bound.
   if (!(c.dt_s > 0)) add("force_dt", mode_of("dt_s"));

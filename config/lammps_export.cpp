@@ -147,6 +147,8 @@ LammpsExport export_lammps(const engine::RunConfig& config, const engine::Hopper
   const bool clog_rules = options.stop == LammpsStop::clog_rules;
   if (clog_rules && config.unclog_taps > 0)
     throw InputError("unclog_taps", "the LAMMPS stop rules end at the first clog: set unclog_taps=0 or use --stop steps");
+  if (config.recirculate)
+    throw InputError("recirculate", "the exported LAMMPS run does not put leaving disks back: set recirculate=false");
 
   const bool pour = options.fill_record != nullptr;
   if (pour && !clog_rules) throw std::invalid_argument("export_lammps: a fill record needs LammpsStop::clog_rules");

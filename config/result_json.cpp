@@ -4,6 +4,7 @@
 
 #include "config/result_keys.hpp"
 #include "config/run_config_json.hpp"
+#include "engine/recirculation.hpp"
 
 namespace clogmap::config {
 namespace {
@@ -60,6 +61,20 @@ json result_to_json(const engine::RunResult& r, const json& resolved_config) {
   if (resolved_config.is_object() && resolved_config.value("unclog_taps", 0) > 0) {
     out["avalanche_sizes"] = r.avalanche_sizes;
     out["failed_taps"] = r.failed_taps;
+  }
+  if (resolved_config.is_object() && resolved_config.value("recirculate", false)) {
+    json start = json::array(), last_exit = json::array(), end = json::array(), size = json::array(),
+         clogged = json::array();
+    for (const engine::Avalanche& a : r.avalanches) {
+      start.push_back(a.start_s);
+      last_exit.push_back(a.size > 0 ? json(a.last_exit_s) : json(nullptr));
+      end.push_back(a.end_s);
+      size.push_back(a.size);
+      clogged.push_back(a.clogged);
+    }
+    out["avalanches"] = {
+        {"start_s", start}, {"last_exit_s", last_exit}, {"end_s", end}, {"size", size}, {"clogged", clogged}};
+    out["arch_at_opening"] = optional_json(engine::arch_at_opening(r.avalanches));
   }
   return out;
 }

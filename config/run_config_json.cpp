@@ -224,6 +224,8 @@ json default_run_json() {
       {"max_overlap_ratio", d.max_overlap_ratio},
       {"max_time_s", number_or_auto(d.max_time_s)},
       {"unclog_taps", d.unclog_taps},
+      {"recirculate", d.recirculate},
+      {"recirculate_grains", nullptr},
       {"seed", d.seed},
   };
 }
@@ -299,6 +301,11 @@ json resolve_run_json(const json& user, const std::vector<std::string>& sets, In
   }
   // Likewise the contact law's later choices: DMT cohesion and no rolling resistance are the law
   // every earlier result ran, and at those defaults the keys stay out of the resolved config.
+  // And recirculation: off is what every earlier result ran.
+  if (!typed.recirculate && tree["recirculate_grains"].is_null()) {
+    tree.erase("recirculate");
+    tree.erase("recirculate_grains");
+  }
   json& material = tree["material"];
   if (typed.material.cohesion_model == engine::CohesionModel::dmt) material.erase("cohesion_model");
   if (typed.material.rolling_resistance == engine::RollingModel::none) {
@@ -484,6 +491,10 @@ engine::RunConfig to_run_config(const json& resolved) {
   c.max_overlap_ratio = r.in_range("max_overlap_ratio", 1e-6, 1.0);
   c.max_time_s = r.positive_or_auto("max_time_s");
   c.unclog_taps = static_cast<int>(r.integer("unclog_taps", 0, 100000));
+  // Absent (a resolved config leaves them out without recirculation): off, no grain count.
+  if (find_path(resolved, "recirculate") != nullptr) c.recirculate = r.boolean("recirculate");
+  if (const json* grains = find_path(resolved, "recirculate_grains"); grains != nullptr && !grains->is_null())
+    c.recirculate_grains = r.integer("recirculate_grains", 1, 1'000'000'000'000LL);
   c.seed = static_cast<std::uint64_t>(r.integer("seed", 0, std::numeric_limits<long long>::max()));
 
   if (const std::string refusal = engine::dt_refusal(c); !refusal.empty()) throw InputError("dt_s", refusal);

@@ -7,6 +7,7 @@
 
 #include "engine/beverloo.hpp"
 #include "engine/material.hpp"
+#include "engine/recirculation.hpp"
 
 namespace clogmap::sweep {
 
@@ -19,8 +20,15 @@ CostEstimate estimate_cost(const engine::RunConfig& config) {
   const double t_fill = 0.7 * t_drain + 1.5 * std::sqrt(2.0 * config.hopper.height_m / g);
   const double dt = config.dt_s > 0 ? config.dt_s : engine::auto_time_step(config);
   const double seconds_per_simulated_s = 0.65 * n / dt * kSecondsPerParticleStep;
-  const double cap = config.max_time_s > 0 ? config.max_time_s : 3.0 * t_drain;
-  return {seconds_per_simulated_s * (t_fill + 0.5 * t_drain), seconds_per_simulated_s * (t_fill + cap)};
+  double cap = config.max_time_s > 0 ? config.max_time_s : 3.0 * t_drain;
+  double discharge = 0.5 * t_drain;
+  if (config.recirculate) {
+    // It passes its grain count at about the drain rate, or runs to its cap.
+    if (config.max_time_s <= 0)
+      cap += engine::recirculation_extra_time_s(config.recirculate_grains, config.particles.count, t_drain);
+    discharge = config.recirculate_grains > 0 ? std::min(cap, t_drain * config.recirculate_grains / n) : cap;
+  }
+  return {seconds_per_simulated_s * (t_fill + discharge), seconds_per_simulated_s * (t_fill + cap)};
 }
 
 std::string core_hours_text(double seconds) {
