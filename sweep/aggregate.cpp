@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 
+#include "engine/recirculation.hpp"
 #include "sweep/task_status.hpp"
 
 namespace clogmap::sweep {
@@ -47,6 +48,21 @@ const json& bond_of(const json& result, const char* when) {
 }
 
 }  // namespace
+
+RunAvalanches avalanches_of(const json& result) {
+  RunAvalanches run;
+  if (!result.is_object() || !result.contains("avalanches") || !result["avalanches"].is_object()) return run;
+  const json& a = result["avalanches"];
+  const json& size = a.value("size", json::array());
+  const json& clogged = a.value("clogged", json::array());
+  if (!size.is_array() || !clogged.is_array() || size.size() != clogged.size()) return run;
+  for (std::size_t k = 0; k < size.size(); ++k) {
+    if (!size[k].is_number_integer() || !clogged[k].is_boolean()) return {};
+    run.size.push_back(size[k].get<std::int64_t>());
+    run.clogged.push_back(clogged[k].get<bool>());
+  }
+  return run;
+}
 
 CostLedger ledger_of(const json& result) {
   CostLedger run;
@@ -170,6 +186,7 @@ Aggregate aggregate(const SweepSpec& spec, const TaskSet& tasks, const std::vect
     std::vector<double> v_m_per_s, crossings;
   };
   std::vector<std::array<BinSamples, engine::ThroatProfile::kBins>> profile(tasks.points.size());
+  std::vector<std::vector<RunAvalanches>> avalanche_runs(tasks.points.size());
   bool have_x = false;
 
   for (const Task& task : tasks.tasks) {  // task order: the same sums whatever the history
@@ -217,6 +234,8 @@ Aggregate aggregate(const SweepSpec& spec, const TaskSet& tasks, const std::vect
       have_x = have_x || tp.contains("x_m");
       if (crossed && !flow) ++point.throat_column_runs;
     }
+    if (RunAvalanches run = avalanches_of(result); !run.size.empty())
+      avalanche_runs[task.point].push_back(std::move(run));
     pool(point.bond_at_plug_removal, bond_of(result, "at_plug_removal"));
     pool(point.bond_during_flow, bond_of(result, "during_flow"));
   }
@@ -233,6 +252,7 @@ Aggregate aggregate(const SweepSpec& spec, const TaskSet& tasks, const std::vect
     for (std::size_t o = 0; o < kObservables.size(); ++o) point.observables[o] = summarize(values[p][o]);
     for (std::size_t b = 0; b < engine::ThroatProfile::kBins; ++b)
       point.throat_v[b] = summarize_weighted(profile[p][b].v_m_per_s, profile[p][b].crossings);
+    if (!avalanche_runs[p].empty()) point.clog_rate = clog_rate(avalanche_runs[p], engine::kArchAtOpeningGrains);
   }
 
   for (std::size_t a = 0; a < spec.grid.size(); ++a) {

@@ -10,6 +10,7 @@
 
 #include "config/result_keys.hpp"
 #include "engine/result.hpp"
+#include "sweep/clog_rate.hpp"
 #include "sweep/spec.hpp"
 #include "sweep/tasks.hpp"
 
@@ -83,7 +84,14 @@ struct PointSummary {
   PooledHistogram bond_at_plug_removal, bond_during_flow;
   CostLedger particle_steps;                    // over every run with a result, unstable included
   std::optional<double> max_overlap_ratio_seen;  // largest of its runs
+  // Recirculating runs only (their results hold avalanches): <s>, p0 and the exponential check
+  // over the counted runs.
+  std::optional<PointClogRate> clog_rate;
 };
+
+// A recirculating run's avalanches from its result ({"avalanches": {"size": [...], "clogged":
+// [...]}}); empty when the result has none.
+RunAvalanches avalanches_of(const json& result);
 
 // log10 phi_c = intercept + slope log10 g, through the P_clog = 0.5 crossings.
 struct BoundaryFit {

@@ -37,11 +37,15 @@ std::string units_of_key(const std::string& dotted_path);
 std::string number_text(double value);
 
 std::string phase_diagram_csv(const SweepData& data);  // output_csv.cpp
+// Whether any grid point has recirculating runs (a clog-rate estimate), and clog_rate.csv: one
+// row per grid point, its axis values, then /clog_rate's columns (schemas/results.md).
+bool has_clog_rate(const SweepData& data);
+std::string clog_rate_csv(const SweepData& data);  // output_csv.cpp
 std::string phase_diagram_svg(const SweepData& data);  // output_svg.cpp
 // Writes an HDF5 file at path (via a temporary name and rename).  output_hdf5.cpp
 void write_results_h5(const std::filesystem::path& path, const SweepData& data);
 
-// All three, each atomically. Returns the paths written.
+// All three, each atomically, and clog_rate.csv when has_clog_rate. Returns the paths written.
 std::vector<std::filesystem::path> write_outputs(const std::filesystem::path& dir, const SweepData& data);
 
 // A boundary search's outputs: boundary.csv (one row per outer point) and results.h5.

@@ -20,6 +20,20 @@ std::string csv_field(const std::string& text) {
 
 std::string optional_text(const std::optional<double>& v) { return v ? number_text(*v) : std::string(); }
 
+// The axis columns that open a per-point CSV: the header's names and one point's values.
+std::string axis_header(const SweepSpec& spec) {
+  std::string out;
+  for (const Axis& axis : spec.grid) out += csv_field(axis.path) + ",";
+  return out;
+}
+
+std::string axis_fields(const SweepData& data, std::size_t point) {
+  std::string out;
+  for (std::size_t a = 0; a < data.spec.grid.size(); ++a)
+    out += csv_field(value_text(data.spec.grid[a].values[data.tasks.points[point].axis_index[a]])) + ",";
+  return out;
+}
+
 }  // namespace
 
 std::string number_text(double value) {
@@ -43,7 +57,7 @@ std::string units_of_key(const std::string& path) {
 
 std::string phase_diagram_csv(const SweepData& data) {
   std::string out;
-  for (const Axis& axis : data.spec.grid) out += csv_field(axis.path) + ",";
+  out += axis_header(data.spec);
   out += "repetitions,clogged,drained,timeout,unstable,failed,wall_stuck,clog_probability,clog_probability_lo,"
          "clog_probability_hi";
   for (const config::ResultScalar& o : kObservables) out += std::string(",") + o.key + "_mean," + o.key + "_std";
@@ -51,8 +65,7 @@ std::string phase_diagram_csv(const SweepData& data) {
   out += ",max_overlap_ratio_seen\n";
   for (std::size_t p = 0; p < data.tasks.points.size(); ++p) {
     const PointSummary& s = data.aggregate.points[p];
-    for (std::size_t a = 0; a < data.spec.grid.size(); ++a)
-      out += csv_field(value_text(data.spec.grid[a].values[data.tasks.points[p].axis_index[a]])) + ",";
+    out += axis_fields(data, p);
     // Appended field by field: one long operator+ chain trips a GCC 12 -Wrestrict false positive.
     for (const std::size_t count : {s.recorded, s.clogged, s.drained, s.timeout, s.unstable, s.failed, s.wall_stuck})
       out += std::to_string(count) + ",";
@@ -72,6 +85,50 @@ std::string phase_diagram_csv(const SweepData& data) {
     }
     out += ',';
     out += optional_text(s.max_overlap_ratio_seen);
+    out += "\n";
+  }
+  return out;
+}
+
+bool has_clog_rate(const SweepData& data) {
+  for (const PointSummary& s : data.aggregate.points)
+    if (s.clog_rate) return true;
+  return false;
+}
+
+std::string clog_rate_csv(const SweepData& data) {
+  std::string out;
+  out += axis_header(data.spec);
+  out += "runs,avalanches,clogs,censored,exposure_grains,mean_size,mean_size_lo,mean_size_hi,arches,decided,p0,p0_lo,"
+         "p0_hi,p0_excess,ks_n,ks_d,ks_d_star,ks_passes,size_cv\n";
+  for (std::size_t p = 0; p < data.tasks.points.size(); ++p) {
+    out += axis_fields(data, p);
+    const PointClogRate c = data.aggregate.points[p].clog_rate.value_or(PointClogRate{});
+    const MeanSizeEstimate& m = c.mean_size;
+    for (const std::size_t count : {c.runs, c.avalanches, m.clogs, m.censored}) out += std::to_string(count) + ",";
+    out += number_text(m.exposure);
+    for (const auto* v : {&m.mean, &m.lo, &m.hi}) {
+      out += ',';
+      out += optional_text(*v);
+    }
+    for (const std::size_t count : {c.arches, c.decided}) {
+      out += ',';
+      out += std::to_string(count);
+    }
+    for (const auto* v : {&c.p0, &c.p0_lo, &c.p0_hi, &c.p0_excess}) {
+      out += ',';
+      out += optional_text(*v);
+    }
+    out += ',';
+    out += std::to_string(c.check.n);
+    for (const auto* v : {&c.check.d, &c.check.d_star}) {
+      out += ',';
+      out += optional_text(*v);
+    }
+    out += ',';
+    if (c.check.passes) out += *c.check.passes ? "1" : "0";
+    out += ',';
+    out += optional_text(c.check.cv);
     out += "\n";
   }
   return out;
@@ -119,7 +176,10 @@ std::vector<std::filesystem::path> write_outputs(const std::filesystem::path& di
   write_results_h5(paths[0], data);
   write_file_atomic(paths[1], phase_diagram_csv(data));
   write_file_atomic(paths[2], phase_diagram_svg(data));
-  return paths;
+  if (!has_clog_rate(data)) return paths;
+  const std::vector<std::filesystem::path> all = {paths[0], paths[1], paths[2], dir / "clog_rate.csv"};
+  write_file_atomic(all[3], clog_rate_csv(data));
+  return all;
 }
 
 }  // namespace clogmap::sweep

@@ -13,6 +13,7 @@
 #include "config/run_config_json.hpp"
 #include "config/size_table.hpp"
 #include "engine/config.hpp"
+#include "engine/recirculation.hpp"
 #include "sweep/boundary.hpp"
 #include "sweep/hash.hpp"
 #include "sweep/journal.hpp"
@@ -367,6 +368,71 @@ void grid_group(Writer& w, hid_t root, const SweepSpec& spec) {
   string_attribute(grid, "axes", order.dump());
 }
 
+// Each axis's value at every grid point, in grid order: the first columns of a per-point group.
+void point_axis_columns(Writer& w, hid_t group, const SweepData& d) {
+  for (std::size_t a = 0; a < d.spec.grid.size(); ++a) {
+    std::vector<std::size_t> which;
+    for (const GridPoint& p : d.tasks.points) which.push_back(p.axis_index[a]);
+    axis_column(w, group, d.spec.grid[a], which);
+  }
+}
+
+// /clog_rate: one row per grid point (as /points), the estimates of sweep/clog_rate.hpp.
+void clog_rate_group(Writer& w, hid_t root, const SweepData& d) {
+  const hid_t g = w.group(root, "clog_rate");
+  string_attribute(g, "mean_size",
+                   "<s>: grains passing between clogs, exponential likelihood with right censoring over every "
+                   "avalanche that reached arch_grains (its size beyond it), 95% likelihood-ratio interval");
+  string_attribute(g, "p0",
+                   "runs whose first avalanche clogged before arch_grains / runs where that is decided; 95% Wilson "
+                   "interval");
+  point_axis_columns(w, g, d);
+  std::vector<std::uint64_t> runs, avalanches, clogs, censored, arches, decided, ks_n;
+  std::vector<double> exposure, mean, lo, hi, p0, p0_lo, p0_hi, p0_excess, ks_d, ks_d_star, passes, cv;
+  for (const PointSummary& s : d.aggregate.points) {
+    const PointClogRate c = s.clog_rate.value_or(PointClogRate{});
+    runs.push_back(c.runs);
+    avalanches.push_back(c.avalanches);
+    clogs.push_back(c.mean_size.clogs);
+    censored.push_back(c.mean_size.censored);
+    exposure.push_back(c.mean_size.exposure);
+    mean.push_back(or_missing(c.mean_size.mean));
+    lo.push_back(or_missing(c.mean_size.lo));
+    hi.push_back(or_missing(c.mean_size.hi));
+    arches.push_back(c.arches);
+    decided.push_back(c.decided);
+    p0.push_back(or_missing(c.p0));
+    p0_lo.push_back(or_missing(c.p0_lo));
+    p0_hi.push_back(or_missing(c.p0_hi));
+    p0_excess.push_back(or_missing(c.p0_excess));
+    ks_n.push_back(c.check.n);
+    ks_d.push_back(or_missing(c.check.d));
+    ks_d_star.push_back(or_missing(c.check.d_star));
+    passes.push_back(c.check.passes ? (*c.check.passes ? 1.0 : 0.0) : kMissing);
+    cv.push_back(or_missing(c.check.cv));
+  }
+  w.uints(g, "arch_grains", {static_cast<std::uint64_t>(engine::kArchAtOpeningGrains)}, "1");
+  w.uints(g, "runs", runs, "1");
+  w.uints(g, "avalanches", avalanches, "1");
+  w.uints(g, "clogs", clogs, "1");
+  w.uints(g, "censored", censored, "1");
+  w.doubles(g, "exposure_grains", exposure, "1");
+  w.doubles(g, "mean_size", mean, "1");
+  w.doubles(g, "mean_size_lo", lo, "1");
+  w.doubles(g, "mean_size_hi", hi, "1");
+  w.uints(g, "arches", arches, "1");
+  w.uints(g, "decided", decided, "1");
+  w.doubles(g, "p0", p0, "1");
+  w.doubles(g, "p0_lo", p0_lo, "1");
+  w.doubles(g, "p0_hi", p0_hi, "1");
+  w.doubles(g, "p0_excess", p0_excess, "1");
+  w.uints(g, "ks_n", ks_n, "1");
+  w.doubles(g, "ks_d", ks_d, "1");
+  w.doubles(g, "ks_d_star", ks_d_star, "1");
+  w.doubles(g, "ks_passes", passes, "1 (1: D* below its 5% critical value 1.094, 0: above, NaN: fewer than 5 clogs)");
+  w.doubles(g, "size_cv", cv, "1");
+}
+
 std::string file_image(const SweepData& d) {
   Writer w;
   const hid_t root = w.root();
@@ -390,11 +456,7 @@ std::string file_image(const SweepData& d) {
 
   const hid_t points = w.group(root, "points");
   {
-    for (std::size_t a = 0; a < d.spec.grid.size(); ++a) {
-      std::vector<std::size_t> which;
-      for (const GridPoint& p : d.tasks.points) which.push_back(p.axis_index[a]);
-      axis_column(w, points, d.spec.grid[a], which);
-    }
+    point_axis_columns(w, points, d);
     std::vector<std::uint64_t> counts[7];
     std::vector<double> p, lo, hi;
     std::vector<std::vector<double>> mean(kObservables.size()), sd(kObservables.size());
@@ -465,6 +527,8 @@ std::string file_image(const SweepData& d) {
     histograms(w, bond, "during_flow", d.aggregate.points, &PointSummary::bond_during_flow,
                pooled_bond_mean(d, "during_flow"));
   }
+
+  if (has_clog_rate(d)) clog_rate_group(w, root, d);
 
   if (!d.aggregate.slices.empty()) {
     const hid_t boundary = w.group(root, "boundary");
