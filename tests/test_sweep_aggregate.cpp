@@ -112,7 +112,9 @@ TEST_CASE("sweep aggregate: P(clog) counts timeouts and wall_stuck runs as not c
   std::vector<json> records(tasks.tasks.size());
   for (const sw::Task& t : tasks.tasks)
     records[t.index] = {{"status", statuses[t.repetition]}, {"result", {{"discharged_fraction", 0.5}}}};
-  const sw::PointSummary& p = sw::aggregate(spec, tasks, records).points.at(0);
+  // Held by value: a reference into the temporary's points would dangle.
+  const sw::Aggregate aggregate = sw::aggregate(spec, tasks, records);
+  const sw::PointSummary& p = aggregate.points.at(0);
   CHECK(p.timeout == 1);
   CHECK(p.wall_stuck == 1);
   CHECK(p.counted() == 4);
