@@ -17,6 +17,7 @@
 #include "config/run_config_json.hpp"
 #include "engine/discharge.hpp"
 #include "engine/fill.hpp"
+#include "engine/hash.hpp"
 #include "engine/material.hpp"
 #include "engine/run.hpp"
 #include "test_helpers.hpp"
@@ -309,4 +310,90 @@ TEST_CASE("export-lammps: --fill lammps writes the empty hopper and clogmap's fi
   for (const char* needed : {"fix plug all wall/gran/region", "read_data batch_01.data add merge", "label settle",
                              "unfix plug", "label check"})
     CHECK_MESSAGE(script.find(needed) != std::string::npos, needed);
+}
+
+namespace {
+
+// The exported files of `config` under `options`, in one text: what export_lammps writes, so a
+// change to any byte of it changes the text's hash.
+std::string exported_text(const clogmap::engine::RunConfig& config, clogmap::config::LammpsExportOptions options,
+                          bool pour) {
+  clogmap::engine::FillRecord record;
+  const clogmap::engine::FilledHopper filled = clogmap::engine::fill_only(config, pour ? &record : nullptr);
+  if (pour) options.fill_record = &record;
+  options.provenance = "pinned";
+  const clogmap::config::LammpsExport ex =
+      clogmap::config::export_lammps(config, filled.hopper, filled.simulation->particles(), options);
+  std::string text = ex.data_file + "\n--script--\n" + ex.input_script + "\n--pair--\n" + ex.pair_style + "\n";
+  for (const std::string& b : ex.batch_files) text += "--batch--\n" + b;
+  for (const std::string& a : ex.approximations) text += "--approx--\n" + a + "\n";
+  return text + "--steps-- " + std::to_string(ex.steps) + "\n";
+}
+
+}  // namespace
+
+// The exported text pinned byte for byte: the default config's whole script against a stored
+// copy, and each branch of the script (pair styles, wall fixes, stop rules, LAMMPS's own pour,
+// JKR, rolling resistance, the total-normal cap) by the FNV-1a hash of everything written.
+TEST_CASE("export-lammps: the exported files are pinned byte for byte") {
+  using clogmap::config::LammpsExportOptions;
+  using clogmap::config::LammpsPairStyle;
+  using clogmap::config::LammpsStop;
+  using clogmap::config::LammpsWalls;
+  {
+    const clogmap::engine::RunConfig config = small_config(kSmall);
+    const clogmap::engine::FilledHopper filled = clogmap::engine::fill_only(config);
+    LammpsExportOptions options;
+    options.provenance = "pinned";
+    const std::string script =
+        clogmap::config::export_lammps(config, filled.hopper, filled.simulation->particles(), options).input_script;
+    const std::string pinned = std::string(CLOGMAP_SOURCE_DIR) + "/tests/data/lammps_export_default.in";
+    if (script != read_text(pinned)) {
+      // The script as it now is, to diff against the stored copy.
+      const std::string now = clogmap::test::scratch_dir("export_pinned") + "/in.clogmap";
+      std::ofstream(now) << script;
+      FAIL_CHECK("the exported script differs from " << pinned << ": it is now " << now);
+    }
+  }
+  struct Case {
+    const char* what;
+    std::vector<std::string> sets;
+    LammpsPairStyle style;
+    LammpsWalls walls;
+    LammpsStop stop;
+    bool pour;
+    const char* hash;
+  };
+  const std::vector<std::string> hertz = {"damping.mode=lammps_hertz_history", "material.friction_cap=total_normal"};
+  const std::vector<std::string> sticky = {"material.cohesion_N_per_m=0.01", "material.cohesion_model=jkr",
+                                           "material.rolling_resistance=sds", "material.rolling_stiffness_N_per_m=20",
+                                           "material.rolling_damping_N_s_per_m=1e-5", "material.rolling_friction=0.3",
+                                           "material.friction_cap=total_normal"};
+  const std::vector<Case> cases = {
+      {"default", {}, LammpsPairStyle::automatic, LammpsWalls::intersect, LammpsStop::steps, false, "8034772c7b4f208e"},
+      {"hertz/history per segment", hertz, LammpsPairStyle::automatic, LammpsWalls::per_segment, LammpsStop::steps,
+       false, "144afd0815427e3e"},
+      {"hertz/material clog rules", {"material.friction_cap=total_normal"}, LammpsPairStyle::granular,
+       LammpsWalls::intersect, LammpsStop::clog_rules, false, "da1ca0b376819ee6"},
+      {"viscoelastic granular", {"damping.mode=lammps_hertz_history"}, LammpsPairStyle::granular,
+       LammpsWalls::per_segment, LammpsStop::steps, false, "9e1ce583bd3e380e"},
+      {"jkr rolling, LAMMPS pours", sticky, LammpsPairStyle::automatic, LammpsWalls::per_segment,
+       LammpsStop::clog_rules, true, "3f2dd388199e111d"},
+      {"pour, intersect", {}, LammpsPairStyle::automatic, LammpsWalls::intersect, LammpsStop::clog_rules, true,
+       "3b88942eeba2a236"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> sets = kSmall;
+    sets.insert(sets.end(), c.sets.begin(), c.sets.end());
+    LammpsExportOptions options;
+    options.pair_style = c.style;
+    options.walls = c.walls;
+    options.stop = c.stop;
+    const std::string text = exported_text(small_config(sets), options, c.pour);
+    char hash[17];
+    std::snprintf(hash, sizeof hash, "%016llx",
+                  static_cast<unsigned long long>(clogmap::engine::fnv1a64(text)));
+    INFO(c.what);
+    CHECK(std::string(hash) == c.hash);
+  }
 }
