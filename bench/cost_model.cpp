@@ -12,7 +12,7 @@
 #include "config/run_config_json.hpp"
 #include "sweep/boundary.hpp"
 #include "sweep/cost.hpp"
-#include "sweep/driver.hpp"
+#include "sweep/folder.hpp"
 #include "sweep/journal.hpp"
 #include "sweep/tasks.hpp"
 

@@ -6,7 +6,7 @@
 #include "cli/output_files.hpp"
 #include "cli/plot_script.hpp"
 #include "config/run_config_json.hpp"
-#include "sweep/driver.hpp"
+#include "sweep/folder.hpp"
 
 namespace clogmap::cli {
 namespace {

@@ -16,7 +16,7 @@
 #include "cli/slurm.hpp"
 #include "sweep/cluster.hpp"
 #include "sweep/cost.hpp"
-#include "sweep/driver.hpp"
+#include "sweep/folder.hpp"
 #include "sweep/journal.hpp"
 
 namespace clogmap::cli {

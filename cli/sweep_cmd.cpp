@@ -23,6 +23,8 @@
 #include "sweep/cluster.hpp"
 #include "sweep/cost.hpp"
 #include "sweep/driver.hpp"
+#include "sweep/merge.hpp"
+#include "sweep/status_text.hpp"
 
 namespace clogmap::cli {
 namespace {

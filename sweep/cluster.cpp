@@ -5,7 +5,7 @@
 
 #include "config/run_config_json.hpp"
 #include "sweep/boundary.hpp"
-#include "sweep/driver.hpp"
+#include "sweep/folder.hpp"
 #include "sweep/task_status.hpp"
 
 namespace clogmap::sweep {

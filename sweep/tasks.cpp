@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "config/json_path.hpp"
@@ -151,6 +152,25 @@ TaskSet expand_tasks(const SweepSpec& spec) {
     }
   }
   return set;
+}
+
+std::vector<json> records_by_task(const TaskSet& tasks, const std::vector<json>& journal_records,
+                                  std::size_t* foreign) {
+  std::unordered_map<std::uint64_t, std::size_t> index_of;
+  for (const Task& t : tasks.tasks) index_of.emplace(t.id, t.index);
+  std::vector<json> by_task(tasks.tasks.size());
+  for (const json& record : journal_records) {
+    std::uint64_t id = 0;
+    if (!record.contains("id") || !record["id"].is_string() || !parse_hex64(record["id"].get<std::string>(), id))
+      continue;
+    const auto it = index_of.find(id);
+    if (it == index_of.end()) {
+      if (foreign != nullptr) ++*foreign;
+    } else if (by_task[it->second].is_null()) {
+      by_task[it->second] = record;
+    }
+  }
+  return by_task;
 }
 
 }  // namespace clogmap::sweep

@@ -62,4 +62,11 @@ std::uint64_t task_seed(std::uint64_t base_seed, std::uint64_t id);
 // lightest shard (sweep/shards.hpp). The same for the same spec and shard count everywhere.
 std::vector<std::size_t> task_shards(const TaskSet& tasks, std::size_t shards);
 
+// Journal records placed by task index (null where none); records of ids not in the sweep
+// are ignored. Duplicates (a task run twice) keep the first: results are pure functions.
+// `foreign` (optional) counts records of other tasks: the same spec resolved under other
+// defaults or another engine::kModelVersion, whose results no longer apply.
+std::vector<json> records_by_task(const TaskSet& tasks, const std::vector<json>& journal_records,
+                                  std::size_t* foreign = nullptr);
+
 }  // namespace clogmap::sweep

@@ -15,6 +15,7 @@
 #include "sweep/hash.hpp"
 #include "sweep/scheduler.hpp"
 #include "sweep/spec.hpp"
+#include "sweep/status_text.hpp"
 #include "sweep/tasks.hpp"
 #include "sweep_test_support.hpp"
 

@@ -9,6 +9,7 @@
 #include "sweep/driver.hpp"
 #include "sweep/hash.hpp"
 #include "sweep/shards.hpp"
+#include "sweep/status_text.hpp"
 #include "sweep/tasks.hpp"
 
 namespace {
