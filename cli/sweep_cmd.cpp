@@ -172,8 +172,9 @@ std::string sweep_cost_line(const sweep::SweepSpec& spec, const sweep::ShardProg
          (threads == 1 ? " thread" : " threads") + " (" + kCostModelRef + ")";
 }
 
-int sweep_main(SweepArgs args) {
-  using sweep::SweepSpec;
+// The checks of the arguments that need no spec; a sweep folder's own spec.json
+// (`clogmap sweep DIR/spec.json`) names that folder as --out, and a shard's folder its shard.
+void check_sweep_args(SweepArgs& args) {
   if (args.threads && *args.threads < 1)
     throw config::InputError("--threads", "must be >= 1 (leave it out for OMP_NUM_THREADS, SLURM_CPUS_PER_TASK or "
                                           "all cores), got " + std::to_string(*args.threads));
@@ -185,131 +186,112 @@ int sweep_main(SweepArgs args) {
                                          shell_quote(sweep::spec_file_of(args.spec_path)));
   if (args.spec_path.empty() && args.resume && !args.out.empty() && !fs::exists(sweep::spec_file_of(args.out), ec))
     throw config::InputError("--out", "no sweep to resume in " + args.out + " (no " + sweep::kSpecFile + ")");
-  // A sweep folder's own spec.json (`clogmap sweep DIR/spec.json`) continues that folder, and
-  // a shard's folder that shard.
-  if (!args.spec_path.empty() && args.out.empty()) {
-    const fs::path folder = sweep::sweep_folder_of(args.spec_path);
-    if (!folder.empty()) {
-      if (const auto shards = sweep::shard_count_in(folder); shards && *shards > 1)
-        throw config::InputError("spec", folder.string() + " is split into " + std::to_string(*shards) +
-                                             " shards: run one with --out " + shell_quote((folder / "shard-K-of-N").string()) +
-                                             " --shard K/N, or see clogmap status " + shell_quote(folder.string()));
-      args.out = folder.string();
-      if (args.shard.empty()) args.shard = shard_of_folder(folder).value_or("");
-    }
-  }
-  const SweepSpec spec = !args.spec_path.empty()            ? sweep::load_spec(args.spec_path)
-                         : args.resume && !args.out.empty() ? sweep::load_spec(sweep::spec_file_of(args.out))
-                                                            : sweep::parse_spec(sweep::default_spec_json());
-  const sweep::TaskSet tasks = sweep::expand_tasks(spec);
-  if (spec.boundary) sweep::check_boundary_range(spec, tasks);
+  if (args.spec_path.empty() || !args.out.empty()) return;
+  const fs::path folder = sweep::sweep_folder_of(args.spec_path);
+  if (folder.empty()) return;
+  if (const auto shards = sweep::shard_count_in(folder); shards && *shards > 1)
+    throw config::InputError("spec", folder.string() + " is split into " + std::to_string(*shards) +
+                                         " shards: run one with --out " + shell_quote((folder / "shard-K-of-N").string()) +
+                                         " --shard K/N, or see clogmap status " + shell_quote(folder.string()));
+  args.out = folder.string();
+  if (args.shard.empty()) args.shard = shard_of_folder(folder).value_or("");
+}
+
+// What the command sweeps: the spec and its tasks, the shard, the output folder.
+struct SweepPlan {
+  sweep::SweepSpec spec;
+  sweep::TaskSet tasks;
   std::size_t shard_index = 0, shard_count = 1;
-  if (!args.shard.empty() && !parse_shard(args.shard, shard_index, shard_count))
+  fs::path dir;
+  std::string shape;  // what the sweep is, for the messages: a grid's task count, or a boundary search's size
+};
+
+SweepPlan plan_sweep(const SweepArgs& args) {
+  SweepPlan plan;
+  plan.spec = !args.spec_path.empty()            ? sweep::load_spec(args.spec_path)
+              : args.resume && !args.out.empty() ? sweep::load_spec(sweep::spec_file_of(args.out))
+                                                 : sweep::parse_spec(sweep::default_spec_json());
+  const sweep::SweepSpec& spec = plan.spec;
+  plan.tasks = sweep::expand_tasks(spec);
+  if (spec.boundary) sweep::check_boundary_range(spec, plan.tasks);
+  if (!args.shard.empty() && !parse_shard(args.shard, plan.shard_index, plan.shard_count))
     throw config::InputError("--shard", "expected K/N with 1 <= K <= N, got \"" + args.shard + "\"");
-  if (shard_count > 1 && spec.boundary && spec.boundary->strategy == sweep::BoundaryStrategy::joint)
+  if (plan.shard_count > 1 && spec.boundary && spec.boundary->strategy == sweep::BoundaryStrategy::joint)
     throw config::InputError("--shard", "boundary.strategy joint plans each round from every outer point's runs, "
                                         "which no shard's journal holds; run it unsharded");
-  const std::size_t total = tasks.tasks.size();
-  const fs::path dir = !args.out.empty() ? fs::path(args.out)
-                       : shard_count > 1
-                           ? fs::path("results") / spec.name /
-                                 ("shard-" + std::to_string(shard_index + 1) + "-of-" + std::to_string(shard_count))
-                           : fs::path("results") / spec.name;
-  // What the sweep is, for the messages: a grid's task count, or a boundary search's size.
-  std::string shape = std::to_string(total) + " tasks (" + std::to_string(tasks.points.size()) + " grid points x " +
-                      std::to_string(spec.repetitions) + " repetitions)";
+  plan.dir = !args.out.empty() ? fs::path(args.out)
+             : plan.shard_count > 1
+                 ? fs::path("results") / spec.name /
+                       ("shard-" + std::to_string(plan.shard_index + 1) + "-of-" + std::to_string(plan.shard_count))
+                 : fs::path("results") / spec.name;
+  plan.shape = std::to_string(plan.tasks.tasks.size()) + " tasks (" + std::to_string(plan.tasks.points.size()) +
+               " grid points x " + std::to_string(spec.repetitions) + " repetitions)";
   if (spec.boundary)
-    shape = "boundary search over " + spec.boundary->axis + " at " + std::to_string(tasks.points.size()) +
-            " grid point(s), rounds of " + std::to_string(spec.boundary->settings.batch) + " up to " +
-            std::to_string(spec.boundary->settings.max_runs) + " runs each";
-  // The folder too, when --validate names one: would this command run, resume or be refused there?
-  const bool folder_checked = !args.validate || !args.out.empty() || args.resume || args.restart;
-  const sweep::HeldSweep held = folder_checked ? sweep::check_directory(spec, dir, args.restart, args.resume,
-                                                                        /*restart_available=*/true)
-                                               : sweep::HeldSweep{};
-  // An extended search says so where it starts (and --validate where it would).
-  const std::string extending = held.extension.empty() ? "" : "; extending: " + held.extension;
-  // The warnings come once the command is known to go ahead: a refusal stays one line.
-  const std::vector<config::PlausibilityWarning> warnings = sweep_warnings(spec, tasks);
-  // What this command would run: its shard's tasks that DIR's journal does not hold yet (all of
-  // them after --restart), as `clogmap slurm` counts what is left.
-  std::vector<config::json> records;
-  if (folder_checked && !args.restart) records = sweep::read_journal(dir / sweep::kJournalFile).records;
-  const sweep::ShardProgress left = sweep::progress_of_records(spec, tasks, std::move(records), shard_count).shards[shard_index];
-  const int threads = args.threads ? *args.threads : sweep::default_threads();
-  const std::string cost_line = sweep_cost_line(spec, left, shard_count > 1 ? args.shard : "", threads);
-  if (args.validate) {
-    print_warnings("sweep", warnings);
-    const std::string reason = sweep::confirmation_reason(left.pending_cost_s, left.longest_pending_run_s);
-    std::fprintf(stderr, "clogmap sweep: %s; %s\n", cost_line.c_str(),
-                 reason.empty() ? "starts without --yes"
-                 : args.yes     ? ("over the limits (" + reason + "), --yes given").c_str()
-                                : ("it needs --yes to start: " + reason).c_str());
-    const std::string size = spec.boundary ? shape
-                                           : std::to_string(tasks.points.size()) + " grid points x " +
-                                                 std::to_string(spec.repetitions) + " repetitions = " +
-                                                 std::to_string(total) + " tasks";
-    std::printf("%s: valid sweep '%s' (spec %s): %s%s\n", args.spec_path.empty() ? "built-in spec" : args.spec_path.c_str(),
-                spec.name.c_str(), spec.hash.c_str(), size.c_str(), extending.c_str());
-    return 0;
-  }
+    plan.shape = "boundary search over " + spec.boundary->axis + " at " + std::to_string(plan.tasks.points.size()) +
+                 " grid point(s), rounds of " + std::to_string(spec.boundary->settings.batch) + " up to " +
+                 std::to_string(spec.boundary->settings.max_runs) + " runs each";
+  return plan;
+}
 
+// --validate: the warnings, the cost and whether it needs --yes, then one line saying the spec is valid.
+int validate_report(const SweepArgs& args, const SweepPlan& plan, const std::vector<config::PlausibilityWarning>& warnings,
+                    const sweep::ShardProgress& left, const std::string& cost_line, const std::string& extending) {
+  const sweep::SweepSpec& spec = plan.spec;
+  print_warnings("sweep", warnings);
+  const std::string reason = sweep::confirmation_reason(left.pending_cost_s, left.longest_pending_run_s);
+  std::fprintf(stderr, "clogmap sweep: %s; %s\n", cost_line.c_str(),
+               reason.empty() ? "starts without --yes"
+               : args.yes     ? ("over the limits (" + reason + "), --yes given").c_str()
+                              : ("it needs --yes to start: " + reason).c_str());
+  const std::string size = spec.boundary ? plan.shape
+                                         : std::to_string(plan.tasks.points.size()) + " grid points x " +
+                                               std::to_string(spec.repetitions) + " repetitions = " +
+                                               std::to_string(plan.tasks.tasks.size()) + " tasks";
+  std::printf("%s: valid sweep '%s' (spec %s): %s%s\n", args.spec_path.empty() ? "built-in spec" : args.spec_path.c_str(),
+              spec.name.c_str(), spec.hash.c_str(), size.c_str(), extending.c_str());
+  return 0;
+}
+
+sweep::SweepOptions sweep_options(const SweepArgs& args, const SweepPlan& plan, int threads) {
   sweep::SweepOptions options;
-  options.dir = dir;
-  options.shard_index = shard_index;
-  options.shard_count = shard_count;
+  options.dir = plan.dir;
+  options.shard_index = plan.shard_index;
+  options.shard_count = plan.shard_count;
   options.threads = threads;
   options.restart = args.restart;
   options.resume = args.resume;
   options.show_progress = !args.quiet;
   options.cancel = &g_cancel;
   options.checkpoint_interval_s = 60.0 * args.checkpoint_every_min;
-  // The folder's own spec.json resumes it from any working directory.
-  std::string resume_command = shell_quote(binary_path()) + " sweep " +
-                               shell_quote((fs::absolute(options.dir).lexically_normal() / sweep::kSpecFile).string());
-  if (args.threads) resume_command += " --threads " + std::to_string(*args.threads);
-  if (shard_count > 1) resume_command += " --shard " + args.shard;
+  return options;
+}
 
-  // The folder is checked (above) and created before the first line of progress, and the cost
-  // gate comes before it is created: a refusal is one line and writes nothing.
-  require_confirmation(left.pending_cost_s, left.longest_pending_run_s, args.yes);
-  config::prepare_output_directory("--out", options.dir);
-  options.on_started = [&] {
-    print_warnings("sweep", warnings);
-    std::fprintf(stderr, "clogmap sweep: %s\n", cost_line.c_str());
-    std::fprintf(stderr, "clogmap sweep: '%s', %s%s into %s on %d thread(s)%s\n", spec.name.c_str(), shape.c_str(),
-                 shard_count > 1 ? (", shard " + args.shard).c_str() : "", options.dir.c_str(), options.threads,
-                 extending.c_str());
-  };
+// The run with SIGINT/SIGTERM turned into a stop of the farm.
+sweep::SweepOutcome run_with_signals(const SweepPlan& plan, const sweep::SweepOptions& options) {
+  g_cancel = false;
+  g_signal = 0;
+  g_checkpoints = options.checkpoint_interval_s > 0 ? 1 : 0;
+  const SignalGuard guard;
+  return sweep::run_sweep(plan.spec, plan.tasks, options);
+}
 
-  sweep::SweepOutcome outcome;
-  {
-    g_cancel = false;
-    g_signal = 0;
-    g_checkpoints = options.checkpoint_interval_s > 0 ? 1 : 0;
-    const SignalGuard guard;
-    outcome = sweep::run_sweep(spec, tasks, options);
-  }
-  if (outcome.foreign > 0)
-    std::fprintf(stderr,
-                 "clogmap sweep: ignored %zu journal record(s) of tasks not in this sweep (made under another "
-                 "model version or other run-config defaults, or in a last round a smaller budget cut short); their "
-                 "points run again\n",
-                 outcome.foreign);
-  if (outcome.discarded > 0)
-    std::fprintf(stderr, "clogmap sweep: discarded %zu damaged journal line(s); those tasks run again\n",
-                 outcome.discarded);
+// A stopped sweep: how far it got, its checkpoints, and the command that resumes it.
+int report_interrupted(const sweep::SweepOutcome& outcome, const sweep::SweepOptions& options,
+                       const std::string& resume_command) {
   const std::size_t done = outcome.done_before + outcome.run.finished;
-  if (g_signal != 0 || !outcome.complete) {
-    const int sig = g_signal != 0 ? g_signal : SIGINT;
-    std::fprintf(stderr, "clogmap sweep: interrupted by %s: %zu/%zu tasks done and journalled in %s\n",
-                 sig == SIGTERM ? "SIGTERM" : "SIGINT", done, outcome.total, options.dir.c_str());
-    if (const std::size_t saved = sweep::checkpoint_headers(options.dir).size(); saved > 0)
-      std::fprintf(stderr, "clogmap sweep: %zu run(s) in flight checkpointed in %s: resuming goes on from them\n",
-                   saved, (options.dir / sweep::kCheckpointFolder).c_str());
-    std::fprintf(stderr, "resume with: %s\n", resume_command.c_str());
-    return 128 + sig;
-  }
+  const int sig = g_signal != 0 ? g_signal : SIGINT;
+  std::fprintf(stderr, "clogmap sweep: interrupted by %s: %zu/%zu tasks done and journalled in %s\n",
+               sig == SIGTERM ? "SIGTERM" : "SIGINT", done, outcome.total, options.dir.c_str());
+  if (const std::size_t saved = sweep::checkpoint_headers(options.dir).size(); saved > 0)
+    std::fprintf(stderr, "clogmap sweep: %zu run(s) in flight checkpointed in %s: resuming goes on from them\n", saved,
+                 (options.dir / sweep::kCheckpointFolder).c_str());
+  std::fprintf(stderr, "resume with: %s\n", resume_command.c_str());
+  return 128 + sig;
+}
+
+// A finished sweep (or shard): the counts, the time, the cost ledger, where the results are.
+int report_finished(const sweep::SweepOutcome& outcome, const SweepArgs& args, const sweep::SweepOptions& options) {
+  const std::size_t done = outcome.done_before + outcome.run.finished;
   std::fprintf(stderr, "clogmap sweep: %zu/%zu tasks done (%zu ran now, %zu already in the journal)", done,
                outcome.total, outcome.run.finished, outcome.done_before);
   if (outcome.failed_total > 0)
@@ -332,13 +314,69 @@ int sweep_main(SweepArgs args) {
                  c.total(), c.fill, 100 * c.fill / sum, c.discharge, 100 * c.discharge / sum, c.tail,
                  100 * c.tail / sum);
   }
-  if (shard_count > 1)
+  if (options.shard_count > 1)
     std::printf("shard %s done in %s; join the shards with: %s merge --out DIR SHARD_DIR...\n", args.shard.c_str(),
                 options.dir.c_str(), shell_quote(binary_path()).c_str());
   else
     std::printf("results in %s: %s\n", options.dir.c_str(), output_names(outcome.outputs).c_str());
-  if (shard_count == 1 && !args.no_plots) plot_after_sweep(options.dir.string());
+  if (options.shard_count == 1 && !args.no_plots) plot_after_sweep(options.dir.string());
   return 0;
+}
+
+int sweep_main(SweepArgs args) {
+  check_sweep_args(args);
+  const SweepPlan plan = plan_sweep(args);
+  const sweep::SweepSpec& spec = plan.spec;
+  // The folder too, when --validate names one: would this command run, resume or be refused there?
+  const bool folder_checked = !args.validate || !args.out.empty() || args.resume || args.restart;
+  const sweep::HeldSweep held = folder_checked ? sweep::check_directory(spec, plan.dir, args.restart, args.resume,
+                                                                        /*restart_available=*/true)
+                                               : sweep::HeldSweep{};
+  // An extended search says so where it starts (and --validate where it would).
+  const std::string extending = held.extension.empty() ? "" : "; extending: " + held.extension;
+  // The warnings come once the command is known to go ahead: a refusal stays one line.
+  const std::vector<config::PlausibilityWarning> warnings = sweep_warnings(spec, plan.tasks);
+  // What this command would run: its shard's tasks that DIR's journal does not hold yet (all of
+  // them after --restart), as `clogmap slurm` counts what is left.
+  std::vector<config::json> records;
+  if (folder_checked && !args.restart) records = sweep::read_journal(plan.dir / sweep::kJournalFile).records;
+  const sweep::ShardProgress left =
+      sweep::progress_of_records(spec, plan.tasks, std::move(records), plan.shard_count).shards[plan.shard_index];
+  const int threads = args.threads ? *args.threads : sweep::default_threads();
+  const std::string cost_line = sweep_cost_line(spec, left, plan.shard_count > 1 ? args.shard : "", threads);
+  if (args.validate) return validate_report(args, plan, warnings, left, cost_line, extending);
+
+  sweep::SweepOptions options = sweep_options(args, plan, threads);
+  // The folder's own spec.json resumes it from any working directory.
+  std::string resume_command = shell_quote(binary_path()) + " sweep " +
+                               shell_quote((fs::absolute(options.dir).lexically_normal() / sweep::kSpecFile).string());
+  if (args.threads) resume_command += " --threads " + std::to_string(*args.threads);
+  if (plan.shard_count > 1) resume_command += " --shard " + args.shard;
+
+  // The folder is checked (above) and created before the first line of progress, and the cost
+  // gate comes before it is created: a refusal is one line and writes nothing.
+  require_confirmation(left.pending_cost_s, left.longest_pending_run_s, args.yes);
+  config::prepare_output_directory("--out", options.dir);
+  options.on_started = [&] {
+    print_warnings("sweep", warnings);
+    std::fprintf(stderr, "clogmap sweep: %s\n", cost_line.c_str());
+    std::fprintf(stderr, "clogmap sweep: '%s', %s%s into %s on %d thread(s)%s\n", spec.name.c_str(), plan.shape.c_str(),
+                 plan.shard_count > 1 ? (", shard " + args.shard).c_str() : "", options.dir.c_str(), options.threads,
+                 extending.c_str());
+  };
+
+  const sweep::SweepOutcome outcome = run_with_signals(plan, options);
+  if (outcome.foreign > 0)
+    std::fprintf(stderr,
+                 "clogmap sweep: ignored %zu journal record(s) of tasks not in this sweep (made under another "
+                 "model version or other run-config defaults, or in a last round a smaller budget cut short); their "
+                 "points run again\n",
+                 outcome.foreign);
+  if (outcome.discarded > 0)
+    std::fprintf(stderr, "clogmap sweep: discarded %zu damaged journal line(s); those tasks run again\n",
+                 outcome.discarded);
+  if (g_signal != 0 || !outcome.complete) return report_interrupted(outcome, options, resume_command);
+  return report_finished(outcome, args, options);
 }
 
 int merge_main(const std::string& out, const std::vector<std::string>& inputs) {
