@@ -41,7 +41,9 @@
 #include "config/run_config_json.hpp"
 #include "engine/discharge.hpp"
 #include "engine/fill.hpp"
+#include "engine/filled_hopper.hpp"
 #include "engine/material.hpp"
+#include "engine/observe.hpp"
 #include "engine/run.hpp"
 #include "sweep/hash.hpp"
 

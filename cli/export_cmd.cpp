@@ -9,7 +9,7 @@
 #include "config/lammps_export.hpp"
 #include "config/output_paths.hpp"
 #include "config/run_config_json.hpp"
-#include "engine/run.hpp"
+#include "engine/filled_hopper.hpp"
 #include "sweep/journal.hpp"
 
 namespace clogmap::cli {

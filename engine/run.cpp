@@ -7,10 +7,12 @@
 #include <stdexcept>
 
 #include "engine/discharge.hpp"
+#include "engine/filled_hopper.hpp"
 #include "engine/fill.hpp"
 #include "engine/hopper.hpp"
 #include "engine/material.hpp"
 #include "engine/observe.hpp"
+#include "engine/resumable_run.hpp"
 #include "engine/rng.hpp"
 #include "engine/simulation.hpp"
 
@@ -96,9 +98,41 @@ std::string state_fingerprint(const RunConfig& config, double dt_s) {
 
 }  // namespace
 
+// What a ResumableRun holds: the run's parts, the result as far as it goes, its wall clock.
+struct ResumableRun::Impl {
+  enum class Phase : std::uint8_t { fill, discharge, done };
+  explicit Impl(const RunConfig& config);
+  Impl(const RunConfig& config, std::string_view state);
+  bool advance();
+  const char* phase() const;
+  double phase_time_s() const;
+  double phase_time_limit_s() const;
+  int discharged() const;
+  std::string save_state() const;
+  RunResult finish();
+  void end_fill();
+  void make_observer();
+  DischargeSetup discharge_setup() const;
+  template <typename Self, typename F>
+  static void result_fields(Self& self, F&& field);
+
+  RunConfig config_;
+  Hopper hopper_;
+  std::unique_ptr<Simulation> sim_;
+  Rng rng_;
+  Phase phase_ = Phase::fill;
+  RunResult result_;  // filled as the phases end
+  std::unique_ptr<HopperFill> fill_;
+  DrainEstimate drain_{};
+  std::unique_ptr<DischargeObserver> observer_;
+  std::unique_ptr<Discharge> discharge_;
+  double wall_s_before_ = 0.0;  // in earlier stretches, before the checkpoint this one began from
+  std::int64_t wall_start_ns_;
+};
+
 // What the ended phases have put in the result so far.
 template <typename Self, typename F>
-void ResumableRun::result_fields(Self& s, F&& field) {
+void ResumableRun::Impl::result_fields(Self& s, F&& field) {
   auto& r = s.result_;
   for (auto* v : {&r.fill_time_s, &r.packing_fraction, &r.t_drain_estimate_s, &r.max_time_s}) field(*v);
   field(r.fill_steps);
@@ -108,7 +142,7 @@ void ResumableRun::result_fields(Self& s, F&& field) {
   field(r.bond_during_flow);
 }
 
-ResumableRun::ResumableRun(const RunConfig& config)
+ResumableRun::Impl::Impl(const RunConfig& config)
     : config_(config), hopper_(make_hopper(config_.hopper)), rng_(config_.seed), wall_start_ns_(now_ns()) {
   check_runnable(config_);
   sim_ = std::make_unique<Simulation>(hopper_simulation_setup(config_, hopper_));
@@ -118,7 +152,7 @@ ResumableRun::ResumableRun(const RunConfig& config)
   fill_ = std::make_unique<HopperFill>(*sim_, config_, hopper_, rng_);
 }
 
-ResumableRun::ResumableRun(const RunConfig& config, std::string_view state) : ResumableRun(config) {
+ResumableRun::Impl::Impl(const RunConfig& config, std::string_view state) : Impl(config) {
   StateReader in(state);
   std::string fingerprint;
   in.get(fingerprint);
@@ -145,7 +179,7 @@ ResumableRun::ResumableRun(const RunConfig& config, std::string_view state) : Re
   if (!in.done()) throw std::runtime_error("run state: longer than this build's");
 }
 
-std::string ResumableRun::save_state() const {
+std::string ResumableRun::Impl::save_state() const {
   if (phase_ == Phase::done) throw std::logic_error("save_state: the run has ended");
   StateWriter out;
   out.put(state_fingerprint(config_, sim_->dt()));
@@ -164,20 +198,20 @@ std::string ResumableRun::save_state() const {
   return out.bytes();
 }
 
-DischargeSetup ResumableRun::discharge_setup() const {
+DischargeSetup ResumableRun::Impl::discharge_setup() const {
   return {config_.particles.count,   drain_.t_drain_s,       drain_.max_time_s,
           drain_.mean_diameter_m,    config_.unclog_taps,    config_.hopper.orifice_m,
           smallest_diameter_m(config_.particles.diameter)};
 }
 
-void ResumableRun::make_observer() {
+void ResumableRun::Impl::make_observer() {
   observer_ = std::make_unique<DischargeObserver>(hopper_, config_.particles.count, gravity_m_per_s2(config_),
                                                   derive_material(config_).law,
                                                   config_.particles.density_kg_m3);
 }
 
 // Plug removal: the fill's outcome, the drain estimate and time cap, the observers' start.
-void ResumableRun::end_fill() {
+void ResumableRun::Impl::end_fill() {
   const FillOutcome fill = fill_->outcome();
   fill_.reset();
   result_.fill_time_s = fill.time_s;
@@ -205,7 +239,7 @@ void ResumableRun::end_fill() {
   phase_ = Phase::discharge;
 }
 
-bool ResumableRun::advance() {
+bool ResumableRun::Impl::advance() {
   switch (phase_) {
     case Phase::fill:
       if (!fill_->advance()) end_fill();
@@ -219,16 +253,16 @@ bool ResumableRun::advance() {
   return false;
 }
 
-const char* ResumableRun::phase() const {
+const char* ResumableRun::Impl::phase() const {
   return phase_ == Phase::fill ? "fill" : phase_ == Phase::discharge ? "discharge" : "done";
 }
-double ResumableRun::phase_time_s() const {
+double ResumableRun::Impl::phase_time_s() const {
   return fill_ ? fill_->time_s() : discharge_ ? discharge_->time_s() : 0.0;
 }
-double ResumableRun::phase_time_limit_s() const { return phase_ == Phase::fill ? 0.0 : result_.max_time_s; }
-int ResumableRun::discharged() const { return discharge_ ? discharge_->criteria().exits() : 0; }
+double ResumableRun::Impl::phase_time_limit_s() const { return phase_ == Phase::fill ? 0.0 : result_.max_time_s; }
+int ResumableRun::Impl::discharged() const { return discharge_ ? discharge_->criteria().exits() : 0; }
 
-RunResult ResumableRun::finish() {
+RunResult ResumableRun::Impl::finish() {
   if (phase_ != Phase::done) throw std::logic_error("finish: the run has not ended");
   RunResult& result = result_;
   const Simulation& sim = *sim_;
@@ -265,6 +299,19 @@ RunResult ResumableRun::finish() {
   result.particle_steps_per_s = result.wall_time_s > 0 ? static_cast<double>(result.particle_steps) / result.wall_time_s : 0;
   return std::move(result);
 }
+
+ResumableRun::ResumableRun(const RunConfig& config) : impl_(std::make_unique<Impl>(config)) {}
+ResumableRun::ResumableRun(const RunConfig& config, std::string_view state)
+    : impl_(std::make_unique<Impl>(config, state)) {}
+ResumableRun::~ResumableRun() = default;
+bool ResumableRun::advance() { return impl_->advance(); }
+const char* ResumableRun::phase() const { return impl_->phase(); }
+double ResumableRun::phase_time_s() const { return impl_->phase_time_s(); }
+double ResumableRun::phase_time_limit_s() const { return impl_->phase_time_limit_s(); }
+int ResumableRun::discharged() const { return impl_->discharged(); }
+const Simulation& ResumableRun::simulation() const { return *impl_->sim_; }
+std::string ResumableRun::save_state() const { return impl_->save_state(); }
+RunResult ResumableRun::finish() { return impl_->finish(); }
 
 RunResult run(const RunConfig& config, const RunHooks& hooks, std::string_view resume_state) {
   if (hooks.on_checkpoint && hooks.capture_snapshots)

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "config/run_config_json.hpp"
+#include "engine/resumable_run.hpp"
 #include "engine/run.hpp"
 #include "sweep/boundary.hpp"
 #include "sweep/checkpoint.hpp"

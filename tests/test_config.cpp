@@ -8,6 +8,7 @@
 #include "config/json_path.hpp"
 #include "config/run_config_json.hpp"
 #include "engine/material.hpp"
+#include "engine/filled_hopper.hpp"
 #include "engine/run.hpp"
 #include "test_helpers.hpp"
 

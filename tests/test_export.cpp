@@ -17,6 +17,7 @@
 #include "config/run_config_json.hpp"
 #include "engine/discharge.hpp"
 #include "engine/fill.hpp"
+#include "engine/filled_hopper.hpp"
 #include "engine/hash.hpp"
 #include "engine/material.hpp"
 #include "engine/run.hpp"

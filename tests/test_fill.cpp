@@ -6,6 +6,7 @@
 
 #include "config/run_config_json.hpp"
 #include "engine/fill.hpp"
+#include "engine/filled_hopper.hpp"
 #include "engine/run.hpp"
 
 using namespace clogmap;

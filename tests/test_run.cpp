@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "config/run_config_json.hpp"
+#include "engine/filled_hopper.hpp"
 #include "engine/observe.hpp"
 #include "engine/run.hpp"
 #include "test_helpers.hpp"

@@ -15,8 +15,11 @@
 
 #include "config/run_config_json.hpp"
 #include "engine/fill.hpp"
+#include "engine/hopper.hpp"
 #include "engine/material.hpp"
+#include "engine/rng.hpp"
 #include "engine/run.hpp"
+#include "engine/simulation.hpp"
 
 using namespace clogmap;
 using namespace clogmap::engine;
