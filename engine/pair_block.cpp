@@ -122,7 +122,7 @@ inline double reach_of(ConstantsView constants, std::size_t k) {
 }
 
 // The touching lanes of `v` stored packed from `to`.
-[[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline void pack(double* to, __mmask8 touching, __m512d v) {
+[[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline void compress_store(double* to, __mmask8 touching, __m512d v) {
   _mm512_storeu_pd(to, _mm512_maskz_compress_pd(touching, v));
 }
 
@@ -149,7 +149,7 @@ template <std::size_t kField, unsigned kStored>
                                                                                __mmask8 valid, __mmask8 touching,
                                                                                std::size_t k, const StateView& state) {
   if constexpr ((kStored >> kField & 1u) != 0) {
-    pack(b.state[kField] + m, touching, _mm512_maskz_loadu_pd(touching, state.field[kField] + k));
+    compress_store(b.state[kField] + m, touching, _mm512_maskz_loadu_pd(touching, state.field[kField] + k));
     _mm512_mask_storeu_pd(state.field[kField] + k, valid & static_cast<__mmask8>(~touching), _mm512_setzero_pd());
   }
 }
@@ -170,12 +170,12 @@ template <unsigned kStored>
 [[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline void append_lanes(
     PairBlock& b, std::size_t& m, __mmask8 valid, __mmask8 touching, std::size_t k, __m256i i, __m256i j,
     __m512d dx, __m512d dy, __m512d dist_sq, __m512d radius_sum, ConstantsView constants, const StateView& state) {
-  pack(b.dx + m, touching, dx);
-  pack(b.dy + m, touching, dy);
-  pack(b.dist_sq + m, touching, dist_sq);
-  pack(b.radius_sum + m, touching, radius_sum);
-  pack(b.effective_radius + m, touching, _mm512_maskz_loadu_pd(touching, constants.effective_radius + k));
-  pack(b.damping + m, touching, _mm512_maskz_loadu_pd(touching, constants.damping + k));
+  compress_store(b.dx + m, touching, dx);
+  compress_store(b.dy + m, touching, dy);
+  compress_store(b.dist_sq + m, touching, dist_sq);
+  compress_store(b.radius_sum + m, touching, radius_sum);
+  compress_store(b.effective_radius + m, touching, _mm512_maskz_loadu_pd(touching, constants.effective_radius + k));
+  compress_store(b.damping + m, touching, _mm512_maskz_loadu_pd(touching, constants.damping + k));
   append_state<kStored>(b, m, valid, touching, k, state, std::make_index_sequence<kStateFieldCount>{});
   const __m256i entry = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.pair + m), _mm256_maskz_compress_epi32(touching, entry));
@@ -185,7 +185,7 @@ template <unsigned kStored>
 }
 
 template <unsigned kStored>
-void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t end, PairBlock& b) {
+void pack_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t end, PairBlock& b) {
   std::size_t m = 0;
   for (std::size_t k = begin; k < end; ++k) {
     const std::uint32_t i = s.pair_i[k], j = s.pair_j[k];
@@ -212,7 +212,7 @@ void fill_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t
 // packed by compress, pairs_touch transcribed. Indices are taken as signed 32-bit (the gathers' form): lists and disk
 // counts stay below 2^31.
 template <unsigned kStored>
-[[gnu::target("avx512f,avx512vl")]] void fill_pair_block_avx512(const PairSources& s, std::size_t begin,
+[[gnu::target("avx512f,avx512vl")]] void pack_pair_block_avx512(const PairSources& s, std::size_t begin,
                                                                   std::size_t end, PairBlock& b) {
   static_assert(PairBlock::kCapacity % 8 == 0);
   const __m512d zero = _mm512_setzero_pd();
@@ -249,7 +249,7 @@ template <unsigned kStored>
 }
 
 template <unsigned kStored>
-void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t end, PairBlock& b) {
+void pack_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t end, PairBlock& b) {
   std::size_t m = 0;
   for (std::size_t k = begin; k < end; ++k) {
     const std::uint32_t i = s.disk[k];
@@ -260,7 +260,7 @@ void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
     const double r = s.radius[i];
     const bool touching = disk_touches_wall<kHolds<kStored>>(offset.counted, dist_sq, r, reach_of<kStored>(s.constants, k),
                                                            closed_of<kStored>(s.state, k));
-    append_lane<kStored>(b, m, touching, k, i, 0, dx, dy, dist_sq, r, s.constants, s.state);
+    append_lane<kStored>(b, m, touching, k, i, PairBlock::kNoDisk, dx, dy, dist_sq, r, s.constants, s.state);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; ++l) {
@@ -276,7 +276,7 @@ void fill_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
 
 // wall_offset's and disk_touches_wall's operations eight entries at a time, transcribed.
 template <unsigned kStored>
-[[gnu::target("avx512f,avx512vl")]] void fill_wall_block_avx512(const WallSources& s, std::size_t begin,
+[[gnu::target("avx512f,avx512vl")]] void pack_wall_block_avx512(const WallSources& s, std::size_t begin,
                                                                   std::size_t end, PairBlock& b) {
   const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
   std::size_t m = 0;
@@ -305,8 +305,8 @@ template <unsigned kStored>
     const __m512d limit = touch_limit<kStored>(valid, r, s.constants, s.state, k);
     const __mmask8 touching =
         _mm512_mask_cmp_pd_mask(counted, _mm512_maskz_sqrt_pd(counted, dist_sq), limit, _CMP_LT_OQ);
-    append_lanes<kStored>(b, m, valid, touching, k, i, _mm256_setzero_si256(), dx, dy, dist_sq, r, s.constants,
-                          s.state);
+    append_lanes<kStored>(b, m, valid, touching, k, i, _mm256_set1_epi32(static_cast<int>(PairBlock::kNoDisk)), dx, dy,
+                          dist_sq, r, s.constants, s.state);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; l += 8) {
@@ -323,19 +323,19 @@ template <unsigned kStored>
 
 }  // namespace
 
-void fill_wall_block(InstructionSet set, const ContactLaw& law, const WallSources& sources, std::size_t begin,
+void pack_wall_block(InstructionSet set, const ContactLaw& law, const WallSources& sources, std::size_t begin,
                      std::size_t end, PairBlock& block) {
   with_stored_fields(law, [&]<unsigned kStored>() {
-    set == InstructionSet::avx512 ? fill_wall_block_avx512<kStored>(sources, begin, end, block)
-                                  : fill_wall_block_scalar<kStored>(sources, begin, end, block);
+    set == InstructionSet::avx512 ? pack_wall_block_avx512<kStored>(sources, begin, end, block)
+                                  : pack_wall_block_scalar<kStored>(sources, begin, end, block);
   });
 }
 
-void fill_pair_block(InstructionSet set, const ContactLaw& law, const PairSources& sources, std::size_t begin,
+void pack_pair_block(InstructionSet set, const ContactLaw& law, const PairSources& sources, std::size_t begin,
                      std::size_t end, PairBlock& block) {
   with_stored_fields(law, [&]<unsigned kStored>() {
-    set == InstructionSet::avx512 ? fill_pair_block_avx512<kStored>(sources, begin, end, block)
-                                  : fill_pair_block_scalar<kStored>(sources, begin, end, block);
+    set == InstructionSet::avx512 ? pack_pair_block_avx512<kStored>(sources, begin, end, block)
+                                  : pack_pair_block_scalar<kStored>(sources, begin, end, block);
   });
 }
 

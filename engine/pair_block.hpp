@@ -22,7 +22,7 @@ struct PairBlock {
   // Inputs, one lane per touching pair: ContactGeometry (separation i - j, its square, the
   // radius sum, radii, relative velocity v_i - v_j, spins), the pair's constants (R_eff and the
   // mode's damping constant, from the list's rebuild), its ContactState (state[f]: field f of
-  // kStateFields; only the law's stored fields are filled and advanced).
+  // kStateFields; only the law's stored fields are loaded and advanced).
   alignas(64) double dx[kCapacity], dy[kCapacity], dist_sq[kCapacity], radius_sum[kCapacity];
   alignas(64) double radius_i[kCapacity], radius_j[kCapacity];
   alignas(64) double effective_radius[kCapacity], damping[kCapacity];
@@ -34,10 +34,12 @@ struct PairBlock {
   // The evaluation's scratch: the friction cap's spring rescale (SpringRescale), lane by lane.
   alignas(64) double capped[kCapacity], rescale_numerator[kCapacity], rescale_stiffness[kCapacity];
   alignas(64) std::uint32_t pair[kCapacity];  // index in the pair list
-  alignas(64) std::uint32_t disk_i[kCapacity], disk_j[kCapacity];  // the disks (wall lanes: j = 0)
+  // The disks. A wall lane has no disk j: kNoDisk there, never an index to scatter to.
+  alignas(64) std::uint32_t disk_i[kCapacity], disk_j[kCapacity];
+  static constexpr std::uint32_t kNoDisk = 0xffffffffu;
 };
 
-// A list's per-entry constants (PairConstants) as one array each, so that the fills load eight
+// A list's per-entry constants (PairConstants) as one array each, so that the packs load eight
 // entries' at a time with the entries' other arrays rather than gather them. `damping` holds
 // the run's mode's damping constant (PairConstants::tsuji_damping or hertz_damping); `reach`
 // where a closed contact breaks (contact_reach_m), only for a law that holds its contacts
@@ -115,15 +117,15 @@ struct PairSources {
   StateView state;  // ContactState per entry; the filter forgets the open entries'
 };
 
-// Fills the block with the touching pairs among list entries [begin, end), at most kCapacity,
+// Packs the block with the touching pairs among list entries [begin, end), at most kCapacity,
 // by `law`'s touch test: every lane's inputs, in list order; the open ones' state forgotten
 // (state_after_touch_test).
-void fill_pair_block(InstructionSet set, const ContactLaw& law, const PairSources& sources, std::size_t begin,
+void pack_pair_block(InstructionSet set, const ContactLaw& law, const PairSources& sources, std::size_t begin,
                      std::size_t end, PairBlock& block);
 
 // Where a block of wall contacts comes from: the disks' arrays and the wall list, whose entries
 // carry their segment (a, b - a, |b - a|^2, and which end vertices it owns: bit 0 a, bit 1 b).
-// A wall contact fills a lane as a pair with a disk of zero radius, mass and speed at the
+// A wall contact takes a lane as a pair with a disk of zero radius, mass and speed at the
 // segment's closest point, with the entry's constants (R_eff = R_i, damping of m_i).
 struct WallSources {
   const double *x, *y, *vx, *vy, *omega, *radius;
@@ -134,8 +136,8 @@ struct WallSources {
   StateView state;
 };
 
-// As fill_pair_block, for wall entries [begin, end).
-void fill_wall_block(InstructionSet set, const ContactLaw& law, const WallSources& sources, std::size_t begin,
+// As pack_pair_block, for wall entries [begin, end).
+void pack_wall_block(InstructionSet set, const ContactLaw& law, const WallSources& sources, std::size_t begin,
                      std::size_t end, PairBlock& block);
 
 // Evaluates lanes [0, block.count) with `law`: outputs written, `state` advanced.

@@ -325,7 +325,7 @@ void Simulation::pair_chunk(std::size_t chunk, StepFlags& flags) {
                             p_.omega.data(), p_.radius.data(), pair_i_.data(), pair_j_.data(),
                             pair_radius_sum_.data(), pair_const_, pair_state_};
   const ContactLaw& law = setup_.material.law;
-  fill_pair_block(setup_.instruction_set, law, sources, begin, end, b);
+  pack_pair_block(setup_.instruction_set, law, sources, begin, end, b);
   evaluate_pair_block(setup_.instruction_set, law, setup_.dt_s, b);
   with_stored_fields(law, [&]<unsigned kStored>() { scatter_pairs<kStored>(flags); });
 }
@@ -361,7 +361,7 @@ void Simulation::scatter_pairs(StepFlags& flags) {
 }
 
 void Simulation::wall_contacts(std::size_t begin, std::size_t end, StepFlags& flags) {
-  // Entries [begin, end) of the wall list, in the pair loop's scheme (fill_wall_block): a wall
+  // Entries [begin, end) of the wall list, in the pair loop's scheme (pack_wall_block): a wall
   // contact is a pair with a disk of zero radius, mass and speed at the closest point; the
   // forces are added in list order, so the bits are those of a scalar loop over the entries.
   const WallSources sources{p_.x.data(),      p_.y.data(),      p_.vx.data(),    p_.vy.data(),
@@ -371,7 +371,7 @@ void Simulation::wall_contacts(std::size_t begin, std::size_t end, StepFlags& fl
   PairBlock& b = *block_;
   const ContactLaw& law = setup_.material.wall_law;
   for (std::size_t first = begin; first < end; first += PairBlock::kCapacity) {
-    fill_wall_block(setup_.instruction_set, law, sources, first, std::min(end, first + PairBlock::kCapacity), b);
+    pack_wall_block(setup_.instruction_set, law, sources, first, std::min(end, first + PairBlock::kCapacity), b);
     evaluate_pair_block(setup_.instruction_set, law, setup_.dt_s, b);
     with_stored_fields(law, [&]<unsigned kStored>() { scatter_walls<kStored>(flags); });
   }

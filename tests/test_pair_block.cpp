@@ -1,4 +1,4 @@
-// The pair block: the AVX-512 filter and gather (gathers, compress) fill it with
+// The pair block: the AVX-512 filter and gather (gathers, compress) pack it with
 // exactly the scalar path's bits, for every chunk length, and both forget the same springs; the
 // law in its lanes is contact.hpp's, bit for bit, capped lanes included, on every
 // instruction-set path this CPU has.
@@ -20,7 +20,7 @@ using namespace clogmap::engine;
 
 namespace {
 
-// Every state field stored (JKR with rolling), so that the fills move all of them.
+// Every state field stored (JKR with rolling), so that the packs move all of them.
 struct Scene {
   std::vector<double> x, y, vx, vy, omega, radius, radius_sum;
   std::vector<std::uint32_t> pair_i, pair_j;
@@ -100,7 +100,7 @@ bool same_bits(const T* a, const T* b, std::size_t n) {
   return std::memcmp(a, b, n * sizeof(T)) == 0;
 }
 
-// The filled lanes [0, count) of two blocks: every input, bit for bit.
+// The packed lanes [0, count) of two blocks: every input, bit for bit.
 void check_same_lanes(const PairBlock& a, const PairBlock& b) {
   REQUIRE(a.count == b.count);
   CHECK(same_bits(a.pair, b.pair, a.count));
@@ -118,7 +118,7 @@ void check_same_lanes(const PairBlock& a, const PairBlock& b) {
 
 TEST_CASE("the AVX-512 filter and gather give the scalar path's block bit for bit, at every chunk length") {
   if (!cpu_has_avx512()) {
-    MESSAGE("skipped: this CPU has no AVX-512 F + VL, so the AVX-512 fill is not compared with the scalar one");
+    MESSAGE("skipped: this CPU has no AVX-512 F + VL, so the AVX-512 pack is not compared with the scalar one");
     return;
   }
   Scene base = scene(400, 7);
@@ -142,8 +142,8 @@ TEST_CASE("the AVX-512 filter and gather give the scalar path's block bit for bi
       }
     }
     auto block_a = std::make_unique<PairBlock>(), block_b = std::make_unique<PairBlock>();
-    fill_pair_block(InstructionSet::scalar, law, a.sources(), begin, begin + length, *block_a);
-    fill_pair_block(InstructionSet::avx512, law, b.sources(), begin, begin + length, *block_b);
+    pack_pair_block(InstructionSet::scalar, law, a.sources(), begin, begin + length, *block_a);
+    pack_pair_block(InstructionSet::avx512, law, b.sources(), begin, begin + length, *block_b);
     REQUIRE(block_a->count == block_b->count);
     const std::size_t m = block_a->count;
     touching_total += m;
@@ -251,9 +251,9 @@ TEST_CASE("the block's lanes give contact_force's forces and springs bit for bit
         }
 }
 
-TEST_CASE("the AVX-512 wall fill gives the scalar one's block bit for bit, its lanes are wall_proximity's contacts") {
+TEST_CASE("the AVX-512 wall pack gives the scalar one's block bit for bit, its lanes are wall_proximity's contacts") {
   if (!cpu_has_avx512()) {
-    MESSAGE("skipped: this CPU has no AVX-512 F + VL, so the AVX-512 fill is not compared with the scalar one");
+    MESSAGE("skipped: this CPU has no AVX-512 F + VL, so the AVX-512 pack is not compared with the scalar one");
     return;
   }
   // A zigzag of segments whose end vertices are owned in every combination, and disks scattered
@@ -312,8 +312,8 @@ TEST_CASE("the AVX-512 wall fill gives the scalar one's block bit for bit, its l
                          owns.data(), constants,     h};
     };
     auto block_a = std::make_unique<PairBlock>(), block_b = std::make_unique<PairBlock>();
-    fill_wall_block(InstructionSet::scalar, law, sources(history_a), begin, begin + length, *block_a);
-    fill_wall_block(InstructionSet::avx512, law, sources(history_b), begin, begin + length, *block_b);
+    pack_wall_block(InstructionSet::scalar, law, sources(history_a), begin, begin + length, *block_a);
+    pack_wall_block(InstructionSet::avx512, law, sources(history_b), begin, begin + length, *block_b);
     REQUIRE(block_a->count == block_b->count);
     const std::size_t m = block_a->count;
     touching_total += m;
@@ -333,6 +333,7 @@ TEST_CASE("the AVX-512 wall fill gives the scalar one's block bit for bit, its l
     for (std::size_t l = 0; l < m; ++l) {
       const std::uint32_t k = block_a->pair[l];
       CHECK(block_a->disk_i[l] == disk[k]);
+      CHECK(block_a->disk_j[l] == PairBlock::kNoDisk);  // a wall lane has no second disk
       CHECK(block_a->damping[l] == constants.damping[k]);
       CHECK(block_a->effective_radius[l] == radius[disk[k]]);
       CHECK(block_a->state[0][l] == history.field[0][k]);
