@@ -43,20 +43,20 @@ target_compile_definitions(clogmap_config PUBLIC CLOGMAP_VERSION="${PROJECT_VERS
 
 # sweep: tasks, scheduling, journal, aggregation, outputs (HDF5 lives in one file).
 file(GLOB SWEEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sweep/*.cpp)
-add_library(clogmap_core STATIC ${SWEEP_SOURCES})
-target_link_libraries(clogmap_core PUBLIC clogmap_config hdf5::hdf5 OpenMP::OpenMP_CXX Eigen3::Eigen)
+add_library(clogmap_sweep STATIC ${SWEEP_SOURCES})
+target_link_libraries(clogmap_sweep PUBLIC clogmap_config hdf5::hdf5 OpenMP::OpenMP_CXX Eigen3::Eigen)
 # generated/source_revision.hpp: the commit the build came from, for results.h5 and --version.
 add_custom_target(clogmap_source_revision
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/source_revision.hpp
           -P ${CMAKE_SOURCE_DIR}/cmake/source_revision.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/source_revision.hpp
   COMMENT "source revision")
-add_dependencies(clogmap_core clogmap_source_revision)
-target_include_directories(clogmap_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(clogmap_sweep clogmap_source_revision)
+target_include_directories(clogmap_sweep PUBLIC ${CMAKE_BINARY_DIR}/generated)
 
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.cpp)
 add_executable(clogmap ${CLI_SOURCES})
-target_link_libraries(clogmap PRIVATE clogmap_core CLI11::CLI11)
+target_link_libraries(clogmap PRIVATE clogmap_sweep CLI11::CLI11)
 # Where `clogmap plot` and `clogmap render` find plot/*.py when not installed beside the binary.
 target_compile_definitions(clogmap PRIVATE CLOGMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
@@ -64,7 +64,7 @@ file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
 foreach(src ${BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(bench_${name} ${src})
-  target_link_libraries(bench_${name} PRIVATE clogmap_core)
+  target_link_libraries(bench_${name} PRIVATE clogmap_sweep)
 endforeach()
 
 if(CLOGMAP_TESTS)
@@ -73,7 +73,7 @@ if(CLOGMAP_TESTS)
   include(doctest)
   file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
   add_executable(clogmap_tests ${TEST_SOURCES})
-  target_link_libraries(clogmap_tests PRIVATE clogmap_core doctest::doctest)
+  target_link_libraries(clogmap_tests PRIVATE clogmap_sweep doctest::doctest)
   target_compile_definitions(clogmap_tests PRIVATE
     CLOGMAP_BINARY="$<TARGET_FILE:clogmap>"
     CLOGMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
