@@ -52,7 +52,7 @@ struct SweepSpec {
   // What a sweep folder holds, compared to let a spec continue it (and named by its journal's
   // header): a grid sweep's hash; a boundary search's leaves out boundary.max_runs_per_point and
   // boundary.relative_precision, which only say when the search stops, so that a search can be
-  // extended in its folder by raising the one or tightening the other (sweep/driver.hpp).
+  // extended in its folder by raising the one or tightening the other (sweep/folder.hpp).
   std::string identity;
 };
 
