@@ -47,6 +47,13 @@ TABLES = {
 }
 
 
+# The settings the similarity numbers kappa = E / (rho g <R>) and Bo = phi / (rho g <R>^2) read
+# (docs/model.md §8), by their run-config paths: a boundary search whose outer axes are among them
+# moves along kappa alone, every other number of the law held fixed.
+SIMILARITY_AXES = ("gravity_G", "material.youngs_modulus_Pa", "particles.density_kg_m3")
+COHESION_AXIS = "material.cohesion_N_per_m"
+
+
 class Missing(LookupError):
     """The folder does not hold what was asked for."""
 
@@ -260,6 +267,41 @@ class Results:
                               "base_size_number_fractions): resume the folder to rewrite it")
             return 0.5 * sum(d * n for d, n in rows) / sum(n for _, n in rows)
         raise Missing(f"<R> is not computed for {distribution} sizes")
+
+    def similarity_points(self):
+        """A boundary search over cohesion, in similarity numbers, one entry per outer point:
+        {"varying": the outer axes (of SIMILARITY_AXES), "mean_radius_m": <R>, and arrays
+        "gravity_G", "material.youngs_modulus_Pa", "particles.density_kg_m3" (each an outer axis's
+        values or the base's at every point), "kappa" = E / (rho g <R>), "weight_N_per_m" =
+        rho g <R>^2, "bond", "bond_lo", "bond_hi" = phi_c and its 95 % interval / rho g <R>^2 (NaN where results.h5 has NaN: no
+        critical value, an end beyond the searched range)}, g in m/s^2 as the engine's
+        gravity_m_per_s2 (gravity_G x G) and <R> from mean_radius_m(), as sweep/law.cpp's
+        stiffness_number reads a config. Missing when the search is not over cohesion or an outer
+        axis is not one of SIMILARITY_AXES: its points would then differ in more than kappa."""
+        if "boundary" not in self.spec:
+            raise Missing("not a boundary search")
+        if self.spec["boundary"].get("axis") != COHESION_AXIS:
+            raise Missing(f"needs a search over {COHESION_AXIS} (this one is over {self.spec['boundary'].get('axis')})")
+        self.need("boundary/critical", "boundary/critical_lo", "boundary/critical_hi")
+        others = [a for a in self.axes if a not in SIMILARITY_AXES]
+        if others:
+            raise Missing(f"the outer axes {', '.join(others)} are not gravity_G, material.youngs_modulus_Pa or "
+                          "particles.density_kg_m3: the points differ in more than kappa = E / (rho g <R>)")
+        if not self.axes:
+            raise Missing("no outer axis: the search has one point, at one kappa")
+        self.need(*(f"boundary/{a}" for a in self.axes))
+        critical = {s: np.asarray(self.data[f"boundary/critical{s}"], float) for s in ("", "_lo", "_hi")}
+        radius = self.mean_radius_m()
+        out = {"varying": list(self.axes), "mean_radius_m": radius}
+        for key in SIMILARITY_AXES:
+            out[key] = (np.asarray(self.data[f"boundary/{key}"], float) if key in self.axes else
+                        np.full(len(critical[""]), float(self.base_setting(*key.split(".")))))
+        weight = out["particles.density_kg_m3"] * out["gravity_G"] * G  # rho g [N/m^3]
+        out["kappa"] = out["material.youngs_modulus_Pa"] / (weight * radius)
+        out["weight_N_per_m"] = weight * radius ** 2  # rho g <R>^2: the cohesion of Bo = 1
+        for s, name in (("", "bond"), ("_lo", "bond_lo"), ("_hi", "bond_hi")):
+            out[name] = critical[s] / out["weight_N_per_m"]
+        return out
 
     def runs_log(self):
         return read_runs_log(self.folder)

@@ -23,7 +23,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "plot"))
-from clogmap_results import G, Z95, Results  # noqa: E402  (one reader of a results folder)
+from clogmap_results import Missing, Results, Z95  # noqa: E402  (one reader of a results folder)
 
 
 def chi2_sf(x, dof):
@@ -47,19 +47,17 @@ def main(folder, out):
         sys.exit(f"science/law.py: {folder} holds no boundary search")
     if sweep.base_setting("particles", "diameter", "distribution") != "uniform_diameter":
         sys.exit("science/law.py: only a uniform_diameter search is supported")
-    mean_radius = sweep.mean_radius_m()
-    rho = sweep.base_setting("particles", "density_kg_m3")
-    modulus = sweep.base_setting("material", "youngs_modulus_Pa")
-    g_axis = np.asarray(sweep.data["boundary/gravity_G"], float)
-    critical = {s: np.asarray(sweep.data[f"boundary/critical{s}"], float) for s in ("", "_lo", "_hi")}
+    try:
+        similar = sweep.similarity_points()  # kappa and Bo_c as the kappa figure draws them
+    except Missing as why:
+        sys.exit(f"science/law.py: {folder}: {why}")
+    mean_radius = similar["mean_radius_m"]
     points = []
-    for k, gv in enumerate(g_axis):
-        weight = rho * gv * G * mean_radius ** 2  # N/m of cohesion per unit Bond number
-        if not all(np.isfinite(critical[s][k]) for s in critical):
+    for k in range(len(similar["kappa"])):
+        if not all(np.isfinite(similar[s][k]) for s in ("bond", "bond_lo", "bond_hi")):
             continue
-        points.append({"gravity_G": float(gv), "kappa": modulus / (rho * gv * G * mean_radius),
-                       "bond": critical[""][k] / weight, "bond_lo": critical["_lo"][k] / weight,
-                       "bond_hi": critical["_hi"][k] / weight})
+        points.append({**{axis: float(similar[axis][k]) for axis in similar["varying"]},
+                       **{s: float(similar[s][k]) for s in ("kappa", "bond", "bond_lo", "bond_hi")}})
     kappa = np.array([p["kappa"] for p in points])
     kappa0 = float(kappa.min())
     x = np.log(kappa / kappa0)

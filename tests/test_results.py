@@ -162,6 +162,40 @@ def test_base_settings_and_mean_radius():
     assert r.base_setting("material", "friction") == cr.run_schema()["properties"]["material"]["properties"]["friction"]["default"]
 
 
+def test_similarity_points_of_a_search_over_gravity():
+    # Computed here from the file's own numbers: 60 disks of 0.4-0.6 mm (<R> = 0.25 mm), rho 400
+    # kg/m^3, E 60 MPa (its base_config), g from /boundary/gravity_G in units of 9.8 m/s^2.
+    r = cr.Results(BOUNDARY)
+    got = r.similarity_points()
+    assert got["varying"] == ["gravity_G"]
+    assert got["mean_radius_m"] == pytest.approx(0.25e-3, rel=1e-15)
+    with h5py.File(os.path.join(BOUNDARY, "results.h5"), "r") as f:
+        g = f["boundary/gravity_G"][:] * 9.8
+        for s in ("", "_lo", "_hi"):
+            np.testing.assert_allclose(got["bond" + s], f[f"boundary/critical{s}"][:] / (400 * g * 0.25e-3 ** 2),
+                                       rtol=1e-13)
+    np.testing.assert_allclose(got["kappa"], 6e7 / (400 * g * 0.25e-3), rtol=1e-13)
+    np.testing.assert_array_equal(got["material.youngs_modulus_Pa"], [6e7, 6e7])
+    assert np.isnan(got["bond_lo"][1]) and np.isnan(got["bond_hi"][1])  # ends beyond the range stay NaN
+
+
+def test_similarity_points_refuse_a_search_not_along_kappa(tmp_path):
+    shutil.copy(os.path.join(BOUNDARY, "results.h5"), tmp_path / "results.h5")
+    with h5py.File(tmp_path / "results.h5", "r+") as f:
+        f["boundary"].move("gravity_G", "hopper.orifice_m")
+        f["grid"].move("gravity_G", "hopper.orifice_m")
+        f["grid"].attrs["axes"] = json.dumps(["hopper.orifice_m"])
+    with pytest.raises(cr.Missing, match="hopper.orifice_m are not gravity_G"):
+        cr.Results(str(tmp_path)).similarity_points()
+    with h5py.File(tmp_path / "results.h5", "r+") as f:
+        spec = json.loads(f.attrs["spec"])
+        f.attrs["spec"] = json.dumps(dict(spec, boundary=dict(spec["boundary"], axis="material.friction")))
+    with pytest.raises(cr.Missing, match="needs a search over material.cohesion_N_per_m"):
+        cr.Results(str(tmp_path)).similarity_points()
+    with pytest.raises(cr.Missing, match="not a boundary search"):
+        cr.Results(TINY).similarity_points()
+
+
 def test_the_example_in_docs_python_md_runs_and_says_what_it_shows(monkeypatch, capsys):
     pytest.importorskip("pandas")
     with open(os.path.join(ROOT, "docs", "python.md")) as f:
