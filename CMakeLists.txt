@@ -97,4 +97,7 @@ if(CLOGMAP_TESTS)
   # -B and no cache provider: nothing written into the source tree.
   add_test(NAME python_results
            COMMAND /usr/bin/python3 -B -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/test_results.py)
+  # The Bo_c(kappa) figure's numbers against the committed headline search, converted by hand.
+  add_test(NAME python_bond_kappa
+           COMMAND /usr/bin/python3 -B -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/test_bond_kappa.py)
 endif()

@@ -15,7 +15,13 @@ Exit status: 0 (figures written, some kinds perhaps skipped), 2 (DIR is not a fi
 {kind: {"file", "title", "caption", "messages" (every text drawn in place of data, such as "no
 flow at this point"), "caveats" (every warning about what the figure rests on), "geometry" (for
 kinds whose layout is checked: positions in points from the figure's lower left corner),
-"mean_radius_m" (bond_collapse)} or {"skipped": reason}}. Keys absent when empty.
+"mean_radius_m" (bond_collapse, bond_kappa), "points" (bond_kappa: every point drawn, its kappa,
+Bo_c, interval ends and label), "law" or "law_left_off" (bond_kappa: the fitted law drawn, or why
+none)} or {"skipped": reason}}. Keys absent when empty.
+
+A boundary search draws SEARCH_FIGURES: `boundary` (the critical value against g), `bond_collapse`
+(P(clog) against the static Bond number) and `bond_kappa` (Bo_c against the stiffness number
+kappa, with the law of results/law/bo_c.json when it was fitted to that search).
 """
 import argparse
 import functools
@@ -31,7 +37,7 @@ try:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib import colors, cm, transforms
-    from clogmap_results import COUNTED_STATUSES, G, Missing, Results, read_runs_log, wilson
+    from clogmap_results import COUNTED_STATUSES, G, SIMILARITY_AXES, Z95, Missing, Results, read_runs_log, wilson
 except ImportError as error:  # the sweep goes on without pictures
     print(f"clogmap plot: plotting unavailable: {error} (install python3-matplotlib python3-h5py)")
     sys.exit(3)
@@ -673,6 +679,16 @@ def clog_probability(sweep):
     return finish(fig, sweep, "Clog probability")
 
 
+def budget_caveat(sweep, stop):
+    """[the caveat] when any of a search's points stopped at its run budget (stop: each point's
+    stop_reason), else []."""
+    budget = sum(1 for r in stop if r == "budget")
+    if not budget:
+        return []
+    return [sweep.caveat(f"{budget} of {len(stop)} points stopped at their budget: intervals wider "
+                         "than the precision target")]
+
+
 def boundary(sweep):
     """The adaptive search's critical value against the outer axis (gravity) on log axes: the
     posterior median with its 95 % interval (an end beyond the searched range drawn as an arrow
@@ -743,10 +759,7 @@ def boundary(sweep):
         if n is not None and n < 3:
             caveats.append(sweep.caveat(f"law fitted on {n} points: a line through {n} points has no scatter "
                                         "to test it by"))
-    budget = sum(1 for r in stop if r == "budget")
-    if budget:
-        caveats.append(sweep.caveat(f"{budget} of {len(stop)} points stopped at their budget: intervals wider "
-                                    "than the precision target"))
+    caveats += budget_caveat(sweep, stop)
     if len(g) >= 2 and (slope is None or not len(slope) or not np.isfinite(slope[0])):
         usable = sum(1 for k in range(len(g)) if np.isfinite(crit[k]) and np.isfinite(lo[k]) and np.isfinite(hi[k]))
         caveats.append(sweep.caveat(f"no law fitted: {usable} of {len(g)} points have a critical value with both "
@@ -837,6 +850,120 @@ def bond_collapse(sweep):
     title = "Clog probability against the static Bond number"
     return finish(fig, sweep, title + (": do the gravities collapse?" if len(g) > 1 else f" at g = {g[0]:g} G"))
 
+# The law `clogmap predict` evaluates (science/law.py writes it), drawn over the search it was
+# fitted to; beside plot/ in the repository, absent beside an installed binary.
+LAW_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "results", "law", "bo_c.json")
+# How the kappa figure names what its points vary: (symbol, units as written beside a value).
+SIMILARITY_LABELS = {"gravity_G": ("g", "G"), "material.youngs_modulus_Pa": ("E", "Pa"),
+                     "particles.density_kg_m3": ("ρ", "kg/m³")}
+
+
+def law_for(sweep, similar):
+    """(the law file's JSON, None) when LAW_FILE was fitted to this very search, else (None, why).
+    The same spec hash and model version say it is the same search; its points agreeing with the
+    folder's (kappa and Bo_c to 1e-9) say it was fitted to these runs, not an earlier state of it."""
+    if not os.path.isfile(LAW_FILE):
+        return None, "no results/law/bo_c.json beside plot/"
+    with open(LAW_FILE) as f:
+        law = json.load(f)
+    source = law.get("source", {})
+    if (source.get("spec_hash"), source.get("model_version")) != (sweep.spec_hash, sweep.model_version):
+        return None, (f"results/law/bo_c.json was fitted to {source.get('folder')} (spec {source.get('spec_hash')}, "
+                      f"model {source.get('model_version')}), not this search (spec {sweep.spec_hash}, "
+                      f"model {sweep.model_version})")
+    finite = [k for k in range(len(similar["kappa"]))
+              if all(np.isfinite(similar[s][k]) for s in ("bond", "bond_lo", "bond_hi"))]
+    fitted = law.get("points", [])
+    same = len(fitted) == len(finite) and all(
+        math.isclose(p[s], similar[s][k], rel_tol=1e-9) for p, k in zip(fitted, finite)
+        for s in ("kappa", "bond", "bond_lo", "bond_hi"))
+    if not same:
+        return None, "results/law/bo_c.json was fitted to other results of this search (its points differ)"
+    return law, None
+
+
+def bond_kappa(sweep):
+    """F(kappa): a boundary search over cohesion whose outer points vary g, E or rho, each point's
+    critical static Bond number Bo_c = phi_c / (rho g <R>^2) against its stiffness number
+    kappa = E / (rho g <R>) (docs/model.md §8), on log axes, with the search's 95 % interval on
+    phi_c divided by the same rho g <R>^2 (an end beyond the searched range drawn as a triangle at
+    the range's edge), each point labelled by what it varies; and the law fitted to this search
+    (results/law/bo_c.json, when it was fitted to these very points), Bo_c = A (kappa/kappa0)^b,
+    with its 95 % band over the measured kappa. Where the points do not fall on one line, the
+    Bond number alone does not decide and kappa does."""
+    try:
+        similar = sweep.similarity_points()
+    except Missing as why:
+        raise Missing(f"Bo_c(kappa) needs a search over cohesion whose outer axes vary only g, E or rho: {why}")
+    sweep.need("boundary/stop_reason")
+    varying = similar["varying"]
+    radius = similar["mean_radius_m"]
+    sweep.notes["mean_radius_m"] = radius
+    kappa, bond, bond_lo, bond_hi = (similar[k] for k in ("kappa", "bond", "bond_lo", "bond_hi"))
+    lo_range, hi_range = sweep.spec["boundary"]["range"]
+    weight = similar["weight_N_per_m"]
+
+    def label(k):
+        return ", ".join(f"{SIMILARITY_LABELS[a][0]} = {similar[a][k]:g} {SIMILARITY_LABELS[a][1]}" for a in varying)
+
+    fig, ax = plt.subplots(figsize=(7.0, 4.8))
+    drawn = []
+    for k in range(len(kappa)):
+        if not np.isfinite(bond[k]):
+            sweep.say(f"{label(k)}: no critical value in the searched range")
+            continue
+        bottom = bond_lo[k] if np.isfinite(bond_lo[k]) else lo_range / weight[k]
+        top = bond_hi[k] if np.isfinite(bond_hi[k]) else hi_range / weight[k]
+        ax.errorbar([kappa[k]], [bond[k]], yerr=[[bond[k] - bottom], [top - bond[k]]], fmt="ks", ms=5, capsize=4,
+                    zorder=3, label="Bo_c, 95 % interval" if not drawn else None)
+        for end, edge, marker in ((bond_lo[k], lo_range / weight[k], "v"), (bond_hi[k], hi_range / weight[k], "^")):
+            if not np.isfinite(end):
+                ax.plot([kappa[k]], [edge], marker, color="k", ms=7, zorder=3)
+        # Above and below by turns: neighbouring points a fraction of a decade apart keep their labels apart.
+        ax.annotate(label(k), (kappa[k], bond[k]), textcoords="offset points", xytext=(6, 4 if len(drawn) % 2 else -11),
+                    fontsize=7)
+        drawn.append({**{a: float(similar[a][k]) for a in varying}, "label": label(k), "kappa": float(kappa[k]),
+                      "bond": float(bond[k]), "bond_lo": float(bond_lo[k]), "bond_hi": float(bond_hi[k])})
+    sweep.notes["points"] = drawn
+    if not drawn:
+        raise Missing(sweep.say("no outer point has a critical value in the searched range"))
+    law, why = law_for(sweep, similar)
+    if law is not None:
+        fit = law["fit"]
+        kappa0, a, b = fit["kappa0"], fit["a"], fit["b"]
+        (c00, c01), (_, c11) = fit["covariance"]
+        kk = np.logspace(*np.log10(law["kappa_range"]), 60)
+        x = np.log(kk / kappa0)
+        # The band as `clogmap predict` gives it (sweep/law.cpp's Law::bond_at): ln Bo_c +- z sd.
+        sd = np.sqrt(c00 + 2 * x * c01 + x * x * c11)
+        ax.fill_between(kk, np.exp(a + b * x - Z95 * sd), np.exp(a + b * x + Z95 * sd), color="#2471a3", alpha=0.15,
+                        lw=0, label="law's 95 % band")
+        ax.plot(kk, np.exp(a + b * x), color="#2471a3", lw=1.2,
+                label=f"law: Bo_c = {math.exp(a):.3g} (κ/{kappa0:.3g})^({b:.3f} ± {math.sqrt(c11):.3f}); "
+                      f"χ² {fit['chi2']:.2f} on {fit['dof']} dof")
+        sweep.notes["law"] = {"A": math.exp(a), "b": b, "kappa0": kappa0, "kappa_range": law["kappa_range"],
+                              "source": law["source"].get("folder")}
+    else:
+        sweep.notes["law_left_off"] = why
+    caveats = budget_caveat(sweep, [str(r) for r in sweep.data["boundary/stop_reason"]])
+    fixed = [f"{SIMILARITY_LABELS[a][0]} = {similar[a][0]:g} {SIMILARITY_LABELS[a][1]}"
+             for a in SIMILARITY_AXES if a not in varying]
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    shown = np.array([d["kappa"] for d in drawn])
+    pad = 10 ** (0.08 * math.log10(shown.max() / shown.min()) + 0.15)
+    ax.set_xlim(shown.min() / pad, shown.max() * pad * 1.5)  # room right of the last point for its label
+    ax.set_xlabel(f"stiffness number κ = E / (ρ g ⟨R⟩),  ⟨R⟩ = {radius * 1e3:g} mm" +
+                  (f",  {', '.join(fixed)}" if fixed else ""))
+    ax.set_ylabel("critical static Bond number Bo_c = φ_c / (ρ g ⟨R⟩²)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7, loc="lower right")
+    footnote(fig, "bars: the search's 95 % interval on φ_c, divided by ρ g ⟨R⟩² at each point (triangles: an end "
+             "beyond the searched range, not extrapolated); labels: what each point varies" +
+             ("" if law is not None else f"; no law drawn: {why}"), top=0.88, caveats=caveats)
+    return finish(fig, sweep, "Critical Bond number against the stiffness number: Bo_c(κ)")
+
+
 # name -> function; one more figure kind is one more entry.
 FIGURES = {
     "phase_map": phase_map,
@@ -847,8 +974,9 @@ FIGURES = {
     "clog_probability": clog_probability,
     "boundary": boundary,
     "bond_collapse": bond_collapse,
+    "bond_kappa": bond_kappa,
 }
-SEARCH_FIGURES = ("boundary", "bond_collapse")  # the kinds a boundary search draws (no grid points)
+SEARCH_FIGURES = ("boundary", "bond_collapse", "bond_kappa")  # the kinds a boundary search draws (no grid points)
 FORMATS = ("png", "svg", "pdf")
 
 

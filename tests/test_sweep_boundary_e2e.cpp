@@ -46,9 +46,10 @@ TEST_CASE("boundary e2e: 1 and 2 threads give bit-identical boundary.csv and res
                   0) == 0);
   CHECK_FALSE(fs::exists(tmp / "out" / "phase_diagram.csv"));  // no grid over the axis, no map
   // The sweep drew the search's own figures (and no grid figure: there is no grid).
-  CHECK(r.out.find("2 figure(s)") != std::string::npos);
+  CHECK(r.out.find("3 figure(s)") != std::string::npos);
   CHECK(fs::file_size(tmp / "out" / "plots" / "boundary.png") > 20000);
   CHECK(fs::file_size(tmp / "out" / "plots" / "bond_collapse.png") > 20000);
+  CHECK(fs::file_size(tmp / "out" / "plots" / "bond_kappa.png") > 20000);
   // The cost ledger sums the search's runs (a grid sweep's aggregate does this for a grid).
   CHECK(r.err.find("clogmap sweep: particle-steps ") != std::string::npos);
   CHECK(r.err.find("clogmap sweep: particle-steps 0:") == std::string::npos);
