@@ -273,15 +273,16 @@ class Results:
         {"varying": the outer axes (of SIMILARITY_AXES), "mean_radius_m": <R>, and arrays
         "gravity_G", "material.youngs_modulus_Pa", "particles.density_kg_m3" (each an outer axis's
         values or the base's at every point), "kappa" = E / (rho g <R>), "weight_N_per_m" =
-        rho g <R>^2, "bond", "bond_lo", "bond_hi" = phi_c and its 95 % interval / rho g <R>^2 (NaN where results.h5 has NaN: no
-        critical value, an end beyond the searched range)}, g in m/s^2 as the engine's
-        gravity_m_per_s2 (gravity_G x G) and <R> from mean_radius_m(), as sweep/law.cpp's
-        stiffness_number reads a config. Missing when the search is not over cohesion or an outer
+        rho g <R>^2, "bond", "bond_lo", "bond_hi" = phi_c and its 95 % interval / rho g <R>^2 (NaN
+        where results.h5 has NaN: no critical value, an end beyond the searched range)}, g in m/s^2
+        as the engine's gravity_m_per_s2 (gravity_G x G) and <R> from mean_radius_m(), as
+        sweep/law.cpp's stiffness_number reads a config. Missing when the search is not over cohesion or an outer
         axis is not one of SIMILARITY_AXES: its points would then differ in more than kappa."""
         if "boundary" not in self.spec:
             raise Missing("not a boundary search")
         if self.spec["boundary"].get("axis") != COHESION_AXIS:
-            raise Missing(f"needs a search over {COHESION_AXIS} (this one is over {self.spec['boundary'].get('axis')})")
+            axis = self.spec["boundary"].get("axis")
+            raise Missing(f"needs a search over {COHESION_AXIS} (this one is over {axis})")
         self.need("boundary/critical", "boundary/critical_lo", "boundary/critical_hi")
         others = [a for a in self.axes if a not in SIMILARITY_AXES]
         if others:
