@@ -7,7 +7,8 @@ namespace clogmap::config {
 
 bool is_mode_key(const std::string& dotted) {
   for (const char* key : {"preset", "particles.diameter.distribution", "damping.mode", "damping.gamma_n_from",
-                          "damping.gamma_n_per_m_s", "dt_s", "material.rolling_resistance"})
+                          "damping.gamma_n_per_m_s", "dt_s", "material.rolling_resistance",
+                          "material.cohesion_N_per_m", "material.wall_cohesion_N_per_m"})
     if (dotted == key) return true;
   return false;
 }
@@ -55,6 +56,13 @@ std::vector<InertKey> inert_keys(const engine::RunConfig& c, const json& resolve
     for (const char* key : {"material.rolling_stiffness_N_per_m", "material.rolling_damping_N_s_per_m",
                             "material.rolling_friction"})
       add(key, "material.rolling_resistance=\"none\"");
+
+  // The cohesion model chooses how a work of adhesion acts; with none, between disks or at the
+  // walls, both models are the same Hertz contact.
+  const double wall_phi = c.material.wall_cohesion_N_per_m < 0 ? c.material.cohesion_N_per_m
+                                                               : c.material.wall_cohesion_N_per_m;
+  if (c.material.cohesion_N_per_m == 0 && wall_phi == 0)
+    add("material.cohesion_model", "material.cohesion_N_per_m=0 (no cohesion, at the walls either)");
 
   // force_dt only lets a given dt_s exceed the stable bound.
   if (!(c.dt_s > 0)) add("force_dt", mode_of("dt_s"));

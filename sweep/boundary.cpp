@@ -207,7 +207,9 @@ void check_boundary_range(const SweepSpec& spec, const TaskSet& outer) {
         const std::string where = outer.points.size() > 1 || !spec.grid.empty()
                                       ? " (at grid point " + describe_point(spec, outer.points[p].axis_index) + ")"
                                       : "";
-        throw InputError("boundary.range[" + std::to_string(end) + "]", error_reason(e) + where);
+        // A base key the range end makes wrong (one the axis value leaves without effect, say) is named.
+        const std::string key = e.path().empty() || e.path() == spec.boundary->axis ? "" : e.path() + " ";
+        throw InputError("boundary.range[" + std::to_string(end) + "]", key + error_reason(e) + where);
       }
     }
 }

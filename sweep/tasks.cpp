@@ -4,6 +4,7 @@
 #include <cmath>
 #include <unordered_set>
 
+#include "config/inert_keys.hpp"
 #include "config/json_path.hpp"
 #include "config/run_config_json.hpp"
 #include "engine/config.hpp"
@@ -27,8 +28,11 @@ json resolve_point(const SweepSpec& spec, const std::vector<std::size_t>& index,
   json user = spec.base;
   for (std::size_t a = 0; a < spec.grid.size(); ++a)
     if (use[a]) config::set_path(user, spec.grid[a].path, spec.grid[a].values[index[a]]);
+  // A searched axis that chooses a mode sets what the outer point leaves open: its runs, each
+  // with the axis value, are judged instead (boundary_run_config, check_boundary_range).
+  const bool judged_per_run = spec.boundary && config::is_mode_key(spec.boundary->axis);
   try {
-    return config::resolve_run_json(user);
+    return config::resolve_run_json(user, {}, judged_per_run ? config::InertKeys::allow : config::InertKeys::refuse);
   } catch (const InputError& e) {
     std::size_t culprit = spec.grid.size();
     std::size_t used = 0;

@@ -221,6 +221,9 @@ TEST_CASE("no key silently ignored: a key without effect under the chosen mode i
       {{"material.rolling_friction=0.1"}, "material.rolling_friction", "material.rolling_resistance=\"none\""},
       {{"material.rolling_stiffness_N_per_m=10"}, "material.rolling_stiffness_N_per_m",
        "material.rolling_resistance=\"none\""},
+      {{"material.cohesion_model=jkr"}, "material.cohesion_model", "material.cohesion_N_per_m=0"},
+      {{"material.cohesion_model=jkr", "material.wall_cohesion_N_per_m=0"}, "material.cohesion_model",
+       "material.cohesion_N_per_m=0"},
   };
   for (const Case& c : cases) {
     CAPTURE(c.key);
@@ -240,6 +243,10 @@ TEST_CASE("no key silently ignored: a key without effect under the chosen mode i
   // The preset's value is the default: paper's min_m under monodisperse is not the user's.
   CHECK(resolve_error({{"preset", "paper"}}, {"particles.diameter.distribution=monodisperse"}).empty());
   CHECK(resolve_error(config::json::object(), {"dt_s=1e-8", "force_dt=true"}).empty());
+  // JKR acts wherever there is a work of adhesion: between disks, or only at the walls.
+  CHECK(resolve_error(config::json::object(), {"material.cohesion_model=jkr", "material.cohesion_N_per_m=1e-3"}).empty());
+  CHECK(resolve_error(config::json::object(), {"material.cohesion_model=jkr", "material.wall_cohesion_N_per_m=1e-3"})
+            .empty());
 }
 
 TEST_CASE("--seed and --set seed= apply in command-line order, like every --set") {
@@ -291,7 +298,8 @@ TEST_CASE("the contact law's choices: JKR and rolling sds read, checked, and lef
   CHECK(config::to_run_config(plain).material.cohesion_model == engine::CohesionModel::dmt);
   // JKR and rolling sds stay in, and reach the engine's law.
   const config::json jkr = config::resolve_run_json(
-      config::json::object(), {"material.cohesion_model=jkr", "material.rolling_resistance=sds",
+      config::json::object(), {"material.cohesion_N_per_m=0.002", "material.cohesion_model=jkr",
+                               "material.rolling_resistance=sds",
                                "material.rolling_stiffness_N_per_m=20", "material.rolling_damping_N_s_per_m=1e-5",
                                "material.rolling_friction=0.3"});
   CHECK(jkr["material"]["cohesion_model"] == "jkr");

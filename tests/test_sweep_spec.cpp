@@ -234,3 +234,29 @@ TEST_CASE("sweep spec: a grid spec's hash is unchanged and a boundary search's i
   more["repetitions"] = 8;
   CHECK(clogmap::sweep::parse_spec(more).identity != grid.identity);
 }
+
+TEST_CASE("sweep spec: the JKR model over a cohesion axis is judged at each task, not in a base without cohesion") {
+  // The base's cohesion is 0, where JKR and DMT are one law; the searched or swept cohesion is not.
+  CHECK(error_of(json::parse(R"({"name": "j", "base": {"material": {"cohesion_model": "jkr"}}, "grid": {},
+      "boundary": {"axis": "material.cohesion_N_per_m", "range": [1e-4, 1e-2]}})"))
+            .empty());
+  CHECK(error_of(json::parse(R"({"name": "j", "base": {"material": {"cohesion_model": "jkr"}},
+      "grid": {"material.cohesion_N_per_m": [1e-3, 1e-2]}})"))
+            .empty());
+  t::TempDir tmp;
+  t::write_text(tmp / "zero_end.json", R"({"name": "j", "base": {"material": {"cohesion_model": "jkr"}}, "grid": {},
+      "boundary": {"axis": "material.cohesion_N_per_m", "range": [0, 1e-2], "scale": "linear"}})");
+  const t::Result zero_end =
+      t::run({CLOGMAP_BINARY, "sweep", (tmp / "zero_end.json").string(), "--validate", "--out", (tmp / "o").string()},
+             tmp.path());
+  CHECK(zero_end.status == 2);
+  CHECK(zero_end.err.find("boundary.range[0]: material.cohesion_model has no effect under material.cohesion_N_per_m=0") !=
+        std::string::npos);
+  // A point without any cohesion is named with its axis value; without a cohesion axis it is the base's error.
+  CHECK(error_of(json::parse(R"({"name": "j", "base": {"material": {"cohesion_model": "jkr"}},
+      "grid": {"material.cohesion_N_per_m": [0, 1e-2]}})"))
+            .find("material.cohesion_model") != std::string::npos);
+  CHECK(error_of(json::parse(R"({"name": "j", "base": {"material": {"cohesion_model": "jkr"}},
+      "grid": {"gravity_G": [1, 0.5]}})"))
+            .rfind("base.material.cohesion_model: has no effect under", 0) == 0);
+}
