@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <stdexcept>
 
 #include "engine/discharge.hpp"
@@ -94,6 +95,32 @@ std::string state_fingerprint(const RunConfig& config, double dt_s) {
   return f + "\ndt " + dt.bytes();
 }
 
+// Why a state's fingerprint is not `expected`: its first line that differs, named, so that a
+// user whose checkpoint cannot be used learns whether a rebuild, a model change or another run
+// is the cause.
+std::string fingerprint_mismatch(const std::string& found, const std::string& expected) {
+  if (found.rfind("clogmap run state ", 0) != 0) return "not a clogmap run state";
+  static const char* const kLines[] = {"in another state format", "under another model version",
+                                       "by another compiler",     "by another build (its saved structs differ)",
+                                       "for another run (seed or N)", "for another dt"};
+  const std::size_t last = std::size(kLines) - 1;
+  std::size_t a = 0, b = 0;
+  for (std::size_t i = 0; i <= last; ++i) {
+    // The dt line is the rest: its bytes may hold a newline.
+    const std::size_t ea = i == last ? std::string::npos : found.find('\n', a);
+    const std::size_t eb = i == last ? std::string::npos : expected.find('\n', b);
+    const std::string line_found = found.substr(a, ea == std::string::npos ? std::string::npos : ea - a);
+    const std::string line_expected = expected.substr(b, eb == std::string::npos ? std::string::npos : eb - b);
+    if (line_found != line_expected)
+      return std::string("written ") + kLines[i] +
+             (i < 3 ? " (\"" + line_found + "\"; this build: \"" + line_expected + "\")" : "");
+    if (ea == std::string::npos || eb == std::string::npos) break;
+    a = ea + 1;
+    b = eb + 1;
+  }
+  return "written by another build or for another run";
+}
+
 }  // namespace
 
 // What the ended phases have put in the result so far.
@@ -122,10 +149,8 @@ ResumableRun::ResumableRun(const RunConfig& config, std::string_view state) : Re
   StateReader in(state);
   std::string fingerprint;
   in.get(fingerprint);
-  if (fingerprint != state_fingerprint(config_, sim_->dt()))
-    throw std::runtime_error(fingerprint.rfind(kStateMagic, 0) == 0
-                                 ? "run state: written by another build or model version, or for another run"
-                                 : "run state: not a clogmap run state");
+  const std::string expected = state_fingerprint(config_, sim_->dt());
+  if (fingerprint != expected) throw std::runtime_error("run state: " + fingerprint_mismatch(fingerprint, expected));
   in.get(phase_);
   in.get(rng_);
   sim_->load_state(in);

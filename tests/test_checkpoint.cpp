@@ -121,6 +121,13 @@ TEST_CASE("checkpoint: a state of another run, a damaged or a cut one is refused
   CHECK_THROWS_WITH_AS(engine::ResumableRun(config, state.substr(0, state.size() / 2)), doctest::Contains("truncated"),
                        std::runtime_error);
   CHECK_THROWS_WITH_AS(engine::ResumableRun(config, state + "x"), doctest::Contains("longer than"), std::runtime_error);
+  // A state of an older format names the format it has and the one this build reads.
+  std::string older = state;
+  const std::size_t format = older.find("clogmap run state ") + 18;
+  older.replace(format, older.find('\n', format) - format, "0");
+  CHECK_THROWS_WITH_AS(engine::ResumableRun(config, older),
+                       doctest::Contains("in another state format (\"clogmap run state 0\"; this build: \"clogmap run state "),
+                       std::runtime_error);
   std::string not_ours = state;
   not_ours[8] = 'X';  // inside the fingerprint's magic words
   CHECK_THROWS_WITH_AS(engine::ResumableRun(config, not_ours), doctest::Contains("not a clogmap run state"),
