@@ -316,6 +316,73 @@ TEST_CASE("rolling sds: a disk rolling on a floor decelerates at (5/7) mu_roll g
   }
 }
 
+TEST_CASE("rolling sds with cohesion: on a cohesive floor the cap grows to mu_roll (m g + 2 F_c), within 2%") {
+  // DMT at rest: the Hertz force carries the weight and the pull-off, K_n a delta = m g + F_c,
+  // and the critical force of the caps is that plus F_c again (LAMMPS' |Fne + 2 F_c|).
+  const double r = 1e-4, g = 9.8, mu_roll = 0.1, v0 = 0.01;
+  RunConfig c = material(0.5);
+  const double mass = sphere_mass(r, c.particles.density_kg_m3);
+  const double f_c = 5 * mass * g;  // cohesion dominates the cap: a wrong cap base shows
+  c.material.cohesion_N_per_m = f_c / (2 * std::numbers::pi * r);
+  c.material.rolling_resistance = RollingModel::sds;
+  c.material.rolling_stiffness_N_per_m = 1.0;
+  c.material.rolling_damping_N_s_per_m = 0.0;
+  c.material.rolling_friction = mu_roll;
+  const DerivedMaterial m = derive_material(c);
+  const double expected = 5.0 / 7.0 * mu_roll * (mass * g + 2 * f_c) / mass;
+  const double overlap = std::pow((mass * g + f_c) / (m.law.normal_stiffness_Pa * std::sqrt(r)), 2.0 / 3.0);
+  Simulation sim = disk_on_floor(c, r, overlap, g, hertz_dt(c, r));
+  Particles& p = sim.particles_mutable();
+  p.vx[0] = v0;
+  p.omega[0] = -v0 / r;
+  // Measured between a tenth and seven tenths of the time it takes to stop.
+  const double t_stop = v0 / expected;
+  while (sim.time() < 0.1 * t_stop) sim.step();
+  const double v1 = p.vx[0], t1 = sim.time();
+  while (sim.time() < 0.7 * t_stop) sim.step();
+  const double v2 = p.vx[0], t2 = sim.time();
+  CHECK((v1 - v2) / (t2 - t1) == doctest::Approx(expected).epsilon(0.02));
+  CHECK(std::fabs(v2 + p.omega[0] * r) < 1e-3 * v2);  // still rolling, not sliding
+}
+
+TEST_CASE("rolling sds between disks: counter-spinning disks held by cohesion lose spin at R_eff mu_roll 2 F_c / I (2%), angular momentum kept") {
+  // Two equal disks side by side spinning at +omega and -omega roll on each other without
+  // slipping; at zero load (g = 0) the Hertz force balances F_c, so the critical force is 2 F_c
+  // and each disk's torque is R_eff mu_roll 2 F_c against I = 2/5 m R^2.
+  const double r = 1e-4, phi = 2e-3, mu_roll = 0.1, r_eff = 0.5 * r, omega0 = 100.0;
+  RunConfig c = material(0.5, phi);
+  c.material.rolling_resistance = RollingModel::sds;
+  c.material.rolling_stiffness_N_per_m = 1.0;
+  c.material.rolling_damping_N_s_per_m = 0.0;
+  c.material.rolling_friction = mu_roll;
+  const DerivedMaterial m = derive_material(c);
+  const double mass = sphere_mass(r, m.density_kg_m3), f_c = 2 * std::numbers::pi * phi * r_eff;
+  const double expected = r_eff * mu_roll * 2 * f_c / (0.4 * mass * r * r);
+  const double overlap = std::pow(f_c / (m.law.normal_stiffness_Pa * std::sqrt(r_eff)), 2.0 / 3.0);
+  SimulationSetup s = default_simulation_setup(c);
+  s.material = m;
+  s.dt_s = hertz_dt(c, r);
+  s.gravity_m_per_s2 = 0.0;
+  s.skin_m = 0.5 * r;
+  s.cell_size_m = 4 * r;
+  s.capacity = 2;
+  Simulation sim(s);
+  sim.add_particle(0.0, 0.0, r);
+  sim.add_particle(2 * r - overlap, 0.0, r);
+  Particles& p = sim.particles_mutable();
+  p.omega[0] = omega0;
+  p.omega[1] = -omega0;
+  const double t_stop = omega0 / expected;
+  while (sim.time() < 0.1 * t_stop) sim.step();
+  const double w1 = p.omega[0], t1 = sim.time();
+  while (sim.time() < 0.7 * t_stop) sim.step();
+  const double w2 = p.omega[0], t2 = sim.time();
+  REQUIRE(sim.steps() > 200);  // resolved in time
+  CHECK((w1 - w2) / (t2 - t1) == doctest::Approx(expected).epsilon(0.02));
+  CHECK(std::fabs(p.omega[0] + p.omega[1]) < 1e-9 * omega0);             // equal and opposite torques
+  CHECK(std::fabs(p.x[1] - p.x[0] - (2 * r - overlap)) < 0.05 * overlap);  // still held together
+}
+
 TEST_CASE("JKR: two disks pulled apart hold to the pull-off distance, pulling at most 3 pi gamma R_eff (1%); they close only at touching") {
   const double r = 1e-4, phi = 0.05, r_eff = 0.5 * r;
   RunConfig c = material(0.5, phi);
