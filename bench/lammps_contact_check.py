@@ -67,116 +67,6 @@ def clogmap_contact(binary, speed, wall, sets):
     return json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
 
 
-def lammps_collision(lmp, workdir, name, speed, wall, dt, pair_lines, wall_fix, t_contact):
-    """Head-on collision along x; returns (restitution, contact time)."""
-    gap = 1e-10  # start just apart: the approach takes no time worth counting
-    steps = int(math.ceil((3.0 * t_contact + gap / speed) / dt))
-    if wall:
-        atoms = f"create_atoms 1 single {R + gap!r} 0 0\n"
-        velocity = f"velocity all set {-speed!r} 0 0\n"
-        gap_var = f"variable gap equal x[1]-{R!r}\n"
-        vout = "vx[1]"
-        walls = ("region solid block -0.0005 0 -0.0005 0.0005 -0.01 0.01 side out units box\n"
-                 "region far block 0.0008 0.0009 0.0008 0.0009 -0.01 0.01 side out units box\n"
-                 "region outside intersect 2 solid far\n"
-                 f"{wall_fix} region outside\n")
-    else:
-        atoms = (f"create_atoms 1 single {-(R + gap / 2)!r} 0 0\n"
-                 f"create_atoms 1 single {R + gap / 2!r} 0 0\n")
-        velocity = (f"group a id 1\ngroup b id 2\nvelocity a set {speed / 2!r} 0 0\n"
-                    f"velocity b set {-speed / 2!r} 0 0\n")
-        gap_var = f"variable gap equal x[2]-x[1]-{2 * R!r}\n"
-        vout = "(vx[2]-vx[1])"
-        walls = ""
-    script = f"""units si
-dimension 2
-atom_style sphere
-atom_modify map array
-boundary f f p
-newton off
-comm_modify vel yes
-region box block -0.001 0.001 -0.001 0.001 -0.5 0.5
-create_box 1 box
-{atoms}set atom * diameter {2 * R!r} density {RHO!r}
-{velocity}{pair_lines}
-neighbor 1e-5 bin
-neigh_modify delay 0 every 1 check yes
-{walls}fix integrate all nve/sphere
-fix twod all enforce2d
-timestep {dt!r}
-{gap_var}variable touching equal v_gap<0
-fix contact all ave/time 1 {steps} {steps} v_touching
-thermo {steps}
-run {steps}
-print "RESULT $({vout}:%.15g) $(f_contact:%.15g)"
-"""
-    path = os.path.join(workdir, f"in.{name}")
-    with open(path, "w") as f:
-        f.write(script)
-    log = os.path.join(workdir, f"log.{name}")
-    run = subprocess.run([lmp, "-in", path, "-log", log, "-screen", "none"], cwd=workdir,
-                         capture_output=True, text=True)
-    with open(log) as f:
-        for line in f:
-            if line.startswith("RESULT"):
-                _, v_out, fraction = line.split()
-                e = float(v_out) / speed
-                return e, float(fraction) * steps * dt
-    raise RuntimeError(f"no RESULT in {log} ({run.stderr.strip()})")
-
-
-def lammps_oblique(lmp, workdir, name, speed, angle_deg, dt, pair_lines, t_contact):
-    """Oblique disk-disk impact in clogmap's own geometry (engine/collision.cpp): disk 1 above
-    disk 2, n = +y, approach speed split by momentum (equal disks: halves). Returns (e, ratio of
-    the contact-point tangential velocity out/in, omega of disk 1)."""
-    a = math.radians(angle_deg)
-    vn, vt = -speed * math.cos(a), speed * math.sin(a)
-    gap = 1e-10
-    steps = int(math.ceil((3.0 * t_contact) / dt))
-    script = f"""units si
-dimension 2
-atom_style sphere
-atom_modify map array
-boundary f f p
-newton off
-comm_modify vel yes
-region box block -0.001 0.001 -0.001 0.001 -0.5 0.5
-create_box 1 box
-create_atoms 1 single 0 {2 * R + gap!r} 0
-create_atoms 1 single 0 0 0
-set atom * diameter {2 * R!r} density {RHO!r}
-group a id 1
-group b id 2
-velocity a set {vt / 2!r} {vn / 2!r} 0
-velocity b set {-vt / 2!r} {-vn / 2!r} 0
-{pair_lines}
-neighbor 1e-5 bin
-neigh_modify delay 0 every 1 check yes
-fix integrate all nve/sphere
-fix twod all enforce2d
-timestep {dt!r}
-compute spin all property/atom omegaz
-variable w1 equal c_spin[1]
-variable w2 equal c_spin[2]
-thermo_style custom step v_w1 v_w2
-thermo {steps}
-run {steps}
-print "RESULT $((vy[1]-vy[2]):%.15g) $((vx[1]-vx[2]+v_w1*{R!r}+v_w2*{R!r}):%.15g) $(v_w1:%.15g)"
-"""
-    path = os.path.join(workdir, f"in.{name}")
-    with open(path, "w") as f:
-        f.write(script)
-    log = os.path.join(workdir, f"log.{name}")
-    run = subprocess.run([lmp, "-in", path, "-log", log, "-screen", "none"], cwd=workdir,
-                         capture_output=True, text=True)
-    with open(log) as f:
-        for line in f:
-            if line.startswith("RESULT"):
-                _, vn_out, vt_out, w1 = line.split()
-                return -float(vn_out) / vn, float(vt_out) / vt, float(w1)
-    raise RuntimeError(f"no RESULT in {log} ({run.stderr.strip()})")
-
-
 LAMMPS_HEADER = """units si
 dimension 2
 atom_style sphere
@@ -199,6 +89,87 @@ def run_lammps(lmp, workdir, name, script):
     if run.returncode != 0:
         raise RuntimeError(f"LAMMPS failed on {path} ({run.stderr.strip()})")
     return log
+
+
+def lammps_result(lmp, workdir, name, script):
+    """Runs `script` and returns the fields of its line `RESULT ...` (numbers)."""
+    log = run_lammps(lmp, workdir, name, script)
+    with open(log) as f:
+        for line in f:
+            if line.startswith("RESULT"):
+                return [float(x) for x in line.split()[1:]]
+    raise RuntimeError(f"no RESULT in {log}")
+
+
+def lammps_collision(lmp, workdir, name, speed, wall, dt, pair_lines, wall_fix, t_contact):
+    """Head-on collision along x; returns (restitution, contact time)."""
+    gap = 1e-10  # start just apart: the approach takes no time worth counting
+    steps = int(math.ceil((3.0 * t_contact + gap / speed) / dt))
+    if wall:
+        atoms = f"create_atoms 1 single {R + gap!r} 0 0\n"
+        velocity = f"velocity all set {-speed!r} 0 0\n"
+        gap_var = f"variable gap equal x[1]-{R!r}\n"
+        vout = "vx[1]"
+        walls = ("region solid block -0.0005 0 -0.0005 0.0005 -0.01 0.01 side out units box\n"
+                 "region far block 0.0008 0.0009 0.0008 0.0009 -0.01 0.01 side out units box\n"
+                 "region outside intersect 2 solid far\n"
+                 f"{wall_fix} region outside\n")
+    else:
+        atoms = (f"create_atoms 1 single {-(R + gap / 2)!r} 0 0\n"
+                 f"create_atoms 1 single {R + gap / 2!r} 0 0\n")
+        velocity = (f"group a id 1\ngroup b id 2\nvelocity a set {speed / 2!r} 0 0\n"
+                    f"velocity b set {-speed / 2!r} 0 0\n")
+        gap_var = f"variable gap equal x[2]-x[1]-{2 * R!r}\n"
+        vout = "(vx[2]-vx[1])"
+        walls = ""
+    script = LAMMPS_HEADER + f"""{atoms}set atom * diameter {2 * R!r} density {RHO!r}
+{velocity}{pair_lines}
+neighbor 1e-5 bin
+neigh_modify delay 0 every 1 check yes
+{walls}fix integrate all nve/sphere
+fix twod all enforce2d
+timestep {dt!r}
+{gap_var}variable touching equal v_gap<0
+fix contact all ave/time 1 {steps} {steps} v_touching
+thermo {steps}
+run {steps}
+print "RESULT $({vout}:%.15g) $(f_contact:%.15g)"
+"""
+    v_out, fraction = lammps_result(lmp, workdir, name, script)
+    return v_out / speed, fraction * steps * dt
+
+
+def lammps_oblique(lmp, workdir, name, speed, angle_deg, dt, pair_lines, t_contact):
+    """Oblique disk-disk impact in clogmap's own geometry (engine/collision.cpp): disk 1 above
+    disk 2, n = +y, approach speed split by momentum (equal disks: halves). Returns (e, ratio of
+    the contact-point tangential velocity out/in, omega of disk 1)."""
+    a = math.radians(angle_deg)
+    vn, vt = -speed * math.cos(a), speed * math.sin(a)
+    gap = 1e-10
+    steps = int(math.ceil((3.0 * t_contact) / dt))
+    script = LAMMPS_HEADER + f"""create_atoms 1 single 0 {2 * R + gap!r} 0
+create_atoms 1 single 0 0 0
+set atom * diameter {2 * R!r} density {RHO!r}
+group a id 1
+group b id 2
+velocity a set {vt / 2!r} {vn / 2!r} 0
+velocity b set {-vt / 2!r} {-vn / 2!r} 0
+{pair_lines}
+neighbor 1e-5 bin
+neigh_modify delay 0 every 1 check yes
+fix integrate all nve/sphere
+fix twod all enforce2d
+timestep {dt!r}
+compute spin all property/atom omegaz
+variable w1 equal c_spin[1]
+variable w2 equal c_spin[2]
+thermo_style custom step v_w1 v_w2
+thermo {steps}
+run {steps}
+print "RESULT $((vy[1]-vy[2]):%.15g) $((vx[1]-vx[2]+v_w1*{R!r}+v_w2*{R!r}):%.15g) $(v_w1:%.15g)"
+"""
+    vn_out, vt_out, w1 = lammps_result(lmp, workdir, name, script)
+    return -vn_out / vn, vt_out / vt, w1
 
 
 def lammps_pull_off(lmp, workdir, phi, speed, dt, start_overlap, travel):

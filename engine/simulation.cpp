@@ -24,6 +24,15 @@ SimulationSetup default_simulation_setup(const RunConfig& config) {
           .instruction_set = instruction_set_from_environment()};
 }
 
+SimulationSetup few_disks_setup(const RunConfig& config, double radius_m, std::size_t capacity) {
+  SimulationSetup s = default_simulation_setup(config);
+  s.gravity_m_per_s2 = 0.0;
+  s.skin_m = 0.5 * radius_m;
+  s.cell_size_m = 4 * radius_m;
+  s.capacity = capacity;
+  return s;
+}
+
 void Particles::reserve(std::size_t n) {
   for (auto* v : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &radius, &mass, &inv_mass, &inv_inertia}) v->reserve(n);
   id.reserve(n);

@@ -47,6 +47,11 @@ struct SimulationSetup {
 // CLOGMAP_ISA). Callers set the rest by name.
 SimulationSetup default_simulation_setup(const RunConfig& config = {});
 
+// A setup for a handful of disks of radius about `radius_m` (binary experiments, probes and
+// physics tests): default_simulation_setup's, without gravity, with a skin of R/2, cells of
+// 4 R and room for `capacity` disks. Callers set dt, gravity and walls by name.
+SimulationSetup few_disks_setup(const RunConfig& config, double radius_m, std::size_t capacity);
+
 class Simulation {
  public:
   explicit Simulation(SimulationSetup setup);

@@ -96,13 +96,10 @@ namespace {
 
 // A disk on a flat wall (y = 0) under gravity, started at `overlap` at rest.
 Simulation disk_on_floor(const RunConfig& c, double r, double overlap, double g, double dt) {
-  SimulationSetup s = default_simulation_setup(c);
+  SimulationSetup s = few_disks_setup(c, r, 1);
   s.dt_s = dt;
   s.gravity_m_per_s2 = g;
   s.walls = {{-1.0, 0.0, 1.0, 0.0, true, true}};
-  s.skin_m = 0.5 * r;
-  s.cell_size_m = 4 * r;
-  s.capacity = 1;
   Simulation sim(s);
   sim.add_particle(0.0, r - overlap, r);
   return sim;
@@ -145,14 +142,10 @@ TEST_CASE("§7.3 cohesion: quasi-static pull-off force 2 pi phi R within 1% (a d
     // Start at the equilibrium overlap when one exists (F_c > m g), else at a small overlap.
     const double net = std::max(f_c - mass * g, 1e-3 * mass * g);
     const double overlap = std::pow(net / (m.law.normal_stiffness_Pa * std::sqrt(r)), 2.0 / 3.0);
-    SimulationSetup s = default_simulation_setup(c);
-    s.material = m;
+    SimulationSetup s = few_disks_setup(c, r, 1);
     s.dt_s = hertz_dt(c, r);
     s.gravity_m_per_s2 = g;
     s.walls = {{1.0, 0.0, -1.0, 0.0, true, true}};
-    s.skin_m = 0.5 * r;
-    s.cell_size_m = 4 * r;
-    s.capacity = 1;
     Simulation sim(s);
     sim.add_particle(0.0, -(r - overlap), r);
     for (int k = 0; k < 20000; ++k) sim.step();
@@ -188,14 +181,10 @@ InclineMotion roll_down(double theta_deg, double mu) {
   // Slope descending towards +x; start at the static normal overlap.
   const double ux = std::cos(theta), uy = -std::sin(theta), nx = std::sin(theta), ny = std::cos(theta);
   const double overlap = std::pow(mass * g * std::cos(theta) / (m.law.normal_stiffness_Pa * std::sqrt(r)), 2.0 / 3.0);
-  SimulationSetup s = default_simulation_setup(c);
-  s.material = m;
+  SimulationSetup s = few_disks_setup(c, r, 1);
   s.dt_s = hertz_dt(c, r);
   s.gravity_m_per_s2 = g;
   s.walls = {{-0.1 * ux, -0.1 * uy, 0.1 * ux, 0.1 * uy, true, true}};
-  s.skin_m = 0.5 * r;
-  s.cell_size_m = 4 * r;
-  s.capacity = 1;
   Simulation sim(s);
   sim.add_particle(nx * (r - overlap), ny * (r - overlap), r);
   const Particles& p = sim.particles();
@@ -359,13 +348,8 @@ TEST_CASE("rolling sds between disks: counter-spinning disks held by cohesion lo
   const double mass = sphere_mass(r, m.density_kg_m3), f_c = 2 * std::numbers::pi * phi * r_eff;
   const double expected = r_eff * mu_roll * 2 * f_c / (0.4 * mass * r * r);
   const double overlap = std::pow(f_c / (m.law.normal_stiffness_Pa * std::sqrt(r_eff)), 2.0 / 3.0);
-  SimulationSetup s = default_simulation_setup(c);
-  s.material = m;
+  SimulationSetup s = few_disks_setup(c, r, 2);
   s.dt_s = hertz_dt(c, r);
-  s.gravity_m_per_s2 = 0.0;
-  s.skin_m = 0.5 * r;
-  s.cell_size_m = 4 * r;
-  s.capacity = 2;
   Simulation sim(s);
   sim.add_particle(0.0, 0.0, r);
   sim.add_particle(2 * r - overlap, 0.0, r);
@@ -393,13 +377,8 @@ TEST_CASE("JKR: two disks pulled apart hold to the pull-off distance, pulling at
   const double pull_off_distance =
       std::cbrt(3.0 * std::numbers::pi * std::numbers::pi * gamma * gamma * r_eff / (16.0 * e * e));
   const double a0 = std::cbrt(9.0 * std::numbers::pi * gamma * r_eff * r_eff / e);
-  SimulationSetup s = default_simulation_setup(c);
-  s.material = m;
+  SimulationSetup s = few_disks_setup(c, r, 2);
   s.dt_s = 1e-8;
-  s.gravity_m_per_s2 = 0.0;
-  s.skin_m = 0.5 * r;
-  s.cell_size_m = 4 * r;
-  s.capacity = 2;
   Simulation sim(s);
   // Disk 0 at the origin, disk 1 at +x from the zero-load overlap a0^2/(3 R_eff) on, moved
   // quasi-statically (no velocity, so no damping) in steps of 1e-4 of the pull-off distance.
