@@ -484,3 +484,37 @@ TEST_CASE("boundary e2e: shards extended one at a time and merged again equal th
   REQUIRE_MESSAGE(whole.status == 0, whole.err);
   check_same_as_reference_search(merged, tmp.path());
 }
+
+TEST_CASE("boundary e2e: a joint search gives the same bits on 1 and 2 threads and writes every dataset schemas/results.md lists for it") {
+  t::TempDir tmp;
+  clogmap::sweep::json spec = clogmap::config::read_json_file(sweep_under_test().spec());
+  spec["grid"]["gravity_G"] = {1.0, 0.38, 0.16};  // the joint model's quadratic centre needs three points
+  spec["boundary"]["strategy"] = "joint";
+  t::write_text(tmp / "joint.json", spec.dump(2));
+  for (const char* threads : {"1", "2"}) {
+    const t::Result r = t::run({CLOGMAP_BINARY, "sweep", (tmp / "joint.json").string(), "--out",
+                                (tmp / (std::string("out") + threads)).string(), "--threads", threads, "--quiet",
+                                "--no-plots"},
+                               tmp.path());
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+  }
+  for (const char* file : {"results.h5", "boundary.csv"}) {
+    CAPTURE(file);
+    CHECK(t::read_file(tmp / "out1" / file) == t::read_file(tmp / "out2" / file));
+  }
+  const std::vector<std::string> wanted = documented_datasets("### `results.h5` of a joint search", "\n## ");
+  REQUIRE(wanted.size() >= 15);
+  if (!fs::exists("/usr/bin/python3")) {
+    MESSAGE("no /usr/bin/python3: skipped the h5py read-back");
+    return;
+  }
+  t::write_text(tmp / "list.py", "import h5py, sys\nf = h5py.File(sys.argv[1], 'r')\n"
+                                 "f.visititems(lambda n, o: print(n) if isinstance(o, h5py.Dataset) else None)\n");
+  const t::Result py =
+      t::run({"/usr/bin/python3", (tmp / "list.py").string(), (tmp / "out1" / "results.h5").string()}, tmp.path());
+  REQUIRE_MESSAGE(py.status == 0, py.err);
+  for (const std::string& name : wanted) {
+    CAPTURE(name);
+    CHECK(py.out.find(name + "\n") != std::string::npos);
+  }
+}
