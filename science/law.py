@@ -12,7 +12,7 @@ point weighted by its interval's width in ln, sigma = ln(hi/lo) / (2 x 1.96)), w
 covariance of (a, b), the chi-square of the residuals and its p-value (lack of fit). The file
 keeps the points, the fit, the domain (the search's base run config, which `clogmap predict`
 resolves to compare a user's config with) and the provenance (folder, spec hash, model
-version, the commit that last changed the folder).
+version, the commit that last changed the folder's data: results.h5, not its figures).
 """
 import json
 import math
@@ -70,7 +70,8 @@ def main(folder, out):
     residual = (y - design @ np.array([a, b])) / sigma
     chi2, dof = float(residual @ residual), len(points) - 2
     root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
-    revision = subprocess.run(["git", "log", "-1", "--format=%H", "--", os.path.abspath(folder)], capture_output=True,
+    data = os.path.join(os.path.abspath(folder), "results.h5")  # a redrawn figure is not new data
+    revision = subprocess.run(["git", "log", "-1", "--format=%H", "--", data], capture_output=True,
                               text=True, cwd=root).stdout.strip()
     law = {
         "about": "Bo_c(kappa) for `clogmap predict`: ln Bo_c = a + b ln(kappa/kappa0), Bo_c = phi_c/(rho g <R>^2), "
