@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "config/run_config_json.hpp"
+#include "engine/resumable_run.hpp"
 #include "engine/run.hpp"
 #include "sweep/boundary.hpp"
 #include "sweep/checkpoint.hpp"
@@ -15,6 +16,7 @@
 #include "sweep/hash.hpp"
 #include "sweep/scheduler.hpp"
 #include "sweep/spec.hpp"
+#include "sweep/status_text.hpp"
 #include "sweep/tasks.hpp"
 #include "sweep_test_support.hpp"
 
