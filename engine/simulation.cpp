@@ -24,6 +24,15 @@ SimulationSetup default_simulation_setup(const RunConfig& config) {
           .instruction_set = instruction_set_from_environment()};
 }
 
+SimulationSetup few_disks_setup(const RunConfig& config, double radius_m, std::size_t capacity) {
+  SimulationSetup s = default_simulation_setup(config);
+  s.gravity_m_per_s2 = 0.0;
+  s.skin_m = 0.5 * radius_m;
+  s.cell_size_m = 4 * radius_m;
+  s.capacity = capacity;
+  return s;
+}
+
 void Particles::reserve(std::size_t n) {
   for (auto* v : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &radius, &mass, &inv_mass, &inv_inertia}) v->reserve(n);
   id.reserve(n);
@@ -325,7 +334,7 @@ void Simulation::pair_chunk(std::size_t chunk, StepFlags& flags) {
                             p_.omega.data(), p_.radius.data(), pair_i_.data(), pair_j_.data(),
                             pair_radius_sum_.data(), pair_const_, pair_state_};
   const ContactLaw& law = setup_.material.law;
-  fill_pair_block(setup_.instruction_set, law, sources, begin, end, b);
+  pack_pair_block(setup_.instruction_set, law, sources, begin, end, b);
   evaluate_pair_block(setup_.instruction_set, law, setup_.dt_s, b);
   with_stored_fields(law, [&]<unsigned kStored>() { scatter_pairs<kStored>(flags); });
 }
@@ -361,7 +370,7 @@ void Simulation::scatter_pairs(StepFlags& flags) {
 }
 
 void Simulation::wall_contacts(std::size_t begin, std::size_t end, StepFlags& flags) {
-  // Entries [begin, end) of the wall list, in the pair loop's scheme (fill_wall_block): a wall
+  // Entries [begin, end) of the wall list, in the pair loop's scheme (pack_wall_block): a wall
   // contact is a pair with a disk of zero radius, mass and speed at the closest point; the
   // forces are added in list order, so the bits are those of a scalar loop over the entries.
   const WallSources sources{p_.x.data(),      p_.y.data(),      p_.vx.data(),    p_.vy.data(),
@@ -371,7 +380,7 @@ void Simulation::wall_contacts(std::size_t begin, std::size_t end, StepFlags& fl
   PairBlock& b = *block_;
   const ContactLaw& law = setup_.material.wall_law;
   for (std::size_t first = begin; first < end; first += PairBlock::kCapacity) {
-    fill_wall_block(setup_.instruction_set, law, sources, first, std::min(end, first + PairBlock::kCapacity), b);
+    pack_wall_block(setup_.instruction_set, law, sources, first, std::min(end, first + PairBlock::kCapacity), b);
     evaluate_pair_block(setup_.instruction_set, law, setup_.dt_s, b);
     with_stored_fields(law, [&]<unsigned kStored>() { scatter_walls<kStored>(flags); });
   }

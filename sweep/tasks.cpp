@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 #include <unordered_set>
 
+#include "config/inert_keys.hpp"
 #include "config/json_path.hpp"
 #include "config/run_config_json.hpp"
 #include "engine/config.hpp"
@@ -27,8 +29,11 @@ json resolve_point(const SweepSpec& spec, const std::vector<std::size_t>& index,
   json user = spec.base;
   for (std::size_t a = 0; a < spec.grid.size(); ++a)
     if (use[a]) config::set_path(user, spec.grid[a].path, spec.grid[a].values[index[a]]);
+  // A searched axis that chooses a mode sets what the outer point leaves open: its runs, each
+  // with the axis value, are judged instead (boundary_run_config, check_boundary_range).
+  const bool judged_per_run = spec.boundary && config::is_mode_key(spec.boundary->axis);
   try {
-    return config::resolve_run_json(user);
+    return config::resolve_run_json(user, {}, judged_per_run ? config::InertKeys::allow : config::InertKeys::refuse);
   } catch (const InputError& e) {
     std::size_t culprit = spec.grid.size();
     std::size_t used = 0;
@@ -151,6 +156,25 @@ TaskSet expand_tasks(const SweepSpec& spec) {
     }
   }
   return set;
+}
+
+std::vector<json> records_by_task(const TaskSet& tasks, const std::vector<json>& journal_records,
+                                  std::size_t* foreign) {
+  std::unordered_map<std::uint64_t, std::size_t> index_of;
+  for (const Task& t : tasks.tasks) index_of.emplace(t.id, t.index);
+  std::vector<json> by_task(tasks.tasks.size());
+  for (const json& record : journal_records) {
+    std::uint64_t id = 0;
+    if (!record.contains("id") || !record["id"].is_string() || !parse_hex64(record["id"].get<std::string>(), id))
+      continue;
+    const auto it = index_of.find(id);
+    if (it == index_of.end()) {
+      if (foreign != nullptr) ++*foreign;
+    } else if (by_task[it->second].is_null()) {
+      by_task[it->second] = record;
+    }
+  }
+  return by_task;
 }
 
 }  // namespace clogmap::sweep
