@@ -10,6 +10,7 @@
 
 #include "config/run_config_json.hpp"
 #include "engine/recirculation.hpp"
+#include "engine/resumable_run.hpp"
 #include "engine/run.hpp"
 
 using namespace clogmap;
