@@ -7,7 +7,7 @@ namespace clogmap::config {
 
 bool is_mode_key(const std::string& dotted) {
   for (const char* key : {"preset", "particles.diameter.distribution", "damping.mode", "damping.gamma_n_from",
-                          "damping.gamma_n_per_m_s", "dt_s", "material.rolling_resistance",
+                          "damping.gamma_n_per_m_s", "dt_s", "material.rolling_resistance", "recirculate",
                           "material.cohesion_N_per_m", "material.wall_cohesion_N_per_m"})
     if (dotted == key) return true;
   return false;
@@ -56,6 +56,9 @@ std::vector<InertKey> inert_keys(const engine::RunConfig& c, const json& resolve
     for (const char* key : {"material.rolling_stiffness_N_per_m", "material.rolling_damping_N_s_per_m",
                             "material.rolling_friction"})
       add(key, "material.rolling_resistance=\"none\"");
+
+  // A grain count ends only a recirculating run (without it the run ends drained at 95 % of N).
+  if (!c.recirculate) add("recirculate_grains", "recirculate=false");
 
   // The cohesion model chooses how a work of adhesion acts; with none, between disks or at the
   // walls, both models are the same Hertz contact.
