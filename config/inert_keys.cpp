@@ -1,5 +1,7 @@
 #include "config/inert_keys.hpp"
 
+#include <algorithm>
+
 #include "config/json_path.hpp"
 #include "config/run_config_json.hpp"
 
@@ -7,8 +9,7 @@ namespace clogmap::config {
 
 bool is_mode_key(const std::string& dotted) {
   for (const char* key : {"preset", "particles.diameter.distribution", "damping.mode", "damping.gamma_n_from",
-                          "damping.gamma_n_per_m_s", "dt_s", "material.rolling_resistance", "recirculate",
-                          "material.cohesion_N_per_m", "material.wall_cohesion_N_per_m"})
+                          "damping.gamma_n_per_m_s", "dt_s", "material.rolling_resistance", "recirculate"})
     if (dotted == key) return true;
   return false;
 }
@@ -65,15 +66,21 @@ std::vector<InertKey> inert_keys(const engine::RunConfig& c, const json& resolve
   const double wall_phi = c.material.wall_cohesion_N_per_m < 0 ? c.material.cohesion_N_per_m
                                                                : c.material.wall_cohesion_N_per_m;
   if (c.material.cohesion_N_per_m == 0 && wall_phi == 0)
-    add("material.cohesion_model", "material.cohesion_N_per_m=0 (no cohesion, at the walls either)");
+    out.push_back({"material.cohesion_model", "material.cohesion_N_per_m=0 (no cohesion, at the walls either)",
+                   {"material.cohesion_N_per_m", "material.wall_cohesion_N_per_m"}});
 
   // force_dt only lets a given dt_s exceed the stable bound.
   if (!(c.dt_s > 0)) add("force_dt", mode_of("dt_s"));
   return out;
 }
 
-void refuse_inert_keys(const engine::RunConfig& typed, const json& resolved, const json& defaults) {
+void refuse_inert_keys(const engine::RunConfig& typed, const json& resolved, const json& defaults,
+                       const std::vector<std::string>& set_per_task) {
   for (const InertKey& inert : inert_keys(typed, resolved)) {
+    const bool decided_per_task = std::any_of(inert.causes.begin(), inert.causes.end(), [&](const std::string& c) {
+      return std::find(set_per_task.begin(), set_per_task.end(), c) != set_per_task.end();
+    });
+    if (decided_per_task) continue;
     const json* value = find_path(resolved, inert.key);
     const json* fallback = find_path(defaults, inert.key);
     if (value != nullptr && fallback != nullptr && *value != *fallback)

@@ -269,7 +269,8 @@ void apply_set(json& tree, const std::string& assignment) {
   }
 }
 
-json resolve_run_json(const json& user, const std::vector<std::string>& sets, InertKeys inert) {
+json resolve_run_json(const json& user, const std::vector<std::string>& sets, InertKeys inert,
+                      const std::vector<std::string>& set_per_task) {
   if (!user.is_object()) throw InputError("", std::string("expected an object, got ") + type_name(user));
   std::string preset = default_run_json()["preset"];
   if (user.contains("preset")) {
@@ -290,7 +291,7 @@ json resolve_run_json(const json& user, const std::vector<std::string>& sets, In
   tree["preset"] = preset;
   // Validate now so every caller gets the error at resolution time.
   const engine::RunConfig typed = to_run_config(tree);
-  if (inert == InertKeys::refuse) refuse_inert_keys(typed, tree, preset_defaults(preset));
+  if (inert == InertKeys::refuse) refuse_inert_keys(typed, tree, preset_defaults(preset), set_per_task);
   // The keys that say how a size table is read came after results were pinned (result JSONs,
   // task ids, checkpoints): without a table they have no effect, and at their defaults they stay
   // out of the resolved config, so that every config from before them resolves to the same text.

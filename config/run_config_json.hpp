@@ -41,9 +41,12 @@ json preset_defaults(const std::string& preset);
 // (particles.diameter.table_basis, table_cumulative) at their defaults: added later, they would
 // change the text every earlier config resolves to.
 // Keys without effect under the chosen modes (config/inert_keys.hpp) are refused too, unless
-// `inert` is allow: for a sweep's base alone, whose modes a grid axis may still change.
+// `inert` is allow: for a sweep's base alone, whose modes a grid axis may still change. Keys
+// made inert by a value in `set_per_task` (a sweep's axes, whose values each task sets) are
+// left to each task's resolution.
 enum class InertKeys { refuse, allow };
-json resolve_run_json(const json& user, const std::vector<std::string>& sets = {}, InertKeys inert = InertKeys::refuse);
+json resolve_run_json(const json& user, const std::vector<std::string>& sets = {}, InertKeys inert = InertKeys::refuse,
+                      const std::vector<std::string>& set_per_task = {});
 
 // Overlay `overrides` onto `base` key by key (objects merge, everything else replaces);
 // unknown keys or wrong types throw InputError with `path_prefix` + the key's path.

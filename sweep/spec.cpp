@@ -308,15 +308,20 @@ SweepSpec parse_spec(const json& document) {
   if (!document.contains("grid")) throw InputError("grid", "required (an object of axes)");
   const json& grid = document["grid"];
   if (!grid.is_object()) throw InputError("grid", std::string("expected an object of axes, got ") + type_name(grid));
-  // A base key without effect under the base's modes is the base's error, unless an axis (a
-  // grid axis or the searched one) changes a mode: then it is judged at each task.
+  // A base key without effect under the base's modes is the base's error, unless an axis
+  // changes a mode: then it is judged at each grid point (expand_tasks). A key made inert by
+  // an axis's plain value (JKR at the base's zero cohesion) is judged at each task.
   bool mode_axis = false;
-  for (const auto& [key, axis] : grid.items()) mode_axis = mode_axis || config::is_mode_key(key);
+  std::vector<std::string> axes;
+  for (const auto& [key, axis] : grid.items()) {
+    mode_axis = mode_axis || config::is_mode_key(key);
+    axes.push_back(key);
+  }
   if (document.contains("boundary") && document["boundary"].is_object() && document["boundary"].contains("axis") &&
       document["boundary"]["axis"].is_string())
-    mode_axis = mode_axis || config::is_mode_key(document["boundary"]["axis"].get<std::string>());
+    axes.push_back(document["boundary"]["axis"].get<std::string>());
   try {
-    (void)config::resolve_run_json(spec.base, {}, mode_axis ? config::InertKeys::allow : config::InertKeys::refuse);
+    (void)config::resolve_run_json(spec.base, {}, mode_axis ? config::InertKeys::allow : config::InertKeys::refuse, axes);
   } catch (const InputError& e) {
     throw InputError(e.path().empty() ? "base" : "base." + e.path(), error_reason(e));
   }

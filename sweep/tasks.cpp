@@ -5,7 +5,6 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "config/inert_keys.hpp"
 #include "config/json_path.hpp"
 #include "config/run_config_json.hpp"
 #include "engine/config.hpp"
@@ -29,11 +28,12 @@ json resolve_point(const SweepSpec& spec, const std::vector<std::size_t>& index,
   json user = spec.base;
   for (std::size_t a = 0; a < spec.grid.size(); ++a)
     if (use[a]) config::set_path(user, spec.grid[a].path, spec.grid[a].values[index[a]]);
-  // A searched axis that chooses a mode sets what the outer point leaves open: its runs, each
-  // with the axis value, are judged instead (boundary_run_config, check_boundary_range).
-  const bool judged_per_run = spec.boundary && config::is_mode_key(spec.boundary->axis);
+  // What the searched axis's value makes inert is judged at its runs (boundary_run_config,
+  // check_boundary_range), which set it.
+  std::vector<std::string> set_per_run;
+  if (spec.boundary) set_per_run.push_back(spec.boundary->axis);
   try {
-    return config::resolve_run_json(user, {}, judged_per_run ? config::InertKeys::allow : config::InertKeys::refuse);
+    return config::resolve_run_json(user, {}, config::InertKeys::refuse, set_per_run);
   } catch (const InputError& e) {
     std::size_t culprit = spec.grid.size();
     std::size_t used = 0;

@@ -252,6 +252,10 @@ TEST_CASE("sweep spec: the JKR model over a cohesion axis is judged at each task
   CHECK(zero_end.status == 2);
   CHECK(zero_end.err.find("boundary.range[0]: material.cohesion_model has no effect under material.cohesion_N_per_m=0") !=
         std::string::npos);
+  // Any other inert base key is still the base's error, named under base.
+  CHECK(error_of(json::parse(R"({"name": "j", "base": {"particles": {"diameter": {"sigma": 0.5}}}, "grid": {},
+      "boundary": {"axis": "material.cohesion_N_per_m", "range": [1e-4, 1e-2]}})"))
+            .rfind("base.particles.diameter.sigma: has no effect under", 0) == 0);
   // A point without any cohesion is named with its axis value; without a cohesion axis it is the base's error.
   CHECK(error_of(json::parse(R"({"name": "j", "base": {"material": {"cohesion_model": "jkr"}},
       "grid": {"material.cohesion_N_per_m": [0, 1e-2]}})"))
