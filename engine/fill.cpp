@@ -19,6 +19,13 @@ double mean_speed(const Particles& p) {
   return sum / static_cast<double>(p.size());
 }
 
+SimulationSetup hopper_simulation_setup(const RunConfig& config, const Hopper& hopper) {
+  SimulationSetup setup = default_simulation_setup(config);
+  setup.walls = hopper.walls;
+  setup.capacity = static_cast<std::size_t>(config.particles.count);
+  return setup;
+}
+
 namespace {
 
 double pile_top(const Particles& p, double floor_y) {

@@ -40,17 +40,6 @@ std::string snapshot_label(double t_s) {
   return buffer;
 }
 
-}  // namespace
-
-SimulationSetup hopper_simulation_setup(const RunConfig& config, const Hopper& hopper) {
-  SimulationSetup setup = default_simulation_setup(config);
-  setup.walls = hopper.walls;
-  setup.capacity = static_cast<std::size_t>(config.particles.count);
-  return setup;
-}
-
-namespace {
-
 void check_runnable(const RunConfig& config) {
   if (const std::string refusal = dt_refusal(config); !refusal.empty())
     throw std::invalid_argument("dt_s: " + refusal);
