@@ -86,12 +86,14 @@ namespace {
 // forgotten.
 template <unsigned kStored>
 inline void append_lane(PairBlock& b, std::size_t& m, bool touching, std::size_t k, std::uint32_t i, std::uint32_t j,
-                        double dx, double dy, double dist_sq, double radius_sum, ConstantsView constants,
-                        const StateView& state) {
+                        double dx, double dy, double dist_sq, double radius_sum, double radius_i, double radius_j,
+                        ConstantsView constants, const StateView& state) {
   b.dx[m] = dx;
   b.dy[m] = dy;
   b.dist_sq[m] = dist_sq;
   b.radius_sum[m] = radius_sum;
+  b.radius_i[m] = radius_i;
+  b.radius_j[m] = radius_j;
   b.effective_radius[m] = constants.effective_radius[k];
   b.damping[m] = constants.damping[k];
   for_each_stored_field<kStored>([&](auto field) { b.state[field][m] = state.field[field][k]; });
@@ -169,11 +171,14 @@ template <unsigned kStored, std::size_t... kField>
 template <unsigned kStored>
 [[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline void append_lanes(
     PairBlock& b, std::size_t& m, __mmask8 valid, __mmask8 touching, std::size_t k, __m256i i, __m256i j,
-    __m512d dx, __m512d dy, __m512d dist_sq, __m512d radius_sum, ConstantsView constants, const StateView& state) {
+    __m512d dx, __m512d dy, __m512d dist_sq, __m512d radius_sum, __m512d radius_i, __m512d radius_j,
+    ConstantsView constants, const StateView& state) {
   compress_store(b.dx + m, touching, dx);
   compress_store(b.dy + m, touching, dy);
   compress_store(b.dist_sq + m, touching, dist_sq);
   compress_store(b.radius_sum + m, touching, radius_sum);
+  compress_store(b.radius_i + m, touching, radius_i);
+  compress_store(b.radius_j + m, touching, radius_j);
   compress_store(b.effective_radius + m, touching, _mm512_maskz_loadu_pd(touching, constants.effective_radius + k));
   compress_store(b.damping + m, touching, _mm512_maskz_loadu_pd(touching, constants.damping + k));
   append_state<kStored>(b, m, valid, touching, k, state, std::make_index_sequence<kStateFieldCount>{});
@@ -194,13 +199,12 @@ void pack_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t
     const double radius_sum = s.radius_sum[k];
     const bool touching = pairs_touch<kHolds<kStored>>(dist_sq, radius_sum, reach_of<kStored>(s.constants, k),
                                                      closed_of<kStored>(s.state, k));
-    append_lane<kStored>(b, m, touching, k, i, j, dx, dy, dist_sq, radius_sum, s.constants, s.state);
+    append_lane<kStored>(b, m, touching, k, i, j, dx, dy, dist_sq, radius_sum, s.radius_i[k], s.radius_j[k],
+                         s.constants, s.state);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; ++l) {
     const std::uint32_t i = b.disk_i[l], j = b.disk_j[l];
-    b.radius_i[l] = s.radius[i];
-    b.radius_j[l] = s.radius[j];
     b.rvx[l] = s.vx[i] - s.vx[j];
     b.rvy[l] = s.vy[i] - s.vy[j];
     b.omega_i[l] = s.omega[i];
@@ -230,7 +234,9 @@ template <unsigned kStored>
     const __m512d radius_sum = _mm512_maskz_loadu_pd(valid, s.radius_sum + k);
     const __m512d limit = touch_limit<kStored>(valid, radius_sum, s.constants, s.state, k);
     const __mmask8 touching = _mm512_mask_cmp_pd_mask(valid, dist_sq, _mm512_mul_pd(limit, limit), _CMP_LT_OQ);
-    append_lanes<kStored>(b, m, valid, touching, k, i, j, dx, dy, dist_sq, radius_sum, s.constants, s.state);
+    append_lanes<kStored>(b, m, valid, touching, k, i, j, dx, dy, dist_sq, radius_sum,
+                          _mm512_maskz_loadu_pd(touching, s.radius_i + k), _mm512_maskz_loadu_pd(touching, s.radius_j + k),
+                          s.constants, s.state);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; l += 8) {
@@ -238,8 +244,6 @@ template <unsigned kStored>
     const __m256i i = _mm256_maskz_loadu_epi32(valid, b.disk_i + l);
     const __m256i j = _mm256_maskz_loadu_epi32(valid, b.disk_j + l);
 #define CLOGMAP_GATHER(index, base) _mm512_mask_i32gather_pd(zero, valid, index, base, 8)
-    _mm512_storeu_pd(b.radius_i + l, CLOGMAP_GATHER(i, s.radius));
-    _mm512_storeu_pd(b.radius_j + l, CLOGMAP_GATHER(j, s.radius));
     _mm512_storeu_pd(b.rvx + l, _mm512_sub_pd(CLOGMAP_GATHER(i, s.vx), CLOGMAP_GATHER(j, s.vx)));
     _mm512_storeu_pd(b.rvy + l, _mm512_sub_pd(CLOGMAP_GATHER(i, s.vy), CLOGMAP_GATHER(j, s.vy)));
     _mm512_storeu_pd(b.omega_i + l, CLOGMAP_GATHER(i, s.omega));
@@ -260,13 +264,11 @@ void pack_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
     const double r = s.radius[i];
     const bool touching = disk_touches_wall<kHolds<kStored>>(offset.counted, dist_sq, r, reach_of<kStored>(s.constants, k),
                                                            closed_of<kStored>(s.state, k));
-    append_lane<kStored>(b, m, touching, k, i, PairBlock::kNoDisk, dx, dy, dist_sq, r, s.constants, s.state);
+    append_lane<kStored>(b, m, touching, k, i, PairBlock::kNoDisk, dx, dy, dist_sq, r, r, 0.0, s.constants, s.state);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; ++l) {
     const std::uint32_t i = b.disk_i[l];
-    b.radius_i[l] = b.radius_sum[l];
-    b.radius_j[l] = 0.0;
     b.rvx[l] = s.vx[i];
     b.rvy[l] = s.vy[i];
     b.omega_i[l] = s.omega[i];
@@ -306,14 +308,12 @@ template <unsigned kStored>
     const __mmask8 touching =
         _mm512_mask_cmp_pd_mask(counted, _mm512_maskz_sqrt_pd(counted, dist_sq), limit, _CMP_LT_OQ);
     append_lanes<kStored>(b, m, valid, touching, k, i, _mm256_set1_epi32(static_cast<int>(PairBlock::kNoDisk)), dx, dy,
-                          dist_sq, r, s.constants, s.state);
+                          dist_sq, r, r, zero, s.constants, s.state);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; l += 8) {
     const __mmask8 valid = first_lanes(m - l);
     const __m256i i = _mm256_maskz_loadu_epi32(valid, b.disk_i + l);
-    _mm512_storeu_pd(b.radius_i + l, _mm512_loadu_pd(b.radius_sum + l));
-    _mm512_storeu_pd(b.radius_j + l, zero);
     _mm512_storeu_pd(b.rvx + l, _mm512_mask_i32gather_pd(zero, valid, i, s.vx, 8));
     _mm512_storeu_pd(b.rvy + l, _mm512_mask_i32gather_pd(zero, valid, i, s.vy, 8));
     _mm512_storeu_pd(b.omega_i + l, _mm512_mask_i32gather_pd(zero, valid, i, s.omega, 8));

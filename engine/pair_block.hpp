@@ -113,6 +113,7 @@ struct PairSources {
   const double *x, *y, *vx, *vy, *omega, *radius;
   const std::uint32_t *pair_i, *pair_j;
   const double* radius_sum;  // per pair, R_i + R_j
+  const double *radius_i, *radius_j;  // per pair, R_i and R_j: loaded as they lie, not gathered
   ConstantsView constants;
   StateView state;  // ContactState per entry; the filter forgets the open entries'
 };

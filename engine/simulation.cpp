@@ -49,7 +49,7 @@ Simulation::Simulation(SimulationSetup setup)
   removed_.reserve(n);
   // ~3 neighbours per disk in a dense 2D packing, plus the skin's: reserve generously.
   for (auto* v : {&pair_i_, &pair_j_}) v->reserve(8 * n);
-  pair_radius_sum_.reserve(8 * n);
+  for (auto* v : {&pair_radius_sum_, &pair_radius_i_, &pair_radius_j_}) v->reserve(8 * n);
   pair_const_.reserve(8 * n);
   pair_state_.reserve(8 * n);
   found_.reserve(8 * n);
@@ -250,7 +250,7 @@ void Simulation::rebuild() {
   finder_.find_pairs(p_.x.data(), p_.y.data(), p_.radius.data(), n, mat.law, skin_m_, setup_.cell_size_m, found_);
   pair_i_.clear();
   pair_j_.clear();
-  pair_radius_sum_.clear();
+  for (auto* v : {&pair_radius_sum_, &pair_radius_i_, &pair_radius_j_}) v->clear();
   pair_const_.clear();
   pair_state_.clear();
   std::size_t cursor = 0;
@@ -262,6 +262,8 @@ void Simulation::rebuild() {
     pair_j_.push_back(pair.j);
     const double radius_sum = p_.radius[pair.i] + p_.radius[pair.j];
     pair_radius_sum_.push_back(radius_sum);
+    pair_radius_i_.push_back(p_.radius[pair.i]);
+    pair_radius_j_.push_back(p_.radius[pair.j]);
     pair_const_.push_back(mat.law,
                           pair_constants(mat, p_.radius[pair.i], p_.radius[pair.j], p_.mass[pair.i], p_.mass[pair.j]),
                           radius_sum);
@@ -332,7 +334,8 @@ void Simulation::pair_chunk(std::size_t chunk, StepFlags& flags) {
   const std::size_t end = std::min(pair_i_.size(), begin + PairBlock::kCapacity);
   const PairSources sources{p_.x.data(),     p_.y.data(),      p_.vx.data(),   p_.vy.data(),
                             p_.omega.data(), p_.radius.data(), pair_i_.data(), pair_j_.data(),
-                            pair_radius_sum_.data(), pair_const_, pair_state_};
+                            pair_radius_sum_.data(), pair_radius_i_.data(), pair_radius_j_.data(),
+                            pair_const_, pair_state_};
   const ContactLaw& law = setup_.material.law;
   pack_pair_block(setup_.instruction_set, law, sources, begin, end, b);
   evaluate_pair_block(setup_.instruction_set, law, setup_.dt_s, b);
@@ -572,7 +575,7 @@ void Simulation::state_fields(Self& s, F&& field) {
   field(s.steps_at_rebuild_);
   field(s.pair_i_);
   field(s.pair_j_);
-  for (auto* v : {&s.pair_radius_sum_, &s.pair_const_.effective_radius, &s.pair_const_.damping, &s.pair_const_.reach,
+  for (auto* v : {&s.pair_radius_sum_, &s.pair_radius_i_, &s.pair_radius_j_, &s.pair_const_.effective_radius, &s.pair_const_.damping, &s.pair_const_.reach,
                   &s.wall_const_.effective_radius, &s.wall_const_.damping, &s.wall_const_.reach})
     field(*v);
   for (auto& column : s.pair_state_.field) field(column);

@@ -157,6 +157,7 @@ class Simulation {
   // Pair list (sorted by i, j) with the pairs' constants and contact state.
   HugePageVector<std::uint32_t> pair_i_, pair_j_;
   HugePageVector<double> pair_radius_sum_;  // R_i + R_j, the filter's touching test
+  HugePageVector<double> pair_radius_i_, pair_radius_j_;  // R_i, R_j: the lever arms' radii
   ConstantColumns pair_const_;
   StateColumns pair_state_;
   std::unique_ptr<PairBlock> block_ = std::make_unique<PairBlock>();  // scratch of pair_chunk

@@ -22,13 +22,13 @@ namespace {
 
 // Every state field stored (JKR with rolling), so that the packs move all of them.
 struct Scene {
-  std::vector<double> x, y, vx, vy, omega, radius, radius_sum;
+  std::vector<double> x, y, vx, vy, omega, radius, radius_sum, radius_i, radius_j;
   std::vector<std::uint32_t> pair_i, pair_j;
   ConstantColumns constants;
   StateColumns history;
   PairSources sources() {
     return {x.data(),      y.data(),      vx.data(),         vy.data(), omega.data(), radius.data(),
-            pair_i.data(), pair_j.data(), radius_sum.data(), constants, history};
+            pair_i.data(), pair_j.data(), radius_sum.data(), radius_i.data(), radius_j.data(), constants, history};
   }
 };
 
@@ -87,6 +87,8 @@ Scene scene(std::size_t disks, std::uint64_t seed) {
       s.pair_i.push_back(i);
       s.pair_j.push_back(j);
       s.radius_sum.push_back(s.radius[i] + s.radius[j]);
+      s.radius_i.push_back(s.radius[i]);
+      s.radius_j.push_back(s.radius[j]);
       const double effective_radius = rng.uniform(4e-5, 6e-5);
       // A reach 1 % beyond the radius sum: a closed pair a little apart still touches.
       push_constants(s.constants, effective_radius, rng.uniform(1e-3, 2e-3), 1.01 * s.radius_sum.back());
