@@ -575,7 +575,7 @@ void Simulation::state_fields(Self& s, F&& field) {
   field(s.steps_at_rebuild_);
   field(s.pair_i_);
   field(s.pair_j_);
-  for (auto* v : {&s.pair_radius_sum_, &s.pair_radius_i_, &s.pair_radius_j_, &s.pair_const_.effective_radius, &s.pair_const_.damping, &s.pair_const_.reach,
+  for (auto* v : {&s.pair_radius_sum_, &s.pair_const_.effective_radius, &s.pair_const_.damping, &s.pair_const_.reach,
                   &s.wall_const_.effective_radius, &s.wall_const_.damping, &s.wall_const_.reach})
     field(*v);
   for (auto& column : s.pair_state_.field) field(column);
@@ -604,6 +604,13 @@ void Simulation::save_state(StateWriter& out) const {
 void Simulation::load_state(StateReader& in) {
   state_fields(*this, [&](auto& value) { in.get(value); });
   if (wall_active_.size() != setup_.walls.size()) throw std::runtime_error("run state: another hopper's walls");
+  // The list's radii are the disks' own, so a checkpoint need not carry them (and its format
+  // stays that of the runs that wrote checkpoints before the columns existed).
+  for (auto* v : {&pair_radius_i_, &pair_radius_j_}) v->clear();
+  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+    pair_radius_i_.push_back(p_.radius[pair_i_[k]]);
+    pair_radius_j_.push_back(p_.radius[pair_j_[k]]);
+  }
 }
 
 void Simulation::step(int count) {
