@@ -123,6 +123,24 @@ inline double reach_of(ConstantsView constants, std::size_t k) {
   return static_cast<__mmask8>(count >= 8 ? 0xff : (1u << count) - 1);
 }
 
+// base[index] for the `valid` lanes of eight ascending indices from `first` to `last` (zero in
+// the others). The list is sorted by i, so its i indices in eight entries (or eight touching
+// lanes) nearly always span fewer than 16 disks: there two contiguous loads and a permute
+// fetch them, several times cheaper than a gather; elsewhere (and near the array's end, where
+// the loads would run past it) a gather. The same values either way.
+[[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline __m512d gather_ascending(__mmask8 valid, __m256i index,
+                                                                                     std::uint32_t first,
+                                                                                     std::uint32_t last,
+                                                                                     const double* base,
+                                                                                     std::size_t size) {
+  if (last - first < 16 && first + 16 <= size) {
+    const __m512i offset =
+        _mm512_maskz_cvtepu32_epi64(valid, _mm256_sub_epi32(index, _mm256_set1_epi32(static_cast<int>(first))));
+    return _mm512_maskz_permutex2var_pd(valid, _mm512_loadu_pd(base + first), offset, _mm512_loadu_pd(base + first + 8));
+  }
+  return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), valid, index, base, 8);
+}
+
 // The touching lanes of `v` stored packed from `to`.
 [[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline void compress_store(double* to, __mmask8 touching, __m512d v) {
   _mm512_storeu_pd(to, _mm512_maskz_compress_pd(touching, v));
@@ -226,9 +244,10 @@ template <unsigned kStored>
     const __mmask8 valid = first_lanes(end - k);
     const __m256i i = _mm256_maskz_loadu_epi32(valid, s.pair_i + k);
     const __m256i j = _mm256_maskz_loadu_epi32(valid, s.pair_j + k);
-    const __m512d dx = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, valid, i, s.x, 8),
+    const std::uint32_t i_first = s.pair_i[k], i_last = s.pair_i[std::min(end, k + 8) - 1];
+    const __m512d dx = _mm512_sub_pd(gather_ascending(valid, i, i_first, i_last, s.x, s.disks),
                                      _mm512_mask_i32gather_pd(zero, valid, j, s.x, 8));
-    const __m512d dy = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, valid, i, s.y, 8),
+    const __m512d dy = _mm512_sub_pd(gather_ascending(valid, i, i_first, i_last, s.y, s.disks),
                                      _mm512_mask_i32gather_pd(zero, valid, j, s.y, 8));
     const __m512d dist_sq = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
     const __m512d radius_sum = _mm512_maskz_loadu_pd(valid, s.radius_sum + k);
@@ -243,12 +262,15 @@ template <unsigned kStored>
     const __mmask8 valid = first_lanes(m - l);
     const __m256i i = _mm256_maskz_loadu_epi32(valid, b.disk_i + l);
     const __m256i j = _mm256_maskz_loadu_epi32(valid, b.disk_j + l);
-#define CLOGMAP_GATHER(index, base) _mm512_mask_i32gather_pd(zero, valid, index, base, 8)
-    _mm512_storeu_pd(b.rvx + l, _mm512_sub_pd(CLOGMAP_GATHER(i, s.vx), CLOGMAP_GATHER(j, s.vx)));
-    _mm512_storeu_pd(b.rvy + l, _mm512_sub_pd(CLOGMAP_GATHER(i, s.vy), CLOGMAP_GATHER(j, s.vy)));
-    _mm512_storeu_pd(b.omega_i + l, CLOGMAP_GATHER(i, s.omega));
-    _mm512_storeu_pd(b.omega_j + l, CLOGMAP_GATHER(j, s.omega));
-#undef CLOGMAP_GATHER
+    const std::uint32_t i_first = b.disk_i[l], i_last = b.disk_i[std::min(m, l + 8) - 1];
+#define CLOGMAP_GATHER_I(base) gather_ascending(valid, i, i_first, i_last, base, s.disks)
+#define CLOGMAP_GATHER_J(base) _mm512_mask_i32gather_pd(zero, valid, j, base, 8)
+    _mm512_storeu_pd(b.rvx + l, _mm512_sub_pd(CLOGMAP_GATHER_I(s.vx), CLOGMAP_GATHER_J(s.vx)));
+    _mm512_storeu_pd(b.rvy + l, _mm512_sub_pd(CLOGMAP_GATHER_I(s.vy), CLOGMAP_GATHER_J(s.vy)));
+    _mm512_storeu_pd(b.omega_i + l, CLOGMAP_GATHER_I(s.omega));
+    _mm512_storeu_pd(b.omega_j + l, CLOGMAP_GATHER_J(s.omega));
+#undef CLOGMAP_GATHER_I
+#undef CLOGMAP_GATHER_J
   }
 }
 

@@ -111,6 +111,7 @@ static_assert(kStateFieldCount == 3, "StateView lists every column");
 // Where a block's inputs come from: the disks' arrays and the pair list.
 struct PairSources {
   const double *x, *y, *vx, *vy, *omega, *radius;
+  std::size_t disks;  // the disks' arrays' length
   const std::uint32_t *pair_i, *pair_j;
   const double* radius_sum;  // per pair, R_i + R_j
   const double *radius_i, *radius_j;  // per pair, R_i and R_j: loaded as they lie, not gathered

@@ -333,7 +333,7 @@ void Simulation::pair_chunk(std::size_t chunk, StepFlags& flags) {
   const std::size_t begin = chunk * PairBlock::kCapacity;
   const std::size_t end = std::min(pair_i_.size(), begin + PairBlock::kCapacity);
   const PairSources sources{p_.x.data(),     p_.y.data(),      p_.vx.data(),   p_.vy.data(),
-                            p_.omega.data(), p_.radius.data(), pair_i_.data(), pair_j_.data(),
+                            p_.omega.data(), p_.radius.data(), p_.size(),      pair_i_.data(), pair_j_.data(),
                             pair_radius_sum_.data(), pair_radius_i_.data(), pair_radius_j_.data(),
                             pair_const_, pair_state_};
   const ContactLaw& law = setup_.material.law;

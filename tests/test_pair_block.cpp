@@ -27,7 +27,7 @@ struct Scene {
   ConstantColumns constants;
   StateColumns history;
   PairSources sources() {
-    return {x.data(),      y.data(),      vx.data(),         vy.data(), omega.data(), radius.data(),
+    return {x.data(),      y.data(),      vx.data(),         vy.data(), omega.data(), radius.data(), x.size(),
             pair_i.data(), pair_j.data(), radius_sum.data(), radius_i.data(), radius_j.data(), constants, history};
   }
 };
@@ -67,7 +67,8 @@ void push_constants(ConstantColumns& c, double effective_radius, double damping,
 }
 
 // Disks on a jittered lattice, listed with the neighbours of a Verlet list: about half touch.
-Scene scene(std::size_t disks, std::uint64_t seed) {
+// A grid of disks with pairs to the right, above and above right of every i_step-th disk.
+Scene scene(std::size_t disks, std::uint64_t seed, std::uint32_t i_step = 1) {
   Rng rng(seed);
   Scene s;
   s.history.stored = kAllFields;
@@ -80,7 +81,7 @@ Scene scene(std::size_t disks, std::uint64_t seed) {
     s.omega.push_back(rng.uniform(-100, 100));
     s.radius.push_back(rng.uniform(0.95e-4, 1.1e-4));
   }
-  for (std::uint32_t i = 0; i < disks; ++i)
+  for (std::uint32_t i = 0; i < disks; i += i_step)
     for (const std::uint32_t step : {1u, static_cast<std::uint32_t>(row), static_cast<std::uint32_t>(row + 1)}) {
       const std::uint32_t j = i + step;
       if (j >= disks) continue;
@@ -181,6 +182,29 @@ TEST_CASE("the AVX-512 filter and gather give the scalar path's block bit for bi
   CHECK(touching_total > 1000);  // both kinds well represented
   CHECK(open_total > 1000);
   CHECK(held_total > 30);  // closed JKR pairs past the radius sum
+}
+
+TEST_CASE("the AVX-512 pack fetches i's values alike whether eight entries span few disks or many") {
+  if (!cpu_has_avx512()) {
+    MESSAGE("skipped: this CPU has no AVX-512 F + VL");
+    return;
+  }
+  // Every ninth disk has pairs: eight entries span more than 16 disks, so the pack gathers
+  // where a dense list lets it load and permute; the list's last entries reach the arrays' end.
+  Scene base = scene(400, 11, 9);
+  std::size_t wide = 0;
+  for (std::size_t k = 0; k + 8 <= base.pair_i.size(); k += 8) wide += base.pair_i[k + 7] - base.pair_i[k] >= 16;
+  REQUIRE(wide > 10);
+  REQUIRE(base.pair_i.back() + 16 > base.x.size());
+  for (std::size_t length = 1; length <= PairBlock::kCapacity; ++length) {
+    const std::size_t begin = base.pair_i.size() - length - (length * 13) % 40;
+    Scene a = base, b = base;
+    auto block_a = std::make_unique<PairBlock>(), block_b = std::make_unique<PairBlock>();
+    pack_pair_block(InstructionSet::scalar, jkr_rolling_law(), a.sources(), begin, begin + length, *block_a);
+    pack_pair_block(InstructionSet::avx512, jkr_rolling_law(), b.sources(), begin, begin + length, *block_b);
+    check_same_lanes(*block_a, *block_b);
+    CHECK(same_state(a.history, b.history));
+  }
 }
 
 TEST_CASE("the block's lanes give contact_force's forces and springs bit for bit, capped lanes included") {
