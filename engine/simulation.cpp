@@ -351,14 +351,29 @@ void Simulation::scatter_pairs(StepFlags& flags) {
   const PairBlock& b = *block_;
   // Below the running maximum no ratio is needed: neither a flag nor a new maximum.
   const double limit = std::min(setup_.max_overlap_ratio, max_overlap_ratio_seen_);
+  // The lanes come sorted by i, and j > i: while i stays the same, no lane writes its sums but
+  // its own, so they are carried in registers and stored once per disk (the same additions in
+  // the same order, without a store-to-load wait per lane).
+  std::uint32_t current = b.count > 0 ? b.disk_i[0] : 0;
+  double sum_x = b.count > 0 ? fx[current] : 0.0, sum_y = b.count > 0 ? fy[current] : 0.0;
+  double sum_torque = b.count > 0 ? tq[current] : 0.0;
   for (std::size_t l = 0; l < b.count; ++l) {
     const std::uint32_t k = b.pair[l], i = b.disk_i[l], j = b.disk_j[l];
     store_lane_state<kStored>(b, l, state, k);
-    fx[i] += b.force_x[l];
-    fy[i] += b.force_y[l];
+    if (i != current) {
+      fx[current] = sum_x;
+      fy[current] = sum_y;
+      tq[current] = sum_torque;
+      current = i;
+      sum_x = fx[i];
+      sum_y = fy[i];
+      sum_torque = tq[i];
+    }
+    sum_x += b.force_x[l];
+    sum_y += b.force_y[l];
     fx[j] -= b.force_x[l];
     fy[j] -= b.force_y[l];
-    tq[i] -= b.torque_i[l];
+    sum_torque -= b.torque_i[l];
     tq[j] -= b.torque_j[l];
     // The ratio only where it may be the step's flag or a new maximum: a division per pair
     // costs as much as a square root in the lanes.
@@ -369,6 +384,11 @@ void Simulation::scatter_pairs(StepFlags& flags) {
         flags.worst = i;
       }
     }
+  }
+  if (b.count > 0) {
+    fx[current] = sum_x;
+    fy[current] = sum_y;
+    tq[current] = sum_torque;
   }
 }
 
