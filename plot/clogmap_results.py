@@ -44,6 +44,8 @@ TABLES = {
     "boundary_runs": ("boundary", lambda name: name.startswith("run_")),  # a search: one row per run
     "crossings": ("boundary", lambda name: name.startswith("crossing_")),  # a grid sweep's P = 0.5 crossings
     "law": ("boundary/law", lambda name: True),  # a search's fitted power law, one row per slice
+    # A recirculating grid sweep's clog rate, one row per grid point (arch_grains is one value).
+    "clog_rate": ("clog_rate", lambda name: name != "arch_grains"),
 }
 
 
@@ -221,6 +223,26 @@ class Results:
         out = pandas.DataFrame(columns)
         out.attrs["units"] = {c: self._units.get(f"{group}/{c}", "") for c in columns}
         return out
+
+    def clog_rate(self):
+        """The /clog_rate table of a recirculating grid sweep (schemas/results.md "Clog rate"), one
+        row per grid point in the order of /points: {"axes": the grid's axis paths, whose values
+        are columns too; "arch_grains": s0 (an int); "columns": {name: 1-D array} (the axis
+        values, runs, clogs, exposure_grains, mean_size, mean_size_lo, mean_size_hi, arches,
+        decided, p0, p0_lo, p0_hi, ...; NaN where the file has none, as mean_size without a
+        clog); "units": {name: the dataset's units attribute}; "descriptions": the group's
+        attributes in words (mean_size, p0)}. Missing in a file without one (no run
+        recirculated)."""
+        if "clog_rate" not in self.group_attrs:
+            raise Missing("results.h5 has no /clog_rate (no grid point's runs recirculate)")
+        self.need("clog_rate/arch_grains")
+        columns = self.table("clog_rate")
+        missing = [a for a in self.axes if a not in columns]
+        if missing:
+            raise Missing(f"/clog_rate lacks the axis columns {', '.join(missing)}")
+        return {"axes": list(self.axes), "arch_grains": int(self.data["clog_rate/arch_grains"][0]),
+                "columns": columns, "units": {c: self._units.get(f"clog_rate/{c}", "") for c in columns},
+                "descriptions": {k: str(v) for k, v in self.group_attrs["clog_rate"].items()}}
 
     def task_axis(self, axis):
         """The value of a grid axis for every task."""
