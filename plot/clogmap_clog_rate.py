@@ -135,7 +135,7 @@ def load_curve(ingredients, load, arch_grains):
             "p_hi": p_clog(load, i["p0_hi"], i["mean_lo"], arch_grains)}
 
 
-def _interpolated(t, p0a, p0b, sa, sb):
+def interpolated(t, p0a, p0b, sa, sb):
     """p0 and <s> at fraction t of the way from one point to the next in ln phi."""
     p0 = p0a + t * (p0b - p0a)
     if 0 < sa < math.inf and 0 < sb < math.inf:
@@ -159,7 +159,7 @@ def first_rise(phi, p0, mean, load, arch_grains):
     lo, hi = 0.0, 1.0
     for _ in range(100):
         mid = 0.5 * (lo + hi)
-        q, s = _interpolated(mid, p0[a], p0[j], mean[a], mean[j])
+        q, s = interpolated(mid, p0[a], p0[j], mean[a], mean[j])
         if p_clog(load, q, s, arch_grains) >= 0.5:
             hi = mid
         else:

@@ -38,6 +38,7 @@ try:
     import matplotlib.pyplot as plt
     from matplotlib import colors, cm, transforms
     from clogmap_results import COUNTED_STATUSES, G, SIMILARITY_AXES, Z95, Missing, Results, read_runs_log, wilson
+    import clogmap_clog_rate
 except ImportError as error:  # the sweep goes on without pictures
     print(f"clogmap plot: plotting unavailable: {error} (install python3-matplotlib python3-h5py)")
     sys.exit(3)
@@ -964,6 +965,146 @@ def bond_kappa(sweep):
     return finish(fig, sweep, "Critical Bond number against the stiffness number: Bo_c(κ)")
 
 
+# The loads whose P(clog | N) the clog_rate figure draws; its notes give phi_c(N) for these and
+# for clogmap_clog_rate.CRITICAL_LOADS.
+CURVE_LOADS = (1e3, 1e5, 1e7)
+LOAD_STYLES = ("-", "--", ":")
+
+
+def clog_rate(sweep):
+    """A recirculating grid sweep's clog rate over cohesion, one colour per value of the other
+    axes (gravity): left, <s> (mean grains between clogs) against phi on log-log axes with its
+    95 % likelihood-ratio interval, a point without a clog as its lower bound with an arrow up;
+    right, P(clog | N) = p0 + (1 - p0)(1 - exp(-(N - s0)/<s>)) for N = 1e3, 1e5, 1e7 grains, at the
+    grid points with their intervals (each ingredient at 97.5 %, so P's at least 95 %) and between
+    them on the interpolation that gives phi_c(N), each phi_c(N) marked with its interval at
+    P = 0.5 (plot/clogmap_clog_rate.py). phi = 0 has no place on a log axis and is named, not
+    drawn."""
+    try:
+        table = sweep.clog_rate()
+    except Missing as why:
+        raise Missing(f"needs a recirculating sweep: {why}")
+    loads = tuple(sorted(set(CURVE_LOADS) | set(clogmap_clog_rate.CRITICAL_LOADS)))
+    model = clogmap_clog_rate.load_model(sweep, loads)
+    s0, columns = model["arch_grains"], table["columns"]
+    label_of = lambda values: ", ".join(sweep.short(a, v) for a, v in values.items()) or "all points"
+    outer = [a for a in table["axes"] if a != PHI_AXIS]
+    palette = colour_scale(outer[0] if len(outer) == 1 else None,
+                           sorted({columns[outer[0]][r] for r in range(len(columns["runs"]))}) if len(outer) == 1
+                           else [])
+    fig, (ax_s, ax_p) = plt.subplots(1, 2, figsize=(11.0, 4.8))
+    notes_slices = []
+    for k, sl in enumerate(model["slices"]):
+        label = label_of(sl["values"])
+        colour = palette(next(iter(sl["values"].values()))) if len(outer) == 1 else f"C{k % 10}"
+        phi, rows = sl["phi"], sl["points"]
+        drawn = []
+        for phi_k, r in zip(phi, rows):
+            mean, lo, hi = (float(columns[c][r]) for c in ("mean_size", "mean_size_lo", "mean_size_hi"))
+            point = {"phi": float(phi_k), "mean_size": mean, "mean_size_lo": lo, "mean_size_hi": hi,
+                     "clogs": int(columns["clogs"][r]), "p0": float(columns["p0"][r])}
+            if phi_k <= 0:
+                sweep.say(f"{label}: φ = 0 not drawn on the log axis (<s> = {mean:.3g} grains)" if np.isfinite(mean)
+                          else f"{label}: φ = 0 not drawn on the log axis (no clog)")
+            elif np.isfinite(mean):
+                ax_s.errorbar([phi_k], [mean], yerr=[[mean - lo], [hi - mean]], fmt="o", color=colour, ms=5,
+                              capsize=3)
+            elif np.isfinite(lo) and lo > 0:  # no clog: only <s> > lo
+                ax_s.plot([phi_k], [lo], marker="_", color=colour, ms=10, mew=2)
+                ax_s.annotate("", xy=(phi_k, lo * 3), xytext=(phi_k, lo),
+                              arrowprops=dict(arrowstyle="->", color=colour, lw=1.2))
+                point["lower_bound"] = True
+            else:
+                sweep.say(f"{label}: φ = {phi_k:g}: no avalanche passed s0 = {s0} grains, no <s>")
+            drawn.append(point)
+        finite = [(x, float(columns["mean_size"][r])) for x, r in zip(phi, rows)
+                  if x > 0 and np.isfinite(columns["mean_size"][r])]
+        if len(finite) >= 2:
+            ax_s.plot(*zip(*finite), "-", color=colour, lw=0.8, alpha=0.6)
+        ax_s.plot([], [], "o", color=colour, label=label)
+        crit = {c["load"]: c for c in sl["critical"]}
+        for n, style in zip(CURVE_LOADS, LOAD_STYLES):
+            draw_load_curve(ax_p, sl, n, s0, colour, style, crit[float(n)])
+        for c in sl["critical"]:
+            if c["reason"] is not None:
+                sweep.say(f"{label}: φc(N = {c['load']:g}): {c['reason']}")
+        notes_slices.append({"label": label, "values": {a: (v if isinstance(v, str) else float(v))
+                                                          for a, v in sl["values"].items()},
+                             "points": drawn, "critical": [{k: v for k, v in c.items()} for c in sl["critical"]]})
+    sweep.notes["slices"] = notes_slices
+    sweep.notes["arch_grains"] = s0
+    for ax in (ax_s, ax_p):
+        ax.set_xscale("log")
+        ax.set_xlabel(sweep.axis_label(PHI_AXIS))
+        ax.grid(alpha=0.3, which="both")
+    ax_s.set_yscale("log")
+    ax_s.set_ylabel(f"<s>: mean grains between clogs (beyond s0 = {s0})")
+    ax_s.set_title("<s> with its 95 % likelihood-ratio interval (arrow: no clog, lower bound)")
+    if ax_s.get_legend_handles_labels()[0]:
+        ax_s.legend(fontsize=7, loc="best")
+    for n, style in zip(CURVE_LOADS, LOAD_STYLES):
+        ax_p.plot([], [], style, color="#444", label=f"N = {n:.0e} grains")
+    ax_p.axhline(0.5, color="#888", lw=0.8)
+    ax_p.set_ylim(-0.03, 1.03)
+    ax_p.set_ylabel("P(clog before N grains)")
+    ax_p.set_title("P(clog | N) = p0 + (1 − p0)(1 − exp(−(N − s0)/<s>)); ×: φc(N)")
+    ax_p.legend(fontsize=7, loc="best")
+    stated = []
+    for c in (c for sl in model["slices"] for c in sl["critical"] if c["load"] in clogmap_clog_rate.CRITICAL_LOADS):
+        stated.append(f"N = {c['load']:g}: " + (f"{c['phi_c']:.3g} [{_end(c['phi_c_lo'])}, {_end(c['phi_c_hi'])}]"
+                                                 if np.isfinite(c["phi_c"]) else "outside the grid"))
+    footnote(fig, f"{recirculation_words(sweep)}; p0: runs whose first avalanche clogged before s0 = {s0} grains; "
+             "P(clog | N)'s bars: p0's Wilson and <s>'s likelihood-ratio interval each at 97.5 % (so at least "
+             "95 %); between grid points ln <s> and p0 linear in ln φ; φc(N) [N/m], first rise through 0.5, "
+             "interval from the bars' curves (never extrapolated): " + "; ".join(stated), top=0.86)
+    return finish(fig, sweep, "Clog rate: mean grains between clogs <s>, and P(clog) for a load of N grains")
+
+
+def _end(value):
+    return f"{value:.3g}" if np.isfinite(value) else "outside"
+
+
+def recirculation_words(sweep):
+    """The recirculating runs' settings, as the base gives them."""
+    words = []
+    for key, text in (("recirculate_grains", "{} grains a run"), ("unclog_taps", "{} taps")):
+        try:
+            value = sweep.base_setting(key)
+        except (KeyError, TypeError):
+            continue
+        if value is not None and key not in sweep.axes:
+            words.append(text.format(value))
+    return "recirculating runs" + (f" ({', '.join(words)})" if words else "")
+
+
+def draw_load_curve(ax, sl, load, s0, colour, style, critical):
+    """One slice's P(clog | N) for one load: its points with their intervals, the interpolated
+    curve between them, and phi_c(N) with its interval at P = 0.5."""
+    keep = [k for k in range(len(sl["phi"])) if sl["phi"][k] > 0 and sl["reason"][k] is None]
+    if not keep:
+        return
+    curve = clogmap_clog_rate.load_curve({k: np.asarray(v)[keep] if k != "reason" else None for k, v in sl.items()
+                                          if k in ("p0", "p0_lo", "p0_hi", "mean", "mean_lo", "mean_hi")},
+                                         load, s0)
+    x = sl["phi"][keep]
+    ax.errorbar(x, curve["p"], yerr=[curve["p"] - curve["p_lo"], curve["p_hi"] - curve["p"]], fmt="o", ms=3,
+                color=colour, capsize=2, lw=0.8, alpha=0.8)
+    xs, ps = [], []
+    for a in range(len(keep) - 1):
+        for t in np.linspace(0, 1, 25):
+            q, s = clogmap_clog_rate.interpolated(t, sl["p0"][keep[a]], sl["p0"][keep[a + 1]], sl["mean"][keep[a]],
+                                                  sl["mean"][keep[a + 1]])
+            xs.append(math.exp(math.log(x[a]) + t * (math.log(x[a + 1]) - math.log(x[a]))))
+            ps.append(clogmap_clog_rate.p_clog(load, q, s, s0))
+    if xs:
+        ax.plot(xs, ps, style, color=colour, lw=1.2)
+    if np.isfinite(critical["phi_c"]):
+        lo = critical["phi_c_lo"] if np.isfinite(critical["phi_c_lo"]) else x[0]
+        hi = critical["phi_c_hi"] if np.isfinite(critical["phi_c_hi"]) else x[-1]
+        ax.plot([lo, hi], [0.5, 0.5], style, color=colour, lw=3, alpha=0.5)
+        ax.plot([critical["phi_c"]], [0.5], "x", color=colour, ms=8, mew=2)
+
+
 # name -> function; one more figure kind is one more entry.
 FIGURES = {
     "phase_map": phase_map,
@@ -975,6 +1116,7 @@ FIGURES = {
     "boundary": boundary,
     "bond_collapse": bond_collapse,
     "bond_kappa": bond_kappa,
+    "clog_rate": clog_rate,
 }
 SEARCH_FIGURES = ("boundary", "bond_collapse", "bond_kappa")  # the kinds a boundary search draws (no grid points)
 FORMATS = ("png", "svg", "pdf")
