@@ -100,4 +100,8 @@ if(CLOGMAP_TESTS)
   # The Bo_c(kappa) figure's numbers against the committed headline search, converted by hand.
   add_test(NAME python_bond_kappa
            COMMAND /usr/bin/python3 -B -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/test_bond_kappa.py)
+  # The clog rate for any load (P(clog | N), phi_c(N)) on synthetic slices with known answers and
+  # on the committed recirculating folder tests/data/results_tiny_recirculate, and its figure.
+  add_test(NAME python_clog_rate_load
+           COMMAND /usr/bin/python3 -B -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/test_clog_rate_load.py)
 endif()
