@@ -9,6 +9,9 @@ and the cohesion phi_c(N) at which it is one half, for each value of the other g
 clogged before s0 grains, <s> the sizes beyond s0 of the avalanches that reached it, so the flow
 part of the load is N - s0 (for N >> s0 the docs' 1 - exp(-N/<s>)).
 
+    /usr/bin/python3 plot/clogmap_clog_rate.py DIR [--out FILE.csv] [--loads 1500,1e5,1e7]
+        (the table below as CSV: one row per slice and load; stdout without --out)
+
     import sys; sys.path.insert(0, "plot")
     from clogmap_results import Results
     from clogmap_clog_rate import load_model
@@ -38,12 +41,15 @@ P_lo (the high end): it holds phi_c when both bracketing points' P intervals hol
 90 % by the union bound over the two points (each at least 95 %), more in practice. A crossing
 outside the grid is NaN with its reason, never extrapolated.
 """
+import argparse
+import csv
 import math
+import sys
 from statistics import NormalDist
 
 import numpy as np
 
-from clogmap_results import Missing, wilson
+from clogmap_results import Missing, Results, wilson
 
 PHI_AXIS = "material.cohesion_N_per_m"
 # The loads phi_c(N) is given for by default: the fast preset's hopper (1500 grains), and loads of
@@ -227,3 +233,43 @@ def load_model(results, loads=CRITICAL_LOADS, phi_axis=PHI_AXIS):
         slices.append({"values": dict(zip(others, key)), "points": rows, "phi": phi, **picked,
                        "critical": [critical_cohesion(phi, picked, n, s0) for n in loads]})
     return {"arch_grains": s0, "phi_axis": phi_axis, "level": LEVEL, "slices": slices}
+
+
+def table_rows(model):
+    """The phi_c(N) table: one dict per slice and load, the other axes' values first, then load,
+    phi_c, phi_c_lo, phi_c_hi [the phi axis's units] and the reasons (empty where given)."""
+    rows = []
+    for s in model["slices"]:
+        for c in s["critical"]:
+            rows.append({**s["values"], "load_grains": c["load"], "phi_c": c["phi_c"], "phi_c_lo": c["phi_c_lo"],
+                         "phi_c_hi": c["phi_c_hi"], "reason": c["reason"] or "", "lo_reason": c["lo_reason"] or "",
+                         "hi_reason": c["hi_reason"] or "", "notes": "; ".join(c["notes"])})
+    return rows
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description="phi_c(N) of a recirculating grid sweep, as CSV")
+    parser.add_argument("dir")
+    parser.add_argument("--out", default=None, help="CSV file (default: stdout)")
+    parser.add_argument("--loads", default=",".join(f"{n:g}" for n in CRITICAL_LOADS))
+    args = parser.parse_args(argv)
+    try:
+        model = load_model(Results(args.dir), loads=tuple(float(n) for n in args.loads.split(",")))
+    except Missing as why:
+        print(f"clogmap_clog_rate: {args.dir}: {why}", file=sys.stderr)
+        return 2
+    rows = table_rows(model)
+    out = open(args.out, "w", newline="") if args.out else sys.stdout
+    # Missing values as empty fields, numbers in shortest round-trip form, as the sweep's CSVs.
+    writer = csv.DictWriter(out, fieldnames=list(rows[0]) if rows else ["load_grains"], lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: ("" if isinstance(v, float) and math.isnan(v) else repr(v) if isinstance(v, float) else v)
+                         for k, v in row.items()})
+    if args.out:
+        out.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

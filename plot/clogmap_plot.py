@@ -1050,13 +1050,17 @@ def clog_rate(sweep):
     ax_p.set_title("P(clog | N) = p0 + (1 − p0)(1 − exp(−(N − s0)/<s>)); ×: φc(N)")
     ax_p.legend(fontsize=7, loc="best")
     stated = []
-    for c in (c for sl in model["slices"] for c in sl["critical"] if c["load"] in clogmap_clog_rate.CRITICAL_LOADS):
-        stated.append(f"N = {c['load']:g}: " + (f"{c['phi_c']:.3g} [{_end(c['phi_c_lo'])}, {_end(c['phi_c_hi'])}]"
-                                                 if np.isfinite(c["phi_c"]) else "outside the grid"))
+    for sl in model["slices"]:
+        values = [f"N = {c['load']:g}: " + (f"{c['phi_c']:.3g} [{_end(c['phi_c_lo'])}, {_end(c['phi_c_hi'])}]"
+                                            if np.isfinite(c["phi_c"]) else "outside the grid")
+                  for c in sl["critical"] if c["load"] in clogmap_clog_rate.CRITICAL_LOADS]
+        stated.append(f"{label_of(sl['values'])}: {', '.join(values)}")
+    if np.any(np.asarray(columns[PHI_AXIS], float) <= 0):
+        stated.append("φ = 0 not drawn (no logarithm)")
     footnote(fig, f"{recirculation_words(sweep)}; p0: runs whose first avalanche clogged before s0 = {s0} grains; "
              "P(clog | N)'s bars: p0's Wilson and <s>'s likelihood-ratio interval each at 97.5 % (so at least "
              "95 %); between grid points ln <s> and p0 linear in ln φ; φc(N) [N/m], first rise through 0.5, "
-             "interval from the bars' curves (never extrapolated): " + "; ".join(stated), top=0.86)
+             "interval from the bars' curves (never extrapolated): " + "; ".join(stated), top=0.84)
     return finish(fig, sweep, "Clog rate: mean grains between clogs <s>, and P(clog) for a load of N grains")
 
 

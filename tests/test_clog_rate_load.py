@@ -321,8 +321,7 @@ def test_the_figure_draws_the_model_of_the_committed_folder(tmp_path):
         assert [x["load"] for x in notes["critical"]] == [1e3, 1500, 1e5, 1e7]
         for x, y in zip(notes["critical"], s["critical"]):
             for key in ("phi_c", "phi_c_lo", "phi_c_hi"):
-                assert (x[key] is None and math.isnan(y[key])) or x[key] == y[key] or \
-                    (isinstance(x[key], float) and math.isnan(x[key]) and math.isnan(y[key]))
+                assert x[key] == y[key] or (math.isnan(x[key]) and math.isnan(y[key])), (key, x, y)
             assert x["reason"] == y["reason"]
             if y["reason"] is not None:
                 assert f"φc(N = {y['load']:g}): {y['reason']}" in " ".join(drawn.get("messages", []))
@@ -352,3 +351,51 @@ def test_the_figure_skips_a_recirculating_sweep_not_over_cohesion(tmp_path):
         f["grid"].attrs["axes"] = json.dumps(renamed)
     drawn = notes_of(folder, tmp_path / "plots")
     assert drawn["skipped"].startswith("needs a grid axis material.cohesion_N_per_m")
+
+
+def test_the_figure_marks_phi_c_where_the_model_puts_it(tmp_path):
+    # The committed folder's counts replaced by exact ones, <s> = a phi^-b and p0 = 0.1 at each
+    # gravity: the figure's phi_c(N) is then the analytic one, and it draws a crossing.
+    folder = tmp_path / "exact"
+    folder.mkdir()
+    shutil.copy(os.path.join(RECIRCULATE, "results.h5"), folder / "results.h5")
+    b, p0, weight = 1.5, 0.1, 10 ** 6
+    with h5py.File(folder / "results.h5", "r+") as f:
+        g = f["clog_rate"]
+        phi, gravity = g[ccr.PHI_AXIS][()], g["gravity_G"][()]
+        lo, hi = sorted(set(phi[phi > 0]))[:2]
+        # At each gravity phi_c(1500) sits a third of the way from lo to hi in ln phi.
+        target = np.exp(np.log(lo) + (np.log(hi) - np.log(lo)) * np.where(gravity == gravity.max(), 1 / 3, 2 / 3))
+        a = (1500 - S0) / math.log(2 * (1 - p0)) * target ** b
+        for name, values in (("runs", np.full(len(phi), weight)), ("decided", np.full(len(phi), weight)),
+                             ("arches", np.full(len(phi), p0 * weight)), ("clogs", np.full(len(phi), weight))):
+            g[name][...] = values.astype(np.uint64)
+        g["exposure_grains"][...] = a * np.where(phi > 0, phi, 1.0) ** -b * weight
+    drawn = notes_of(folder, tmp_path / "plots")
+    assert len(drawn["slices"]) == 2
+    for notes in drawn["slices"]:
+        expected = target[gravity == notes["values"]["gravity_G"]][0]
+        (c,) = [c for c in notes["critical"] if c["load"] == 1500]
+        assert c["reason"] is None and c["phi_c"] == pytest.approx(expected, rel=EXACT)
+        assert c["phi_c_lo"] < expected < c["phi_c_hi"]
+
+
+def test_the_table_script_writes_phi_c_per_slice_and_load(tmp_path):
+    out = tmp_path / "clog_rate_load.csv"
+    done = subprocess.run(["/usr/bin/python3", "-B", os.path.join(ROOT, "plot", "clogmap_clog_rate.py"), RECIRCULATE,
+                           "--out", str(out)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    import csv
+    with open(out) as f:
+        rows = list(csv.DictReader(f))
+    model = ccr.load_model(cr.Results(RECIRCULATE))
+    expected = [(s, c) for s in model["slices"] for c in s["critical"]]
+    assert len(rows) == len(expected) == 3 * len(model["slices"])
+    for row, (s, c) in zip(rows, expected):
+        assert float(row["gravity_G"]) == s["values"]["gravity_G"] and float(row["load_grains"]) == c["load"]
+        for key in ("phi_c", "phi_c_lo", "phi_c_hi"):
+            assert (row[key] == "" and math.isnan(c[key])) or float(row[key]) == c[key]
+        assert row["reason"] == (c["reason"] or "")
+    done = subprocess.run(["/usr/bin/python3", "-B", os.path.join(ROOT, "plot", "clogmap_clog_rate.py"), TINY],
+                          capture_output=True, text=True)
+    assert done.returncode == 2 and "no /clog_rate" in done.stderr
