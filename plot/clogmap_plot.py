@@ -998,6 +998,9 @@ def clog_rate(sweep):
         label = label_of(sl["values"])
         colour = palette(next(iter(sl["values"].values()))) if len(outer) == 1 else f"C{k % 10}"
         phi, rows = sl["phi"], sl["points"]
+        # Slices side by side around each phi (a few % in phi), so that equal <s> do not hide one
+        # another; the notes keep the grid's phi.
+        shift = 1 + 0.03 * (k - (len(model["slices"]) - 1) / 2)
         drawn = []
         for phi_k, r in zip(phi, rows):
             mean, lo, hi = (float(columns[c][r]) for c in ("mean_size", "mean_size_lo", "mean_size_hi"))
@@ -1007,17 +1010,17 @@ def clog_rate(sweep):
                 sweep.say(f"{label}: φ = 0 not drawn on the log axis (<s> = {mean:.3g} grains)" if np.isfinite(mean)
                           else f"{label}: φ = 0 not drawn on the log axis (no clog)")
             elif np.isfinite(mean):
-                ax_s.errorbar([phi_k], [mean], yerr=[[mean - lo], [hi - mean]], fmt="o", color=colour, ms=5,
+                ax_s.errorbar([phi_k * shift], [mean], yerr=[[mean - lo], [hi - mean]], fmt="o", color=colour, ms=5,
                               capsize=3)
             elif np.isfinite(lo) and lo > 0:  # no clog: only <s> > lo
-                ax_s.plot([phi_k], [lo], marker="_", color=colour, ms=10, mew=2)
-                ax_s.annotate("", xy=(phi_k, lo * 3), xytext=(phi_k, lo),
+                ax_s.plot([phi_k * shift], [lo], marker="_", color=colour, ms=10, mew=2)
+                ax_s.annotate("", xy=(phi_k * shift, lo * 3), xytext=(phi_k * shift, lo),
                               arrowprops=dict(arrowstyle="->", color=colour, lw=1.2))
                 point["lower_bound"] = True
             else:
                 sweep.say(f"{label}: φ = {phi_k:g}: no avalanche passed s0 = {s0} grains, no <s>")
             drawn.append(point)
-        finite = [(x, float(columns["mean_size"][r])) for x, r in zip(phi, rows)
+        finite = [(x * shift, float(columns["mean_size"][r])) for x, r in zip(phi, rows)
                   if x > 0 and np.isfinite(columns["mean_size"][r])]
         if len(finite) >= 2:
             ax_s.plot(*zip(*finite), "-", color=colour, lw=0.8, alpha=0.6)

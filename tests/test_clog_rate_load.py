@@ -399,3 +399,25 @@ def test_the_table_script_writes_phi_c_per_slice_and_load(tmp_path):
     done = subprocess.run(["/usr/bin/python3", "-B", os.path.join(ROOT, "plot", "clogmap_clog_rate.py"), TINY],
                           capture_output=True, text=True)
     assert done.returncode == 2 and "no /clog_rate" in done.stderr
+
+
+def test_a_point_without_a_clog_is_drawn_as_a_lower_bound(tmp_path):
+    # The committed folder's points all clog; one edited to hold none (as the sweep writes it:
+    # <s> and its upper end NaN, its lower end 2 T / 3.841).
+    folder = tmp_path / "unclogged"
+    folder.mkdir()
+    shutil.copy(os.path.join(RECIRCULATE, "results.h5"), folder / "results.h5")
+    with h5py.File(folder / "results.h5", "r+") as f:
+        g = f["clog_rate"]
+        row = int(np.flatnonzero(g[ccr.PHI_AXIS][()] > 0)[0])
+        g["clogs"][row] = 0
+        g["mean_size"][row], g["mean_size_hi"][row] = np.nan, np.nan
+        g["mean_size_lo"][row] = 2 * g["exposure_grains"][row] / ccr.CHI2_95
+        phi, gravity = g[ccr.PHI_AXIS][row], g["gravity_G"][row]
+    drawn = notes_of(folder, tmp_path / "plots")
+    bounds = [(s["values"]["gravity_G"], p["phi"]) for s in drawn["slices"] for p in s["points"] if p.get("lower_bound")]
+    assert bounds == [(gravity, phi)]
+    # Its P(clog | N) is then p0 at most up to the bound's: the model gives <s> = inf there.
+    s = [s for s in ccr.load_model(cr.Results(folder))["slices"] if s["values"]["gravity_G"] == gravity][0]
+    k = list(s["phi"]).index(phi)
+    assert s["mean"][k] == math.inf and ccr.load_curve(s, 1e3, S0)["p"][k] == s["p0"][k]
