@@ -17,7 +17,12 @@ flow at this point"), "caveats" (every warning about what the figure rests on), 
 kinds whose layout is checked: positions in points from the figure's lower left corner),
 "mean_radius_m" (bond_collapse, bond_kappa), "points" (bond_kappa: every point drawn, its kappa,
 Bo_c, interval ends and label), "law" or "law_left_off" (bond_kappa: the fitted law drawn, or why
-none)} or {"skipped": reason}}. Keys absent when empty.
+none), "slices" and "arch_grains" (clog_rate: per value of the other axes its label, values, points
+drawn (phi, <s> and its interval, clogs, p0, "lower_bound" where none clogged) and phi_c(N) per
+load as plot/clogmap_clog_rate.py gives it)} or {"skipped": reason}}. Keys absent when empty.
+
+A recirculating grid sweep over cohesion also draws `clog_rate` (<s> against phi, and P(clog | N)
+for loads of 1e3, 1e5 and 1e7 grains with phi_c(N); plot/clogmap_clog_rate.py).
 
 A boundary search draws SEARCH_FIGURES: `boundary` (the critical value against g), `bond_collapse`
 (P(clog) against the static Bond number) and `bond_kappa` (Bo_c against the stiffness number

@@ -6,6 +6,7 @@ reader's /clog_rate on the committed recirculating folder tests/data/results_tin
 
     /usr/bin/python3 -m pytest tests/test_clog_rate_load.py      (ctest runs it as python_clog_rate_load)
 """
+import csv
 import json
 import math
 import os
@@ -385,7 +386,6 @@ def test_the_table_script_writes_phi_c_per_slice_and_load(tmp_path):
     done = subprocess.run(["/usr/bin/python3", "-B", os.path.join(ROOT, "plot", "clogmap_clog_rate.py"), RECIRCULATE,
                            "--out", str(out)], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
-    import csv
     with open(out) as f:
         rows = list(csv.DictReader(f))
     model = ccr.load_model(cr.Results(RECIRCULATE))
