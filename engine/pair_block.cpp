@@ -11,6 +11,13 @@ namespace clogmap::engine {
 
 namespace {
 
+// Lane l's geometry: |d|^2 and R_i + R_j as the pack's touch test and the list's rebuild form
+// them (R_j = 0 at a wall, where R_i + 0 is R_i exactly).
+[[gnu::always_inline]] inline ContactGeometry lane_geometry(const PairBlock& b, std::size_t l) {
+  return {b.dx[l], b.dy[l], b.dx[l] * b.dx[l] + b.dy[l] * b.dy[l], b.radius_i[l] + b.radius_j[l], b.radius_i[l],
+          b.radius_j[l], b.rvx[l], b.rvy[l], b.omega_i[l], b.omega_j[l]};
+}
+
 // Lane l: its inputs through contact.hpp's law, its outputs and state written back; 1 if the
 // friction cap binds (its spring rescale then waits for the second pass), else 0. A function of
 // its own so that the lane's structs are locals of an inlined body, not per-lane arrays of the
@@ -18,8 +25,7 @@ namespace {
 template <typename Kind>
 [[gnu::always_inline]] inline double evaluate_lane(const ContactLaw& law, double dt_s, PairBlock& b, std::size_t l) {
   constexpr unsigned kStored = Kind::kStored;
-  const ContactKinematics k = contact_kinematics({b.dx[l], b.dy[l], b.dist_sq[l], b.radius_sum[l], b.radius_i[l],
-                                                  b.radius_j[l], b.rvx[l], b.rvy[l], b.omega_i[l], b.omega_j[l]});
+  const ContactKinematics k = contact_kinematics(lane_geometry(b, l));
   // The column holds the mode's damping constant; the law reads only that one.
   const PairConstants constants{b.effective_radius[l], b.damping[l], b.damping[l]};
   ContactState state;
@@ -86,12 +92,10 @@ namespace {
 // forgotten.
 template <unsigned kStored>
 inline void append_lane(PairBlock& b, std::size_t& m, bool touching, std::size_t k, std::uint32_t i, std::uint32_t j,
-                        double dx, double dy, double dist_sq, double radius_sum, double radius_i, double radius_j,
-                        ConstantsView constants, const StateView& state) {
+                        double dx, double dy, double radius_i, double radius_j, ConstantsView constants,
+                        const StateView& state) {
   b.dx[m] = dx;
   b.dy[m] = dy;
-  b.dist_sq[m] = dist_sq;
-  b.radius_sum[m] = radius_sum;
   b.radius_i[m] = radius_i;
   b.radius_j[m] = radius_j;
   b.effective_radius[m] = constants.effective_radius[k];
@@ -189,12 +193,9 @@ template <unsigned kStored, std::size_t... kField>
 template <unsigned kStored>
 [[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline void append_lanes(
     PairBlock& b, std::size_t& m, __mmask8 valid, __mmask8 touching, std::size_t k, __m256i i, __m256i j,
-    __m512d dx, __m512d dy, __m512d dist_sq, __m512d radius_sum, __m512d radius_i, __m512d radius_j,
-    ConstantsView constants, const StateView& state) {
+    __m512d dx, __m512d dy, __m512d radius_i, __m512d radius_j, ConstantsView constants, const StateView& state) {
   compress_store(b.dx + m, touching, dx);
   compress_store(b.dy + m, touching, dy);
-  compress_store(b.dist_sq + m, touching, dist_sq);
-  compress_store(b.radius_sum + m, touching, radius_sum);
   compress_store(b.radius_i + m, touching, radius_i);
   compress_store(b.radius_j + m, touching, radius_j);
   compress_store(b.effective_radius + m, touching, _mm512_maskz_loadu_pd(touching, constants.effective_radius + k));
@@ -217,8 +218,7 @@ void pack_pair_block_scalar(const PairSources& s, std::size_t begin, std::size_t
     const double radius_sum = s.radius_sum[k];
     const bool touching = pairs_touch<kHolds<kStored>>(dist_sq, radius_sum, reach_of<kStored>(s.constants, k),
                                                      closed_of<kStored>(s.state, k));
-    append_lane<kStored>(b, m, touching, k, i, j, dx, dy, dist_sq, radius_sum, s.radius_i[k], s.radius_j[k],
-                         s.constants, s.state);
+    append_lane<kStored>(b, m, touching, k, i, j, dx, dy, s.radius_i[k], s.radius_j[k], s.constants, s.state);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; ++l) {
@@ -253,9 +253,8 @@ template <unsigned kStored>
     const __m512d radius_sum = _mm512_maskz_loadu_pd(valid, s.radius_sum + k);
     const __m512d limit = touch_limit<kStored>(valid, radius_sum, s.constants, s.state, k);
     const __mmask8 touching = _mm512_mask_cmp_pd_mask(valid, dist_sq, _mm512_mul_pd(limit, limit), _CMP_LT_OQ);
-    append_lanes<kStored>(b, m, valid, touching, k, i, j, dx, dy, dist_sq, radius_sum,
-                          _mm512_maskz_loadu_pd(touching, s.radius_i + k), _mm512_maskz_loadu_pd(touching, s.radius_j + k),
-                          s.constants, s.state);
+    append_lanes<kStored>(b, m, valid, touching, k, i, j, dx, dy, _mm512_maskz_loadu_pd(touching, s.radius_i + k),
+                          _mm512_maskz_loadu_pd(touching, s.radius_j + k), s.constants, s.state);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; l += 8) {
@@ -286,7 +285,7 @@ void pack_wall_block_scalar(const WallSources& s, std::size_t begin, std::size_t
     const double r = s.radius[i];
     const bool touching = disk_touches_wall<kHolds<kStored>>(offset.counted, dist_sq, r, reach_of<kStored>(s.constants, k),
                                                            closed_of<kStored>(s.state, k));
-    append_lane<kStored>(b, m, touching, k, i, PairBlock::kNoDisk, dx, dy, dist_sq, r, r, 0.0, s.constants, s.state);
+    append_lane<kStored>(b, m, touching, k, i, PairBlock::kNoDisk, dx, dy, r, 0.0, s.constants, s.state);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; ++l) {
@@ -330,7 +329,7 @@ template <unsigned kStored>
     const __mmask8 touching =
         _mm512_mask_cmp_pd_mask(counted, _mm512_maskz_sqrt_pd(counted, dist_sq), limit, _CMP_LT_OQ);
     append_lanes<kStored>(b, m, valid, touching, k, i, _mm256_set1_epi32(static_cast<int>(PairBlock::kNoDisk)), dx, dy,
-                          dist_sq, r, r, zero, s.constants, s.state);
+                          r, zero, s.constants, s.state);
   }
   b.count = m;
   for (std::size_t l = 0; l < m; l += 8) {

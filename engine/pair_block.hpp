@@ -19,11 +19,13 @@ namespace clogmap::engine {
 struct PairBlock {
   static constexpr std::size_t kCapacity = 128;  // a multiple of 8: the AVX-512 passes store whole vectors
   std::size_t count = 0;
-  // Inputs, one lane per touching pair: ContactGeometry (separation i - j, its square, the
-  // radius sum, radii, relative velocity v_i - v_j, spins), the pair's constants (R_eff and the
-  // mode's damping constant, from the list's rebuild), its ContactState (state[f]: field f of
-  // kStateFields; only the law's stored fields are loaded and advanced).
-  alignas(64) double dx[kCapacity], dy[kCapacity], dist_sq[kCapacity], radius_sum[kCapacity];
+  // Inputs, one lane per touching pair: ContactGeometry (separation i - j, radii (wall: R_j =
+  // 0), relative velocity v_i - v_j, spins; the lane forms |d|^2 and R_i + R_j with the touch
+  // test's own operations, the same bits, rather than have the pack store two more columns),
+  // the pair's constants (R_eff and the mode's damping constant, from the list's rebuild), its
+  // ContactState (state[f]: field f of kStateFields; only the law's stored fields are loaded and
+  // advanced).
+  alignas(64) double dx[kCapacity], dy[kCapacity];
   alignas(64) double radius_i[kCapacity], radius_j[kCapacity];
   alignas(64) double effective_radius[kCapacity], damping[kCapacity];
   alignas(64) double rvx[kCapacity], rvy[kCapacity], omega_i[kCapacity], omega_j[kCapacity];

@@ -109,8 +109,7 @@ void check_same_lanes(const PairBlock& a, const PairBlock& b) {
   CHECK(same_bits(a.pair, b.pair, a.count));
   CHECK(same_bits(a.disk_i, b.disk_i, a.count));
   CHECK(same_bits(a.disk_j, b.disk_j, a.count));
-  for (const auto member : {&PairBlock::dx, &PairBlock::dy, &PairBlock::dist_sq, &PairBlock::radius_sum,
-                            &PairBlock::radius_i, &PairBlock::radius_j, &PairBlock::effective_radius,
+  for (const auto member : {&PairBlock::dx, &PairBlock::dy, &PairBlock::radius_i, &PairBlock::radius_j, &PairBlock::effective_radius,
                             &PairBlock::damping, &PairBlock::rvx, &PairBlock::rvy, &PairBlock::omega_i,
                             &PairBlock::omega_j})
     CHECK(same_bits(a.*member, b.*member, a.count));
@@ -234,13 +233,12 @@ TEST_CASE("the block's lanes give contact_force's forces and springs bit for bit
           for (std::size_t l = 0; l < b.count; ++l) {
             b.radius_i[l] = rng.uniform(0.5e-4, 1.5e-4);
             b.radius_j[l] = rng.uniform(0.5e-4, 1.5e-4);
-            b.radius_sum[l] = b.radius_i[l] + b.radius_j[l];
-            const double dist = b.radius_sum[l] * (1.0 - rng.uniform(1e-4, 2e-2));
+            const double radius_sum = b.radius_i[l] + b.radius_j[l];
+            const double dist = radius_sum * (1.0 - rng.uniform(1e-4, 2e-2));
             const double angle = rng.uniform(0, 6.283);
             b.dx[l] = dist * std::cos(angle);
             b.dy[l] = dist * std::sin(angle);
-            b.dist_sq[l] = b.dx[l] * b.dx[l] + b.dy[l] * b.dy[l];
-            b.effective_radius[l] = b.radius_i[l] * b.radius_j[l] / b.radius_sum[l];
+            b.effective_radius[l] = b.radius_i[l] * b.radius_j[l] / radius_sum;
             b.damping[l] = rng.uniform(1e-4, 1e-3);
             b.rvx[l] = rng.uniform(-0.2, 0.2);
             b.rvy[l] = rng.uniform(-0.2, 0.2);
@@ -256,8 +254,8 @@ TEST_CASE("the block's lanes give contact_force's forces and springs bit for bit
           int capped = 0;
           for (std::size_t l = 0; l < b.count; ++l) {
             const ContactKinematics k = contact_kinematics(
-                {before.dx[l], before.dy[l], before.dist_sq[l], before.radius_sum[l], before.radius_i[l],
-                 before.radius_j[l], before.rvx[l], before.rvy[l], before.omega_i[l], before.omega_j[l]});
+                {before.dx[l], before.dy[l], before.dx[l] * before.dx[l] + before.dy[l] * before.dy[l],
+                 before.radius_i[l] + before.radius_j[l], before.radius_i[l], before.radius_j[l], before.rvx[l], before.rvy[l], before.omega_i[l], before.omega_j[l]});
             ContactState state{before.state[0][l], before.state[1][l], before.state[2][l]};
             const double uncapped = state.tangential_spring_m + k.tangential_speed_m_per_s * dt;
             const PairConstants constants{before.effective_radius[l], before.damping[l], before.damping[l]};
