@@ -306,10 +306,9 @@ template <unsigned kStored>
   for (std::size_t k = begin; k < end; k += 8) {
     const __mmask8 valid = first_lanes(end - k);
     const __m256i i = _mm256_maskz_loadu_epi32(valid, s.disk + k);
-    const std::uint32_t i_first = s.disk[k], i_last = s.disk[std::min(end, k + 8) - 1];
-    const __m512d px = gather_ascending(valid, i, i_first, i_last, s.x, s.disks);
-    const __m512d py = gather_ascending(valid, i, i_first, i_last, s.y, s.disks);
-    const __m512d r = gather_ascending(valid, i, i_first, i_last, s.radius, s.disks);
+    const __m512d px = _mm512_mask_i32gather_pd(zero, valid, i, s.x, 8);
+    const __m512d py = _mm512_mask_i32gather_pd(zero, valid, i, s.y, 8);
+    const __m512d r = _mm512_mask_i32gather_pd(zero, valid, i, s.radius, 8);
     const __m512d ax = _mm512_maskz_loadu_pd(valid, s.ax + k), ay = _mm512_maskz_loadu_pd(valid, s.ay + k);
     const __m512d ex = _mm512_maskz_loadu_pd(valid, s.ex + k), ey = _mm512_maskz_loadu_pd(valid, s.ey + k);
     const __m512d length_sq = _mm512_mask_loadu_pd(one, valid, s.length_sq + k);
@@ -336,10 +335,9 @@ template <unsigned kStored>
   for (std::size_t l = 0; l < m; l += 8) {
     const __mmask8 valid = first_lanes(m - l);
     const __m256i i = _mm256_maskz_loadu_epi32(valid, b.disk_i + l);
-    const std::uint32_t i_first = b.disk_i[l], i_last = b.disk_i[std::min(m, l + 8) - 1];
-    _mm512_storeu_pd(b.rvx + l, gather_ascending(valid, i, i_first, i_last, s.vx, s.disks));
-    _mm512_storeu_pd(b.rvy + l, gather_ascending(valid, i, i_first, i_last, s.vy, s.disks));
-    _mm512_storeu_pd(b.omega_i + l, gather_ascending(valid, i, i_first, i_last, s.omega, s.disks));
+    _mm512_storeu_pd(b.rvx + l, _mm512_mask_i32gather_pd(zero, valid, i, s.vx, 8));
+    _mm512_storeu_pd(b.rvy + l, _mm512_mask_i32gather_pd(zero, valid, i, s.vy, 8));
+    _mm512_storeu_pd(b.omega_i + l, _mm512_mask_i32gather_pd(zero, valid, i, s.omega, 8));
     _mm512_storeu_pd(b.omega_j + l, zero);
   }
 }

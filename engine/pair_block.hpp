@@ -133,7 +133,6 @@ void pack_pair_block(InstructionSet set, const ContactLaw& law, const PairSource
 // segment's closest point, with the entry's constants (R_eff = R_i, damping of m_i).
 struct WallSources {
   const double *x, *y, *vx, *vy, *omega, *radius;
-  std::size_t disks;  // the disks' arrays' length
   const std::uint32_t* disk;
   const double *ax, *ay, *ex, *ey, *length_sq;
   const std::uint32_t* owns;

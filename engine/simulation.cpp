@@ -397,7 +397,7 @@ void Simulation::wall_contacts(std::size_t begin, std::size_t end, StepFlags& fl
   // contact is a pair with a disk of zero radius, mass and speed at the closest point; the
   // forces are added in list order, so the bits are those of a scalar loop over the entries.
   const WallSources sources{p_.x.data(),      p_.y.data(),      p_.vx.data(),    p_.vy.data(),
-                            p_.omega.data(),  p_.radius.data(), p_.size(),       wall_i_.data(),  wall_ax_.data(),
+                            p_.omega.data(),  p_.radius.data(), wall_i_.data(),  wall_ax_.data(),
                             wall_ay_.data(),  wall_ex_.data(),  wall_ey_.data(), wall_length_sq_.data(),
                             wall_owns_.data(), wall_const_,     wall_state_};
   PairBlock& b = *block_;

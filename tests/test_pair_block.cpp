@@ -331,7 +331,7 @@ TEST_CASE("the AVX-512 wall pack gives the scalar one's block bit for bit, its l
       }
     }
     const auto sources = [&](StateColumns& h) {
-      return WallSources{x.data(),  y.data(),  vx.data(), vy.data(),        omega.data(), radius.data(), x.size(),
+      return WallSources{x.data(),  y.data(),  vx.data(), vy.data(),        omega.data(), radius.data(),
                          disk.data(), ax.data(), ay.data(), ex.data(),      ey.data(),    length_sq.data(),
                          owns.data(), constants,     h};
     };
