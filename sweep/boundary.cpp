@@ -312,14 +312,23 @@ std::string joint_status_text(const SweepSpec& spec, const TaskSet& outer, const
   char test[200];
   std::snprintf(test, sizeof test, "lack of fit 2 ln(L_points / L_joint) = %.2f on %.0f dof, p = %.3g: %s\n",
                 j.lack_of_fit_statistic, j.lack_of_fit_dof, j.lack_of_fit_p,
-                j.accepted ? "accepted" : "rejected (every point reports its own posterior)");
+                j.accepted ? "accepted" : "rejected");
   out += test;
+  char pooling[200];
+  std::snprintf(pooling, sizeof pooling,
+                "partial pooling: curve of degree %d in ln %s through the points' centres, scatter tau = %.3g +- %.3g\n",
+                j.pooled_degree, along.c_str(), j.tau, j.tau_sd);
+  out += pooling;
   const auto text = [](const std::optional<double>& v) { return v ? readable_number(*v) : std::string("-"); };
-  out += along + "\tjoint_critical\tjoint_lo\tjoint_hi\tjoint_width\treports\n";
+  const auto at = [](const std::vector<std::optional<double>>& v, std::size_t p) {
+    return p < v.size() ? v[p] : std::optional<double>();
+  };
+  out += along + "\tjoint_critical\tjoint_lo\tjoint_hi\tjoint_width\tpooled_critical\tpooled_lo\tpooled_hi\treports\n";
   for (std::size_t p = 0; p < plan.points.size(); ++p)
     out += value_text(spec.grid[0].values[outer.points[p].axis_index[0]]) + "\t" + text(j.critical[p]) + "\t" +
            text(j.critical_lo[p]) + "\t" + text(j.critical_hi[p]) + "\t" + readable_number(j.width[p]) + "\t" +
-           (plan.reported[p].from_joint ? "joint" : "own") + "\n";
+           text(at(j.pooled_critical, p)) + "\t" + text(at(j.pooled_lo, p)) + "\t" + text(at(j.pooled_hi, p)) + "\t" +
+           (plan.reported[p].from_joint ? "pooled" : "own") + "\n";
   return out;
 }
 

@@ -187,8 +187,24 @@ double model_clog_probability(const SearchSettings& settings, double x, double c
 
 Assessment assess(const SearchSettings& settings, const std::vector<Observation>& observations,
                   std::size_t runs_used) {
+  return assess(settings, observations, runs_used, nullptr);
+}
+
+Assessment assess(const SearchSettings& settings, const std::vector<Observation>& observations,
+                  std::size_t runs_used, CentrePosterior* centre) {
   const Mapping map = mapping_of(settings);
   const Posterior post = posterior(settings, observations);
+  if (centre != nullptr) {
+    centre->u.clear();
+    centre->mass.clear();
+    centre->width = post.width * map.span;
+    double below = 0.0;
+    for (std::size_t i = 0; i < post.theta.size(); ++i) {
+      centre->u.push_back(map.u_lo + post.theta[i] * map.span);
+      centre->mass.push_back(post.cdf[i] - below);
+      below = post.cdf[i];
+    }
+  }
   const double tail = (1.0 - kLevel) / 2;
   const double t_lo = post.quantile(tail), t_mid = post.quantile(0.5), t_hi = post.quantile(1.0 - tail);
 

@@ -49,6 +49,18 @@ struct Assessment {
 // every run of the point (timeouts and failures included): they spend the budget.
 Assessment assess(const SearchSettings& settings, const std::vector<Observation>& observations, std::size_t runs_used);
 
+// The critical value's posterior behind an assessment, for a search that combines it with
+// other points' (sweep/joint_search.hpp): the fine grid in the search coordinate (ln x on a log
+// axis, x on a linear one; it covers all but 1e-7 of the mass in each tail) and the normalised
+// mass of each cell.
+struct CentrePosterior {
+  std::vector<double> u, mass;
+  double width = 0.0;  // posterior median of the transition width, search units
+};
+// The same assessment, bit for bit, and its posterior.
+Assessment assess(const SearchSettings& settings, const std::vector<Observation>& observations, std::size_t runs_used,
+                  CentrePosterior* posterior);
+
 // The clog probability of the model at axis value x for a critical value x_c and width w
 // (in the search's unit: ln x on a log axis, x on a linear one), rising with x (sign +1) or
 // falling (sign -1). Used by the synthetic oracle in the tests and the documentation's numbers.

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <map>
 #include <tuple>
+#include <utility>
 
 namespace clogmap::sweep {
 namespace {
@@ -49,7 +50,11 @@ double round_significant(double x) {
   return std::strtod(text, nullptr);
 }
 
-double sigmoid(double z) { return z >= 0 ? 1.0 / (1.0 + std::exp(-z)) : std::exp(z) / (1.0 + std::exp(z)); }
+double tune(const char* name, double fallback) {
+  const char* text = std::getenv(name);
+  return text != nullptr ? std::strtod(text, nullptr) : fallback;
+}
+
 
 std::vector<ModelDatum> data_of(const Coordinates& c, const std::vector<Observation>& observations, double v) {
   std::map<std::pair<double, bool>, double> counts;
@@ -59,81 +64,86 @@ std::vector<ModelDatum> data_of(const Coordinates& c, const std::vector<Observat
   return out;
 }
 
-bool precise(const SearchSettings& s, double lo, double hi, double mid) {
-  return s.scale == AxisScale::log ? hi / lo <= 1.0 + s.relative_precision
-                                   : hi - lo <= s.relative_precision * std::fabs(mid);
-}
-
-// One point's candidate runs for the greedy placement: values (axis units) and, for each, the
-// gradient of z in the coefficients of the model in use and the expected Fisher weight.
-struct Candidate {
-  double value;
-  Eigen::VectorXd dz;
-  double weight;
+// A point's own posterior of its centre, summarised for the pooling: its grid and the mean and
+// variance there (search units; a cell's own spread included).
+struct Own {
+  bool present = false;
+  CentrePosterior grid;
+  double mean = 0.0, var = 0.0;
 };
 
-// The expected information of a run at u about the model, with the centre still uncertain
-// (sd se): sigma'(z) averaged over the centre's spread, by the probit approximation
-// sigma(z) ~ Phi(z sqrt(pi / 8)), which stretches z by kappa = sqrt(1 + pi se^2 / (8 w^2)).
-std::vector<Candidate> candidates(const SearchSettings& settings, const Coordinates& c, const ModelFit& fit, double v,
-                                  double centre, double se, double width) {
-  std::vector<Candidate> out;
-  const double spread = std::sqrt(width * width + se * se);
-  const double kappa = std::sqrt(1.0 + kPi * se * se / (8 * width * width));
-  const int nc = fit.shape.centre_degree + 1, nw = fit.shape.width_degree + 1;
-  Eigen::VectorXd gc(nc), gw(nw);
-  for (int k = 0; k < nc; ++k) gc[k] = std::pow(v, k);
-  for (int k = 0; k < nw; ++k) gw[k] = std::pow(v, k);
-  for (const double k : kOffsets) {
-    double x = std::clamp(centre + k * spread, c.u_lo, c.u_hi);
-    x = x <= c.u_lo ? settings.range_lo : x >= c.u_hi ? settings.range_hi : round_significant(c.x_of(x));
-    x = std::clamp(x, settings.range_lo, settings.range_hi);
-    bool seen = false;
-    for (const Candidate& o : out) seen = seen || o.value == x;
-    if (seen) continue;
-    const double excess = fit.shape.sign * (c.u_of(x) - centre) / width;
-    const double z = (excess + fit.shape.logit_p) / kappa;
-    Eigen::VectorXd dz(nc + nw);
-    dz.head(nc) = -(fit.shape.sign / width) * gc;
-    dz.tail(nw) = -excess * gw;
-    out.push_back({x, dz, sigmoid(z) * sigmoid(-z) / kappa});
+Own own_of(CentrePosterior grid, bool present) {
+  Own o;
+  if (!present) return o;
+  o.present = true;
+  o.grid = std::move(grid);
+  const std::vector<double>& u = o.grid.u;
+  for (std::size_t j = 0; j < u.size(); ++j) o.mean += o.grid.mass[j] * u[j];
+  for (std::size_t j = 0; j < u.size(); ++j) o.var += o.grid.mass[j] * (u[j] - o.mean) * (u[j] - o.mean);
+  const double step = u.size() > 1 ? u[1] - u[0] : 0.0;
+  o.var += step * step / 12;
+  return o;
+}
+
+// The smooth curve of degree deg in v through the centres of the points in `use`, each
+// weighted by 1 / (its own variance + tau^2), by weighted least squares (Eigen): the curve's
+// value and variance at v0, and the restricted log-likelihood of those centres under it
+// (which the tau posterior uses: it does not count the curve's coefficients as known).
+struct Curve {
+  double mean = 0.0, var = INFINITY, restricted_ll = 0.0;
+};
+
+Curve curve_through(const std::vector<double>& v, const std::vector<double>& mean, const std::vector<double>& var,
+                    const std::vector<bool>& use, double tau2, int deg, double v0) {
+  Curve out;
+  std::vector<std::size_t> rows;
+  for (std::size_t j = 0; j < v.size(); ++j)
+    if (use[j]) rows.push_back(j);
+  const Eigen::Index m = static_cast<Eigen::Index>(rows.size()), k = deg + 1;
+  if (m < k) return out;
+  Eigen::MatrixXd x(m, k);
+  Eigen::VectorXd y(m), w(m);
+  for (Eigen::Index r = 0; r < m; ++r) {
+    const std::size_t j = rows[static_cast<std::size_t>(r)];
+    for (Eigen::Index c = 0; c < k; ++c) x(r, c) = std::pow(v[j], static_cast<double>(c));
+    y[r] = mean[j];
+    w[r] = 1.0 / (var[j] + tau2);
   }
+  const Eigen::MatrixXd a = x.transpose() * w.asDiagonal() * x;
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(a);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0)) return out;
+  const Eigen::VectorXd beta = ldlt.solve(x.transpose() * w.asDiagonal() * y);
+  Eigen::VectorXd phi(k);
+  for (Eigen::Index c = 0; c < k; ++c) phi[c] = std::pow(v0, static_cast<double>(c));
+  out.mean = phi.dot(beta);
+  out.var = phi.dot(ldlt.solve(phi));
+  const Eigen::VectorXd r = y - x * beta;
+  out.restricted_ll = 0.5 * (w.array().log().sum() - ldlt.vectorD().array().log().sum() - r.dot(w.asDiagonal() * r));
   return out;
 }
 
-// Greedy: each run goes where it shrinks the variance of the target centre most per expected
-// core-second; the covariance is updated after each pick (rank one), so picks spread out as a
-// value's information saturates. target(cov) names the centre to shrink: its basis vector.
-template <class Target>
-void place(const std::vector<std::vector<Candidate>>& options, const std::vector<double>& seconds,
-           std::vector<std::size_t> room, std::size_t runs, Eigen::MatrixXd cov, const Target& target,
-           std::vector<std::vector<double>>& next) {
-  for (std::size_t r = 0; r < runs; ++r) {
-    const Eigen::VectorXd g = target(cov);
-    double best = -1.0;
-    std::size_t best_p = 0, best_k = 0;
-    for (std::size_t p = 0; p < options.size(); ++p) {
-      if (room[p] == 0) continue;
-      for (std::size_t k = 0; k < options[p].size(); ++k) {
-        const Candidate& o = options[p][k];
-        const Eigen::VectorXd a = cov * o.dz;
-        const double along = g.dot(a);
-        const double gain = o.weight * along * along / (1.0 + o.weight * o.dz.dot(a)) / seconds[p];
-        if (gain > best) {
-          best = gain;
-          best_p = p;
-          best_k = k;
-        }
-      }
-    }
-    if (best < 0) return;  // every point's budget spent
-    const Candidate& o = options[best_p][best_k];
-    const Eigen::VectorXd a = cov * o.dz;
-    cov -= (o.weight / (1.0 + o.weight * o.dz.dot(a))) * a * a.transpose();
-    next[best_p].push_back(o.value);
-    --room[best_p];
+// The tau grid (search units, as fractions of the range's span) and the prior's weight on each
+// node: uniform in tau on [0, 0.2 span] (a scale prior that does not favour full pooling when
+// few points say little about the scatter), the grid geometric so each node weighs tau d ln tau.
+constexpr int kTaus = 25;
+constexpr double kTauMin = 0.002, kTauMax = 0.2;
+
+// Quantile q of a grid posterior (mass per cell, cells of one step centred on the nodes).
+double grid_quantile(const std::vector<double>& u, const std::vector<double>& mass, double q) {
+  const double step = u.size() > 1 ? u[1] - u[0] : 0.0;
+  double below = 0.0;
+  for (std::size_t j = 0; j < u.size(); ++j) {
+    if (below + mass[j] >= q && mass[j] > 0) return u[j] - step / 2 + (q - below) / mass[j] * step;
+    below += mass[j];
   }
+  return u.back() + step / 2;
 }
+
+struct Pooled {
+  bool present = false;
+  std::vector<double> u, mass;
+  double lo = 0.0, mid = 0.0, hi = 0.0, spread = 0.0;  // 2.5, 50, 97.5 % and the one-sigma half width
+};
 
 }  // namespace
 
@@ -163,7 +173,9 @@ JointRound plan_joint_round(const SearchSettings& settings, const std::vector<Jo
     with_data += data[i].empty() ? 0 : 1;
   }
 
-  for (std::size_t i = 0; i < n; ++i) out.per_point.push_back(assess(settings, points[i].observations, points[i].runs_used));
+  std::vector<CentrePosterior> own_grid(n);
+  for (std::size_t i = 0; i < n; ++i)
+    out.per_point.push_back(assess(settings, points[i].observations, points[i].runs_used, &own_grid[i]));
 
   // The joint model and its lack-of-fit test against every point fitted alone.
   joint.critical.assign(n, std::nullopt);
@@ -205,22 +217,142 @@ JointRound plan_joint_round(const SearchSettings& settings, const std::vector<Jo
     }
   }
 
-  // What each point reports, and whether the search may stop.
+  // Partial pooling. Each point's own centre posterior, summarised by its mean and variance,
+  // and the posterior of tau over its grid from the restricted likelihood of those centres
+  // about a smooth curve in v (degree at most 2, fewer where fewer points have runs).
+  std::vector<Own> own(n);
+  std::vector<double> own_mean(n, 0.0), own_var(n, 0.0);
+  std::vector<bool> present(n, false);
+  std::size_t n_present = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    own[i] = own_of(std::move(own_grid[i]), !points[i].observations.empty());
+    present[i] = own[i].present;
+    own_mean[i] = own[i].mean;
+    own_var[i] = own[i].var;
+    n_present += present[i] ? 1 : 0;
+  }
+  const int max_degree = static_cast<int>(tune("CLOGMAP_J_DEG", 2));
+  std::vector<double> tau(kTaus), tau_weight(kTaus, 0.0);
+  joint.pooled_critical.assign(n, std::nullopt);
+  joint.pooled_lo.assign(n, std::nullopt);
+  joint.pooled_hi.assign(n, std::nullopt);
+  std::vector<Pooled> pooled(n);
+  double tau2_mean = 0.0;
+  if (n_present >= 2) {
+    // Residual degrees of freedom for tau: the curve through all points leaves one at least.
+    joint.pooled_degree = std::min(max_degree, static_cast<int>(n_present) - 2);
+    double best = -INFINITY;
+    std::vector<double> log_post(kTaus);
+    for (int k = 0; k < kTaus; ++k) {
+      tau[k] = coords.span() * kTauMin * std::pow(kTauMax / kTauMin, static_cast<double>(k) / (kTaus - 1));
+      const Curve c = curve_through(v, own_mean, own_var, present, tau[k] * tau[k], joint.pooled_degree, 0.0);
+      log_post[k] = c.restricted_ll + std::log(tau[k]);
+      best = std::max(best, log_post[k]);
+    }
+    double total = 0.0;
+    for (int k = 0; k < kTaus; ++k) total += tau_weight[k] = std::exp(log_post[k] - best);
+    double t1 = 0.0, t2 = 0.0;
+    for (int k = 0; k < kTaus; ++k) {
+      tau_weight[k] /= total;
+      t1 += tau_weight[k] * tau[k];
+      t2 += tau_weight[k] * tau[k] * tau[k];
+    }
+    joint.tau = t1;
+    joint.tau_sd = std::sqrt(std::max(0.0, t2 - t1 * t1));
+    tau2_mean = t2;
+    // Each point: its own density on a grid over where both it and what the others imply
+    // (a normal mixture over tau) have mass, times that mixture.
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!present[i]) continue;
+      std::vector<bool> others = present;
+      others[i] = false;
+      const int deg = std::min(joint.pooled_degree, static_cast<int>(n_present) - 2);
+      std::vector<double> mu(kTaus, 0.0), sd(kTaus, 0.0);
+      double lo = INFINITY, hi = -INFINITY;
+      for (int k = 0; k < kTaus; ++k) {
+        const Curve c = curve_through(v, own_mean, own_var, others, tau[k] * tau[k], deg, v[i]);
+        if (!std::isfinite(c.var)) {
+          sd[k] = INFINITY;  // no curve through the others at this tau: the node says nothing
+          continue;
+        }
+        mu[k] = c.mean;
+        sd[k] = std::sqrt(c.var + tau[k] * tau[k]);
+        if (tau_weight[k] > 1e-12) {
+          lo = std::min(lo, mu[k] - 8 * sd[k]);
+          hi = std::max(hi, mu[k] + 8 * sd[k]);
+        }
+      }
+      lo = std::max(lo, own[i].grid.u.front());
+      hi = std::min(hi, own[i].grid.u.back());
+      if (!(lo < hi)) continue;  // the others' curve and the point's own runs do not overlap: its own stands
+      Pooled& pl = pooled[i];
+      constexpr int kCells = 241;
+      for (int j = 0; j < kCells; ++j) pl.u.push_back(lo + (hi - lo) * static_cast<double>(j) / (kCells - 1));
+      // The own density between its grid's nodes by linear interpolation of its logarithm
+      // (smooth: a sum of log-sigmoids over the runs), so a pooled posterior narrower than the
+      // own grid's cells is still resolved.
+      const std::vector<double>& gu = own[i].grid.u;
+      const std::vector<double>& gm = own[i].grid.mass;
+      const double gstep = gu.size() > 1 ? gu[1] - gu[0] : 1.0;
+      pl.mass.assign(kCells, 0.0);
+      for (int j = 0; j < kCells; ++j) {
+        const double k = std::clamp((pl.u[j] - gu.front()) / gstep, 0.0, static_cast<double>(gu.size() - 1));
+        const std::size_t at = std::min(static_cast<std::size_t>(k), gu.size() - 2);  // the fine grid has 201 nodes
+        const double f = k - static_cast<double>(at);
+        const double a = gm[at], b = gm[at + 1];
+        pl.mass[j] = a > 0 && b > 0 ? std::exp((1 - f) * std::log(a) + f * std::log(b)) : (1 - f) * a + f * b;
+      }
+      double total_mass = 0.0;
+      for (int j = 0; j < kCells; ++j) {
+        double prior_density = 0.0;
+        for (int k = 0; k < kTaus; ++k) {
+          if (!std::isfinite(sd[k]) || tau_weight[k] <= 1e-12) continue;
+          const double z = (pl.u[j] - mu[k]) / sd[k];
+          prior_density += tau_weight[k] * std::exp(-0.5 * z * z) / sd[k];
+        }
+        pl.mass[j] *= prior_density;
+        total_mass += pl.mass[j];
+      }
+      if (!(total_mass > 0)) continue;
+      for (double& m : pl.mass) m /= total_mass;
+      pl.present = true;
+      const double tail = (1.0 - 0.95) / 2;
+      pl.lo = grid_quantile(pl.u, pl.mass, tail);
+      pl.mid = grid_quantile(pl.u, pl.mass, 0.5);
+      pl.hi = grid_quantile(pl.u, pl.mass, 1.0 - tail);
+      pl.spread = (grid_quantile(pl.u, pl.mass, 0.8413) - grid_quantile(pl.u, pl.mass, 0.1587)) / 2;
+      const auto inside = [&](double u) { return u >= coords.u_lo && u <= coords.u_hi; };
+      if (inside(pl.mid)) joint.pooled_critical[i] = coords.x_of(pl.mid);
+      if (inside(pl.lo)) joint.pooled_lo[i] = coords.x_of(pl.lo);
+      if (inside(pl.hi)) joint.pooled_hi[i] = coords.x_of(pl.hi);
+    }
+  }
+
+  // What each point reports, and whether the search may stop. The stop asks for an interval a
+  // margin narrower than relative_precision: stopping as soon as an interval first looks
+  // narrow enough picks the intervals that are narrow by luck, and covers less than 95 %.
+  const double margin = tune("CLOGMAP_J_MARGIN", 0.0);
+  const auto narrow_enough = [&](double lo, double hi, double mid) {
+    return settings.scale == AxisScale::log ? std::log(hi / lo) <= (1.0 - margin) * std::log1p(settings.relative_precision)
+                                            : hi - lo <= (1.0 - margin) * settings.relative_precision * std::fabs(mid);
+  };
   const std::size_t budget = static_cast<std::size_t>(settings.max_runs);
-  std::vector<bool> finished(n), usable(n);
+  const std::size_t batch = static_cast<std::size_t>(settings.batch);
+  std::vector<bool> finished(n), served(n);
   out.stopped = true;
   for (std::size_t i = 0; i < n; ++i) {
     const Assessment& a = out.per_point[i];
-    ReportedInterval r{a.critical, a.critical_lo, a.critical_hi, false, a.stop == StopReason::converged};
-    // The joint interval stands in only for a point with runs of its own (a full round), and
-    // only where it agrees with them (its centre inside the point's own interval): elsewhere it
-    // would be the model's extrapolation, or a smooth curve through a point it misses.
-    usable[i] = joint.accepted && points[i].observations.size() >= static_cast<std::size_t>(settings.batch) &&
-                joint.critical[i] && joint.critical_lo[i] && joint.critical_hi[i] && a.critical_lo && a.critical_hi &&
-                *a.critical_lo <= *joint.critical[i] && *joint.critical[i] <= *a.critical_hi;
-    if (!r.converged && usable[i])
-      r = {joint.critical[i], joint.critical_lo[i], joint.critical_hi[i], true,
-           precise(settings, *joint.critical_lo[i], *joint.critical_hi[i], *joint.critical[i])};
+    ReportedInterval r{a.critical, a.critical_lo, a.critical_hi, false,
+                       a.critical && a.critical_lo && a.critical_hi && narrow_enough(*a.critical_lo, *a.critical_hi, *a.critical)};
+    // The pooled posterior stands in once the point has a full round of its own: before that
+    // it would be the neighbours' extrapolation alone.
+    served[i] = pooled[i].present && points[i].observations.size() >= batch && a.stop != StopReason::outside_range;
+    if (served[i]) {
+      const auto& c = joint.pooled_critical[i];
+      const auto& lo = joint.pooled_lo[i];
+      const auto& hi = joint.pooled_hi[i];
+      r = {c, lo, hi, true, c && lo && hi && narrow_enough(*lo, *hi, *c)};
+    }
     finished[i] = r.converged || a.stop == StopReason::outside_range || points[i].runs_used >= budget;
     out.stopped = out.stopped && finished[i];
     out.reported.push_back(r);
@@ -238,16 +370,15 @@ JointRound plan_joint_round(const SearchSettings& settings, const std::vector<Jo
 
   std::vector<std::size_t> room(n);
   std::vector<double> seconds(n);
-  std::size_t pooled = 0;
+  std::size_t to_place = 0;
   for (std::size_t i = 0; i < n; ++i) {
     room[i] = budget > points[i].runs_used ? budget - points[i].runs_used : 0;
     seconds[i] = std::max(points[i].seconds_per_run, 1e-9);
   }
-  const std::size_t batch = static_cast<std::size_t>(settings.batch);
   for (std::size_t i = 0; i < n; ++i) {
     if (finished[i]) continue;
-    if (usable[i]) {
-      pooled += batch;  // placed below, with the joint model
+    if (served[i]) {
+      to_place += batch;  // placed below, with the pooled model
       continue;
     }
     std::vector<double>& next = out.next_values[i];
@@ -260,7 +391,8 @@ JointRound plan_joint_round(const SearchSettings& settings, const std::vector<Jo
           for (const Observation& o : points[i].observations) known_end = known_end || o.value == x;
         if (!known_end && next.size() < room[i]) next.push_back(x);
       }
-      if (next.empty() && room[i] > 0) next.push_back(out.per_point[i].next_values.front());
+      if (next.empty() && room[i] > 0 && !out.per_point[i].next_values.empty())
+        next.push_back(out.per_point[i].next_values.front());
       continue;
     }
     // No run here yet: from the joint fit through the neighbours' runs where there is one, else
@@ -277,30 +409,91 @@ JointRound plan_joint_round(const SearchSettings& settings, const std::vector<Jo
       next.push_back(std::clamp(x, settings.range_lo, settings.range_hi));
     }
   }
-  if (pooled == 0) return out;
+  if (to_place == 0) return out;
   for (std::size_t i = 0; i < n; ++i) room[i] -= std::min(room[i], out.next_values[i].size());
 
-  // The points the joint model serves: their runs go wherever a core-second shrinks the widest
-  // of their centres most (a cheap neighbour's runs inform it through the model).
-  std::vector<std::vector<Candidate>> options(n);
-  for (std::size_t i = 0; i < n; ++i)
-    options[i] = candidates(settings, coords, joint.fit, v[i], joint.fit.centre(v[i]),
-                            std::sqrt(joint.fit.centre_variance(v[i])), joint.fit.width(v[i]));
-  const auto widest = [&](const Eigen::MatrixXd& cov) {
-    double most = -1.0;
-    Eigen::VectorXd g;
+  // The pooled points' runs, one at a time, where an expected core-second shrinks the pooled
+  // intervals still too wide most: a Gaussian surrogate of each point's pooled variance,
+  // 1 / (1 / own + 1 / (what the others imply)), at tau^2's posterior mean, each run adding its
+  // expected Fisher information about its point's centre (sigma'(z) / w^2, averaged over where
+  // the run lands about the true centre by the probit approximation). A cheap point's runs
+  // thus count for an expensive neighbour's interval, through the curve. The surrogate's
+  // variance is scaled to the grid posterior's at each point, so its target is the real one.
+  const int surrogate_degree = std::min(joint.pooled_degree, static_cast<int>(n_present) - 2);
+  const auto surrogate = [&](const std::vector<double>& var, std::size_t i) {
+    std::vector<bool> others = present;
+    others[i] = false;
+    const Curve c = curve_through(v, own_mean, var, others, tau2_mean, surrogate_degree, v[i]);
+    const double prior_var = std::isfinite(c.var) ? c.var + tau2_mean : INFINITY;
+    return 1.0 / (1.0 / var[i] + 1.0 / prior_var);
+  };
+  const double allowed = settings.scale == AxisScale::log ? (1.0 - margin) * std::log1p(settings.relative_precision) : 0.0;
+  std::vector<double> target(n, 0.0), width(n, 0.0);
+  const double alpha = tune("CLOGMAP_J_ALPHA", 1.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!served[i]) continue;
+    const double half = settings.scale == AxisScale::log
+                            ? allowed / 2
+                            : (1.0 - margin) * settings.relative_precision * std::fabs(pooled[i].mid) / 2;
+    const double actual = (pooled[i].hi - pooled[i].lo) / 2;
+    target[i] = surrogate(own_var, i) * (half / actual) * (half / actual);
+    width[i] = std::max(own[i].grid.width, 1e-6 * coords.span());
+  }
+  const auto excess = [&](const std::vector<double>& var) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (served[i] && !finished[i]) sum += std::max(0.0, 0.5 * std::log(surrogate(var, i) / target[i]));
+    return sum;
+  };
+  std::vector<double> var = own_var;
+  std::vector<std::size_t> assigned(n, 0);
+  for (std::size_t r = 0; r < to_place; ++r) {
+    const double now = excess(var);
+    double best = 0.0;
+    std::size_t best_i = n;
     for (std::size_t i = 0; i < n; ++i) {
-      if (finished[i] || !usable[i]) continue;
-      const Eigen::VectorXd b = joint.fit.centre_basis(v[i]);
-      const double var = b.dot(cov * b);
-      if (var > most) {
-        most = var;
-        g = b;
+      if (!served[i] || assigned[i] >= room[i]) continue;
+      const double w2 = width[i] * width[i];
+      const double spread2 = 2 * surrogate(var, i) + alpha * alpha * w2;
+      const double info = 0.25 / (w2 * std::sqrt(1.0 + kPi * spread2 / (8 * w2)));
+      std::vector<double> trial = var;
+      trial[i] = 1.0 / (1.0 / var[i] + info);
+      const double gain = (now - excess(trial)) / seconds[i];
+      if (gain > best) {
+        best = gain;
+        best_i = i;
       }
     }
-    return g;
-  };
-  place(options, seconds, room, pooled, joint.fit.covariance, widest, out.next_values);
+    if (best_i == n) {
+      // No run shrinks the surrogate's excess (it deems every interval narrow enough while
+      // the grid's are not): the widest unfinished interval, relative to its target, gets it.
+      double most = -INFINITY;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!served[i] || finished[i] || assigned[i] >= room[i]) continue;
+        const double ratio = (pooled[i].hi - pooled[i].lo) / std::sqrt(target[i]);
+        if (ratio > most) most = ratio, best_i = i;
+      }
+      if (best_i == n) break;
+    }
+    const double w2 = width[best_i] * width[best_i];
+    const double spread2 = 2 * surrogate(var, best_i) + alpha * alpha * w2;
+    var[best_i] = 1.0 / (1.0 / var[best_i] + 0.25 / (w2 * std::sqrt(1.0 + kPi * spread2 / (8 * w2))));
+    ++assigned[best_i];
+  }
+  // A point's runs at the pooled posterior's quantiles (k + 1/2) / runs, spread about its
+  // median from its one-sigma half width to sqrt(that^2 + width^2), as the point's own rule
+  // spreads them about its own posterior: runs across the transition pin the centre and width.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (assigned[i] == 0) continue;
+    const Pooled& pl = pooled[i];
+    const double widen = pl.spread > 0 ? std::sqrt(pl.spread * pl.spread + alpha * alpha * width[i] * width[i]) / pl.spread : 1.0;
+    for (std::size_t k = 0; k < assigned[i]; ++k) {
+      const double q = (static_cast<double>(k) + 0.5) / static_cast<double>(assigned[i]);
+      const double u = pl.mid + (grid_quantile(pl.u, pl.mass, q) - pl.mid) * widen;
+      double x = u <= coords.u_lo ? settings.range_lo : u >= coords.u_hi ? settings.range_hi : round_significant(coords.x_of(u));
+      out.next_values[i].push_back(std::clamp(x, settings.range_lo, settings.range_hi));
+    }
+  }
   return out;
 }
 

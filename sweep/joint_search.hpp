@@ -21,9 +21,8 @@ struct JointPointInput {
   std::size_t runs_used = 0;  // every run of the point, timeouts and failures included
 };
 
-// The interval a point reports: its own posterior's, or the joint model's where that one is
-// accepted and the point's own is not yet narrow enough. Axis units; an end beyond the range
-// is absent.
+// The interval a point reports: its pooled posterior's once it has a full round of its own
+// runs, before that its own posterior's. Axis units; an end beyond the range is absent.
 struct ReportedInterval {
   std::optional<double> critical, critical_lo, critical_hi;
   bool from_joint = false;
@@ -45,10 +44,20 @@ struct JointSummary {
   // model: 2 (ln L_points - ln L_joint), chi-square with dof = 2 points - parameters.
   double lack_of_fit_statistic = 0.0, lack_of_fit_dof = 0.0, lack_of_fit_p = 1.0;
   bool accepted = false;  // fitted and lack_of_fit_p >= kJointAcceptP
+  // Partial pooling, what the points report: each point's centre is the smooth curve through
+  // the other points' centres plus a scatter of its own, delta ~ N(0, tau^2), so its posterior
+  // is its own runs' posterior times the normal that the others imply at its v, with tau
+  // integrated over its posterior (uniform prior on [0, 0.2 span], restricted likelihood of the
+  // points' own centres). Per point: the pooled posterior median and 95 % interval (axis units,
+  // absent beyond the range or where the point has no pooled posterior yet).
+  std::vector<std::optional<double>> pooled_critical, pooled_lo, pooled_hi;
+  double tau = 0.0;          // posterior mean of tau (search units: ln of the axis on a log axis)
+  double tau_sd = 0.0;       // its posterior standard deviation
+  int pooled_degree = 0;     // of the smooth curve in v through the points' centres (0..2)
 };
 
-// The joint model's intervals may be reported only while the lack-of-fit test does not reject
-// it at this level.
+// The rigid model's lack-of-fit test is reported at this level (it no longer gates what a
+// point reports: the pooled posterior does not need the curve to fit).
 inline constexpr double kJointAcceptP = 0.05;
 
 struct JointRound {

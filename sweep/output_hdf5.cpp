@@ -575,9 +575,18 @@ void joint_group(Writer& w, hid_t root, const BoundaryData& d, const std::string
   string_attribute(g, "lack_of_fit",
                    "2 (ln L of every point fitted alone (its own centre and width) - ln L of the joint model), "
                    "chi-square with lack_of_fit_dof degrees of freedom; accepted when fitted and p >= 0.05");
-  std::vector<double> critical, lo, hi, width;
+  string_attribute(g, "pooled",
+                   "partial pooling, what each point reports: its own runs' posterior of the centre times the normal "
+                   "that the other points imply at its v (a curve of degree pooled_degree in v through their centres, "
+                   "plus a scatter N(0, tau^2)), tau integrated over its posterior; pooled_critical is the median, "
+                   "pooled_critical_lo/hi the 95% interval, in " +
+                       axis_units + "; NaN beyond the range or before the point has a pooled posterior");
+  std::vector<double> critical, lo, hi, width, pooled_c, pooled_lo, pooled_hi;
   std::vector<std::uint64_t> from_joint;
   for (std::size_t p = 0; p < d.plan.points.size(); ++p) {
+    pooled_c.push_back(p < j.pooled_critical.size() ? or_missing(j.pooled_critical[p]) : or_missing(std::nullopt));
+    pooled_lo.push_back(p < j.pooled_lo.size() ? or_missing(j.pooled_lo[p]) : or_missing(std::nullopt));
+    pooled_hi.push_back(p < j.pooled_hi.size() ? or_missing(j.pooled_hi[p]) : or_missing(std::nullopt));
     critical.push_back(or_missing(j.critical[p]));
     lo.push_back(or_missing(j.critical_lo[p]));
     hi.push_back(or_missing(j.critical_hi[p]));
@@ -588,7 +597,13 @@ void joint_group(Writer& w, hid_t root, const BoundaryData& d, const std::string
   w.doubles(g, "critical_lo", lo, axis_units);
   w.doubles(g, "critical_hi", hi, axis_units);
   w.doubles(g, "width", width, log ? "1 (in ln of the axis)" : axis_units);
-  w.uints(g, "reports_joint", from_joint, "1 (1: the point reports this interval, 0: its own posterior's)");
+  w.uints(g, "reports_joint", from_joint, "1 (1: the point reports its pooled interval, 0: its own posterior's)");
+  w.doubles(g, "pooled_critical", pooled_c, axis_units);
+  w.doubles(g, "pooled_critical_lo", pooled_lo, axis_units);
+  w.doubles(g, "pooled_critical_hi", pooled_hi, axis_units);
+  w.doubles(g, "tau", {j.tau}, log ? "1 (ln of the axis)" : axis_units);
+  w.doubles(g, "tau_sd", {j.tau_sd}, log ? "1 (ln of the axis)" : axis_units);
+  w.uints(g, "pooled_degree", {static_cast<std::uint64_t>(j.pooled_degree)}, "1");
   w.uints(g, "fitted", {j.fitted ? 1u : 0u}, "1");
   w.uints(g, "accepted", {j.accepted ? 1u : 0u}, "1");
   w.doubles(g, "lack_of_fit_statistic", {j.lack_of_fit_statistic}, "1");

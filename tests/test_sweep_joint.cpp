@@ -165,8 +165,87 @@ TEST_CASE("joint search: the lack-of-fit test rejects a centre that zigzags, and
     } else {
       CHECK(round.joint.lack_of_fit_p < 1e-6);
       CHECK_FALSE(round.joint.accepted);
-      for (const ReportedInterval& r : round.reported) CHECK_FALSE(r.from_joint);
     }
+  }
+}
+
+// Six gravities with `runs` runs each at values spread over centre +- 0.6, the centres a power
+// law in g plus the given shifts (ln phi), width 0.2.
+static std::vector<JointPointInput> shifted_points(const double (&shift)[6], int runs, std::uint64_t seed) {
+  const double gravities[] = {1.0, 0.38, 0.16, 0.1, 0.05, 0.01};
+  std::mt19937_64 rng(seed);
+  std::vector<JointPointInput> points;
+  for (int i = 0; i < 6; ++i) {
+    JointPointInput p;
+    p.outer = gravities[i];
+    const double centre = std::log(1e-3) + 0.6 * std::log(p.outer) + shift[i];
+    for (int r = 0; r < runs; ++r) {
+      const double u = centre + (2 * uniform(rng) - 1) * 0.6;
+      p.observations.push_back({std::exp(u), uniform(rng) < sigmoid((u - centre) / 0.2)});
+    }
+    p.runs_used = p.observations.size();
+    points.push_back(p);
+  }
+  return points;
+}
+
+TEST_CASE("joint search: the pooled scatter tau is small on a smooth curve and large on a zigzag") {
+  SearchSettings s;
+  s.range_lo = 1e-6;
+  s.range_hi = 0.1;
+  s.max_runs = 1000;
+  const double smooth[6] = {0, 0, 0, 0, 0, 0}, zigzag[6] = {0.8, -0.8, 0.8, -0.8, 0.8, -0.8};
+  const JointRound a = plan_joint_round(s, shifted_points(smooth, 80, 21));
+  const JointRound b = plan_joint_round(s, shifted_points(zigzag, 80, 22));
+  INFO("tau smooth " << a.joint.tau << " +- " << a.joint.tau_sd << ", zigzag " << b.joint.tau << " +- " << b.joint.tau_sd);
+  CHECK(a.joint.pooled_degree == 2);
+  // 80 runs pin each centre to about 0.06 in ln phi: the smooth points' scatter is no more
+  // than that, the zigzag's residuals about a quadratic are about 0.8.
+  CHECK(a.joint.tau < 0.15);
+  CHECK(b.joint.tau > 0.4);
+  CHECK(b.joint.tau < 1.6);
+}
+
+TEST_CASE("joint search: pooling narrows a point's interval by its neighbours, and a point its own runs pull off the curve keeps its own centre") {
+  SearchSettings s;
+  s.range_lo = 1e-6;
+  s.range_hi = 0.1;
+  s.max_runs = 1000;
+  // Five points on the curve with many runs, the fourth (0.1 G) with few; then the fourth shifted
+  // off the curve by 1.5 in ln phi with many runs of its own.
+  {
+    const double none[6] = {0, 0, 0, 0, 0, 0};
+    std::vector<JointPointInput> points = shifted_points(none, 120, 31);
+    points[3].observations.resize(12);
+    points[3].runs_used = 12;
+    const JointRound round = plan_joint_round(s, points);
+    REQUIRE(round.reported[3].from_joint);
+    const Assessment& own = round.per_point[3];
+    REQUIRE(own.critical_lo);
+    REQUIRE(own.critical_hi);
+    const double own_ratio = *own.critical_hi / *own.critical_lo;
+    const double pooled_ratio = *round.reported[3].critical_hi / *round.reported[3].critical_lo;
+    INFO("own interval factor " << own_ratio << ", pooled " << pooled_ratio);
+    CHECK(pooled_ratio < 0.8 * own_ratio);
+    const double truth = 1e-3 * std::pow(0.1, 0.6);
+    CHECK(*round.reported[3].critical_lo <= truth);
+    CHECK(truth <= *round.reported[3].critical_hi);
+  }
+  {
+    const double off[6] = {0, 0, 0, 1.5, 0, 0};
+    const JointRound round = plan_joint_round(s, shifted_points(off, 120, 32));
+    REQUIRE(round.reported[3].from_joint);
+    const Assessment& own = round.per_point[3];
+    REQUIRE(own.critical);
+    const ReportedInterval& r = round.reported[3];
+    INFO("own centre " << *own.critical << ", pooled [" << *r.critical_lo << ", " << *r.critical_hi << "], tau "
+                       << round.joint.tau);
+    CHECK(*r.critical_lo <= *own.critical);
+    CHECK(*own.critical <= *r.critical_hi);
+    // ... and it does not drag its neighbours off the curve with it.
+    const double truth2 = 1e-3 * std::pow(0.16, 0.6);
+    CHECK(*round.reported[2].critical_lo <= truth2);
+    CHECK(truth2 <= *round.reported[2].critical_hi);
   }
 }
 
