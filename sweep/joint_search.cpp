@@ -50,12 +50,6 @@ double round_significant(double x) {
   return std::strtod(text, nullptr);
 }
 
-double tune(const char* name, double fallback) {
-  const char* text = std::getenv(name);
-  return text != nullptr ? std::strtod(text, nullptr) : fallback;
-}
-
-
 std::vector<ModelDatum> data_of(const Coordinates& c, const std::vector<Observation>& observations, double v) {
   std::map<std::pair<double, bool>, double> counts;
   for (const Observation& o : observations) counts[{c.u_of(o.value), o.clogged}] += 1.0;
@@ -231,7 +225,7 @@ JointRound plan_joint_round(const SearchSettings& settings, const std::vector<Jo
     own_var[i] = own[i].var;
     n_present += present[i] ? 1 : 0;
   }
-  const int max_degree = static_cast<int>(tune("CLOGMAP_J_DEG", 2));
+  constexpr int max_degree = 2;
   std::vector<double> tau(kTaus), tau_weight(kTaus, 0.0);
   joint.pooled_critical.assign(n, std::nullopt);
   joint.pooled_lo.assign(n, std::nullopt);
@@ -328,13 +322,15 @@ JointRound plan_joint_round(const SearchSettings& settings, const std::vector<Jo
     }
   }
 
-  // What each point reports, and whether the search may stop. The stop asks for an interval a
-  // margin narrower than relative_precision: stopping as soon as an interval first looks
-  // narrow enough picks the intervals that are narrow by luck, and covers less than 95 %.
-  const double margin = tune("CLOGMAP_J_MARGIN", 0.0);
+  // What each point reports, and whether the search may stop: as soon as every reported
+  // interval is within relative_precision. Stopping at the first narrow enough interval picks
+  // the ones narrow by luck (the independent search covers 91 % on the replay's truths); the
+  // pooled intervals, a mixture over tau's posterior, have heavier tails and covered 93 % there
+  // without a margin, while a stop 5 % narrower than asked cost 18 % more core-hours for no
+  // measurable gain in coverage (bench/HISTORY.md 20).
   const auto narrow_enough = [&](double lo, double hi, double mid) {
-    return settings.scale == AxisScale::log ? std::log(hi / lo) <= (1.0 - margin) * std::log1p(settings.relative_precision)
-                                            : hi - lo <= (1.0 - margin) * settings.relative_precision * std::fabs(mid);
+    return settings.scale == AxisScale::log ? hi / lo <= 1.0 + settings.relative_precision
+                                            : hi - lo <= settings.relative_precision * std::fabs(mid);
   };
   const std::size_t budget = static_cast<std::size_t>(settings.max_runs);
   const std::size_t batch = static_cast<std::size_t>(settings.batch);
@@ -427,14 +423,14 @@ JointRound plan_joint_round(const SearchSettings& settings, const std::vector<Jo
     const double prior_var = std::isfinite(c.var) ? c.var + tau2_mean : INFINITY;
     return 1.0 / (1.0 / var[i] + 1.0 / prior_var);
   };
-  const double allowed = settings.scale == AxisScale::log ? (1.0 - margin) * std::log1p(settings.relative_precision) : 0.0;
   std::vector<double> target(n, 0.0), width(n, 0.0);
-  const double alpha = tune("CLOGMAP_J_ALPHA", 1.0);
+  // Runs spread over sqrt(sd^2 + (alpha w)^2) about the pooled median: alpha = 1 as the point's
+  // own rule does; 0.5 (runs nearer the centre) and 1.5 cost 30 % and 15 % more core-hours.
+  constexpr double alpha = 1.0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!served[i]) continue;
-    const double half = settings.scale == AxisScale::log
-                            ? allowed / 2
-                            : (1.0 - margin) * settings.relative_precision * std::fabs(pooled[i].mid) / 2;
+    const double half = settings.scale == AxisScale::log ? std::log1p(settings.relative_precision) / 2
+                                                         : settings.relative_precision * std::fabs(pooled[i].mid) / 2;
     const double actual = (pooled[i].hi - pooled[i].lo) / 2;
     target[i] = surrogate(own_var, i) * (half / actual) * (half / actual);
     width[i] = std::max(own[i].grid.width, 1e-6 * coords.span());
