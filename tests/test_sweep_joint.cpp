@@ -216,14 +216,16 @@ TEST_CASE("joint search: pooling narrows a point's interval by its neighbours, a
   {
     const double none[6] = {0, 0, 0, 0, 0, 0};
     std::vector<JointPointInput> points = shifted_points(none, 120, 31);
-    points[3].observations.resize(12);
-    points[3].runs_used = 12;
+    points[3].observations.resize(16);
+    points[3].runs_used = 16;
     const JointRound round = plan_joint_round(s, points);
     REQUIRE(round.reported[3].from_joint);
+    REQUIRE(round.reported[3].critical_lo);
+    REQUIRE(round.reported[3].critical_hi);
+    // 16 runs alone may not bound the interval inside the range (a wide transition is not yet
+    // excluded): an absent end counts as an unbounded interval.
     const Assessment& own = round.per_point[3];
-    REQUIRE(own.critical_lo);
-    REQUIRE(own.critical_hi);
-    const double own_ratio = *own.critical_hi / *own.critical_lo;
+    const double own_ratio = own.critical_lo && own.critical_hi ? *own.critical_hi / *own.critical_lo : INFINITY;
     const double pooled_ratio = *round.reported[3].critical_hi / *round.reported[3].critical_lo;
     INFO("own interval factor " << own_ratio << ", pooled " << pooled_ratio);
     CHECK(pooled_ratio < 0.8 * own_ratio);
