@@ -325,9 +325,9 @@ JointRound plan_joint_round(const SearchSettings& settings, const std::vector<Jo
   // What each point reports, and whether the search may stop: as soon as every reported
   // interval is within relative_precision. Stopping at the first narrow enough interval picks
   // the ones narrow by luck (the independent search covers 91 % on the replay's truths); the
-  // pooled intervals, a mixture over tau's posterior, have heavier tails and covered 93 % there
+  // pooled intervals, a mixture over tau's posterior, have heavier tails and covered 92 % there
   // without a margin, while a stop 5 % narrower than asked cost 18 % more core-hours for no
-  // measurable gain in coverage (bench/HISTORY.md 20).
+  // measurable gain in coverage on 20 replays (bench/HISTORY.md 20).
   const auto narrow_enough = [&](double lo, double hi, double mid) {
     return settings.scale == AxisScale::log ? hi / lo <= 1.0 + settings.relative_precision
                                             : hi - lo <= settings.relative_precision * std::fabs(mid);

@@ -1,8 +1,10 @@
 // The joint boundary search (boundary.strategy "joint"), free of the engine and the journal:
-// from every outer point's outcomes so far, one smooth model across the outer axis (centre
-// quadratic and ln width linear in ln of the outer value, sweep/joint_model.hpp), each point's
-// own posterior (sweep/boundary_stats.hpp assess), a lack-of-fit test between the two, whether
-// the search may stop, and the next round's values at every point. Rules: docs/boundary.md.
+// from every outer point's outcomes so far, each point's own posterior (sweep/boundary_stats.hpp
+// assess), its pooled posterior (its own times what a smooth curve through the other points'
+// centres implies at it, with their scatter about the curve estimated from all of them), a
+// rigid smooth model across the outer axis (centre quadratic and ln width linear in ln of the
+// outer value, sweep/joint_model.hpp) with its lack-of-fit test, whether the search may stop,
+// and the next round's values at every point. Rules: docs/boundary.md.
 #pragma once
 
 #include <cstddef>

@@ -1,5 +1,5 @@
 // The joint boundary search: the smooth model's fit and covariance (sweep/joint_model.hpp),
-// its lack-of-fit test, the replay of global rounds from a journal in any order, and the spec
+// its lack-of-fit test, the partial pooling (the scatter tau, and what a point reports), the replay of global rounds from a journal in any order, and the spec
 // key that selects it. Synthetic outcomes, no engine.
 #include <doctest/doctest.h>
 
