@@ -186,11 +186,6 @@ double model_clog_probability(const SearchSettings& settings, double x, double c
 }
 
 Assessment assess(const SearchSettings& settings, const std::vector<Observation>& observations,
-                  std::size_t runs_used) {
-  return assess(settings, observations, runs_used, nullptr);
-}
-
-Assessment assess(const SearchSettings& settings, const std::vector<Observation>& observations,
                   std::size_t runs_used, CentrePosterior* centre) {
   const Mapping map = mapping_of(settings);
   const Posterior post = posterior(settings, observations);

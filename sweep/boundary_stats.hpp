@@ -45,10 +45,6 @@ struct Assessment {
   std::vector<double> next_values;                  // the next round's axis values; empty once stopped
 };
 
-// Pure: the same settings, observations and run count give the same bits. runs_used counts
-// every run of the point (timeouts and failures included): they spend the budget.
-Assessment assess(const SearchSettings& settings, const std::vector<Observation>& observations, std::size_t runs_used);
-
 // The critical value's posterior behind an assessment, for a search that combines it with
 // other points' (sweep/joint_search.hpp): the fine grid in the search coordinate (ln x on a log
 // axis, x on a linear one; it covers all but 1e-7 of the mass in each tail) and the normalised
@@ -57,9 +53,11 @@ struct CentrePosterior {
   std::vector<double> u, mass;
   double width = 0.0;  // posterior median of the transition width, search units
 };
-// The same assessment, bit for bit, and its posterior.
+// Pure: the same settings, observations and run count give the same bits. runs_used counts
+// every run of the point (timeouts and failures included): they spend the budget. With
+// `posterior`, also the posterior behind the assessment (which is the same either way).
 Assessment assess(const SearchSettings& settings, const std::vector<Observation>& observations, std::size_t runs_used,
-                  CentrePosterior* posterior);
+                  CentrePosterior* posterior = nullptr);
 
 // The clog probability of the model at axis value x for a critical value x_c and width w
 // (in the search's unit: ln x on a log axis, x on a linear one), rising with x (sign +1) or
