@@ -188,7 +188,7 @@ template <unsigned kStored, std::size_t... kField>
 // Eight entries from k on (disks i, j): the touching ones packed at lane m (m + 8 <= kCapacity,
 // since m counts touching entries of the earlier groups only), with their constants and state
 // loaded as they lie; the open valid ones' state forgotten (state_after_touch_test). A touching
-// pair's constants are packed rather than gathered: a quarter to a half of the entries are
+// pair's constants are packed rather than gathered: a quarter to over half of the entries are
 // open, and a gather costs several times a compress.
 template <unsigned kStored>
 [[gnu::target("avx512f,avx512vl"), gnu::always_inline]] inline void append_lanes(

@@ -1,5 +1,5 @@
 // The contact law over a block of touching pairs, evaluated in vector lanes. The pair loop
-// gathers only the pairs in contact into a block (a quarter to a half of the Verlet list is
+// gathers only the pairs in contact into a block (a quarter to over half of the Verlet list is
 // open at any step), so every lane does useful work; the block is small enough to stay in L1.
 // Only data moves here; the physics is contact.hpp's. Vector sqrt and division are exactly
 // rounded and FMA contraction is off, so every instruction-set path gives the bits of a plain
