@@ -354,9 +354,9 @@ void Simulation::scatter_pairs(StepFlags& flags) {
   // The lanes come sorted by i, and j > i: while i stays the same, no lane writes its sums but
   // its own, so they are carried in registers and stored once per disk (the same additions in
   // the same order, without a store-to-load wait per lane).
-  std::uint32_t current = b.count > 0 ? b.disk_i[0] : 0;
-  double sum_x = b.count > 0 ? fx[current] : 0.0, sum_y = b.count > 0 ? fy[current] : 0.0;
-  double sum_torque = b.count > 0 ? tq[current] : 0.0;
+  if (b.count == 0) return;
+  std::uint32_t current = b.disk_i[0];
+  double sum_x = fx[current], sum_y = fy[current], sum_torque = tq[current];
   for (std::size_t l = 0; l < b.count; ++l) {
     const std::uint32_t k = b.pair[l], i = b.disk_i[l], j = b.disk_j[l];
     store_lane_state<kStored>(b, l, state, k);
@@ -385,11 +385,9 @@ void Simulation::scatter_pairs(StepFlags& flags) {
       }
     }
   }
-  if (b.count > 0) {
-    fx[current] = sum_x;
-    fy[current] = sum_y;
-    tq[current] = sum_torque;
-  }
+  fx[current] = sum_x;
+  fy[current] = sum_y;
+  tq[current] = sum_torque;
 }
 
 void Simulation::wall_contacts(std::size_t begin, std::size_t end, StepFlags& flags) {
